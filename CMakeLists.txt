@@ -1,0 +1,56 @@
+cmake_minimum_required(VERSION 3.25)
+project(hfpc VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(HFPC_BUILD_TESTS "Build the GoogleTest suites" ON)
+option(HFPC_BUILD_BENCH "Build the Google Benchmark binaries" ON)
+
+# Dependencies: Debian 12 packages only (see README, "Dependencies").
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(orocos_kdl REQUIRED)
+find_package(urdfdom REQUIRED)
+find_package(mujoco REQUIRED)
+find_package(yaml-cpp REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(nlohmann_json REQUIRED)
+find_package(Threads REQUIRED)
+
+# KDL 1.5 defines variables, not a target: wrap them once.
+add_library(hfpc_kdl INTERFACE)
+target_include_directories(hfpc_kdl SYSTEM INTERFACE ${orocos_kdl_INCLUDE_DIRS})
+target_link_libraries(hfpc_kdl INTERFACE ${orocos_kdl_LIBRARIES} Eigen3::Eigen)
+
+add_library(hfpc_urdfdom INTERFACE)
+target_include_directories(hfpc_urdfdom SYSTEM INTERFACE ${urdfdom_INCLUDE_DIRS})
+target_link_libraries(hfpc_urdfdom INTERFACE ${urdfdom_LIBRARIES})
+
+add_library(hfpc_warnings INTERFACE)
+target_compile_options(hfpc_warnings INTERFACE -Wall -Wextra -Wpedantic)
+
+set(HFPC_SOURCE_DIR ${CMAKE_CURRENT_SOURCE_DIR})
+
+# Layers, one folder each; dependencies point one way (see README, "Layout").
+add_subdirectory(src/model)
+add_subdirectory(src/control)
+add_subdirectory(src/sensing)
+add_subdirectory(src/io)
+add_subdirectory(src/sim)
+add_subdirectory(src/task)
+add_subdirectory(src/app)
+
+if(HFPC_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  add_subdirectory(tests)
+endif()
+if(HFPC_BUILD_BENCH)
+  find_package(benchmark REQUIRED)
+  add_subdirectory(bench)
+endif()

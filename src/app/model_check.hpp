@@ -1,0 +1,10 @@
+#pragma once
+#include <filesystem>
+#include <iosfwd>
+
+namespace hfpc::app {
+
+/// Print the robot's frames, body masses and the joint-space inertia at a reference pose; 0 on success.
+int run_model_check(const std::filesystem::path& urdf_path, std::ostream& out);
+
+}  // namespace hfpc::app

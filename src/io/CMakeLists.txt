@@ -1,0 +1,1 @@
+# Layer 'io': see README, "Layout".

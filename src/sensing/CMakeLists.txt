@@ -1,0 +1,1 @@
+# Layer 'sensing': see README, "Layout".

@@ -1,0 +1,1 @@
+# Layer 'sim': see README, "Layout".

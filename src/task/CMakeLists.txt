@@ -1,0 +1,1 @@
+# Layer 'task': see README, "Layout".

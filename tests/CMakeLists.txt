@@ -1,0 +1,22 @@
+include(GoogleTest)
+
+# Global operator new/delete that count heap allocations (tests/support/alloc_counter.hpp).
+add_library(hfpc_alloc_counter STATIC support/alloc_counter.cpp)
+target_include_directories(hfpc_alloc_counter PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(hfpc_alloc_counter PRIVATE hfpc_warnings)
+
+# hfpc_add_test(NAME SOURCES... LIBS libs...): one GoogleTest binary, registered test by test with ctest.
+function(hfpc_add_test name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE ${ARG_LIBS} hfpc_alloc_counter GTest::gtest GTest::gtest_main hfpc_warnings)
+  target_compile_definitions(${name} PRIVATE HFPC_SOURCE_DIR="${HFPC_SOURCE_DIR}")
+  gtest_discover_tests(${name} WORKING_DIRECTORY ${HFPC_SOURCE_DIR} DISCOVERY_TIMEOUT 60)
+endfunction()
+
+file(GLOB HFPC_TEST_LAYERS LIST_DIRECTORIES true CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*)
+foreach(layer_dir ${HFPC_TEST_LAYERS})
+  if(IS_DIRECTORY ${layer_dir} AND EXISTS ${layer_dir}/CMakeLists.txt)
+    add_subdirectory(${layer_dir})
+  endif()
+endforeach()
