@@ -1,6 +1,16 @@
 #pragma once
 // What one cycle of the robot interface carries (FACTS.md section 6, FRI 1.0 joint-impedance mode with K = 0,
 // D = 0): the measurement the controller may use and the command it sends back. Real robot and simulator alike.
+//
+// Wrench sign conventions used throughout hfpc (report sections 3.1 and 4):
+//  - ft_raw_s, the sensor reading: the wrench the hand (tool side) exerts on the sensor, reference point S, axes
+//    {s}, plus the software offset of the last bias command (report 4.2: f_m = -f_s + f_sw_off). A still hand
+//    hanging in free space before any bias reads f = m g_s (its weight, in sensor axes).
+//  - the compensated contact wrench (sensing layer): what the environment exerts on the hand, f_c (report eq. 19),
+//    at S in {s}. Pressing the palm down on a table gives f_c pointing up, +z_ws.
+//  - w_S of report eqs. 9 and 18: what the hand exerts on the environment, w_S = -[f_c; tau_c at S], base axes.
+//  - force set points are magnitudes pressed onto the surface (positive = pushing down); inside the controller the
+//    report's F_z,ws (hand on environment along z_ws) is then -setpoint.
 #include <cstdint>
 
 #include "model/types.hpp"
