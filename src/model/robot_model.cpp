@@ -50,6 +50,19 @@ BodyInertia link_inertia(const urdf::Link& link) {
   return out;
 }
 
+const char* joint_type_name(int type) {
+  switch (type) {
+    case urdf::Joint::PRISMATIC:
+      return "prismatic";
+    case urdf::Joint::FLOATING:
+      return "floating";
+    case urdf::Joint::PLANAR:
+      return "planar";
+    default:
+      return "of unknown type";
+  }
+}
+
 bool is_moving(const urdf::Joint& j) {
   return j.type == urdf::Joint::REVOLUTE || j.type == urdf::Joint::CONTINUOUS;
 }
@@ -153,7 +166,8 @@ RobotModel RobotModel::from_urdf_string(const std::string& urdf_xml, const std::
       path_body[i] = path_body[i - 1];
       path_T_body_link[i] = path_T_body_link[i - 1] * origin;
     } else {
-      throw fail("joint '" + joint.name + "' is neither revolute, continuous nor fixed");
+      throw fail("joint '" + joint.name + "' is " + joint_type_name(joint.type) +
+                 ": only revolute, continuous and fixed joints are supported");
     }
   }
   if (num_moving != kNumJoints)

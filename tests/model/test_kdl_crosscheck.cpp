@@ -19,7 +19,8 @@ const RobotModel& lwr() {
 JointVector random_q(std::mt19937& rng) {
   JointVector q;
   for (int j = 0; j < kNumJoints; ++j) {
-    std::uniform_real_distribution<double> u(0.95 * lwr().limits().position_min_rad[j], 0.95 * lwr().limits().position_max_rad[j]);
+    std::uniform_real_distribution<double> u(0.95 * lwr().limits().position_min_rad[j],
+                                             0.95 * lwr().limits().position_max_rad[j]);
     q[j] = u(rng);
   }
   return q;

@@ -1,0 +1,1 @@
+hfpc_add_bench(bench_model SOURCES bench_model.cpp LIBS hfpc_model hfpc_kdl)
