@@ -1,0 +1,132 @@
+#pragma once
+// Strict typed YAML configuration: every value is read by key with its type and allowed range, every key
+// must be consumed (unknown keys are errors), and every error names the file, line and dotted key path.
+#include <Eigen/Core>
+#include <cstddef>
+#include <filesystem>
+#include <memory>
+#include <optional>
+#include <set>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include <yaml-cpp/yaml.h>
+
+#include "model/types.hpp"
+
+namespace hfpc::io {
+
+/// The one exception type of configuration code; the app maps it to exit code 2.
+class ConfigError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// A parsed YAML file plus the dotted paths replaced by --set overrides (for error locations).
+struct ConfigDocument {
+  std::string source_name;
+  YAML::Node root;
+  std::set<std::string> overridden_paths;
+};
+
+/// Loads a YAML file; missing file or malformed YAML gives ConfigError "file:line: ...".
+ConfigDocument load_config_file(const std::filesystem::path& path);
+/// Parses YAML text; source_name is used in messages in place of a file name.
+ConfigDocument parse_config_text(const std::string& text, const std::string& source_name);
+
+/// Applies one "a.b[2].c=VALUE" override: the key must already exist; VALUE is parsed as a YAML scalar or
+/// flow collection (e.g. "0.005", "true", "[1, 2, 3]").
+void apply_override(ConfigDocument& doc, std::string_view key_equals_value);
+void apply_overrides(ConfigDocument& doc, const std::vector<std::string>& key_equals_values);
+
+/// A typed, bounded view of one YAML node. Copies share the document's consumed-key bookkeeping.
+class ConfigReader {
+ public:
+  explicit ConfigReader(const ConfigDocument& doc);
+
+  const std::string& path() const { return path_; }
+  const std::string& source_name() const;
+  /// "file:line: path" (or "--set path" for overridden values), the prefix of every message.
+  std::string location() const;
+  /// Throws ConfigError "<location>: <message>" (for checks across several keys).
+  [[noreturn]] void fail(std::string_view message) const;
+
+  bool has(std::string_view key) const;
+  /// The value at key (required); marks it consumed.
+  ConfigReader at(std::string_view key) const;
+  /// The value at key if present; marks it consumed.
+  std::optional<ConfigReader> find(std::string_view key) const;
+
+  // Conversions of this node's own value.
+  double as_double(double lo, double hi, std::string_view unit) const;
+  int as_int(int lo, int hi) const;
+  bool as_bool() const;
+  std::string as_string() const;
+  std::string as_choice(const std::vector<std::string>& allowed) const;
+  std::vector<double> as_double_list(double lo, double hi, std::string_view unit, std::size_t min_size,
+                                     std::size_t max_size) const;
+  template <int N>
+  Eigen::Matrix<double, N, 1> as_vector(double lo, double hi, std::string_view unit) const {
+    const std::vector<double> values = as_double_list(lo, hi, unit, N, N);
+    Eigen::Matrix<double, N, 1> v;
+    for (int i = 0; i < N; ++i) v[i] = values[static_cast<std::size_t>(i)];
+    return v;
+  }
+  /// Element-wise bounds, e.g. the joint limits.
+  JointVector as_joint_vector(const JointVector& lo, const JointVector& hi, std::string_view unit) const;
+  /// Readers over the elements of a sequence ("key[i]").
+  std::vector<ConfigReader> as_list(std::size_t min_size, std::size_t max_size) const;
+  /// Checks that this node is a map (for a section).
+  ConfigReader as_section() const;
+
+  // By key, required.
+  double get_double(std::string_view key, double lo, double hi, std::string_view unit) const {
+    return at(key).as_double(lo, hi, unit);
+  }
+  int get_int(std::string_view key, int lo, int hi) const { return at(key).as_int(lo, hi); }
+  bool get_bool(std::string_view key) const { return at(key).as_bool(); }
+  std::string get_string(std::string_view key) const { return at(key).as_string(); }
+  std::string get_choice(std::string_view key, const std::vector<std::string>& allowed) const {
+    return at(key).as_choice(allowed);
+  }
+  Vector3 get_vector3(std::string_view key, double lo, double hi, std::string_view unit) const {
+    return at(key).as_vector<3>(lo, hi, unit);
+  }
+  JointVector get_joint_vector(std::string_view key, const JointVector& lo, const JointVector& hi,
+                               std::string_view unit) const {
+    return at(key).as_joint_vector(lo, hi, unit);
+  }
+  std::vector<double> get_double_list(std::string_view key, double lo, double hi, std::string_view unit,
+                                      std::size_t min_size, std::size_t max_size) const {
+    return at(key).as_double_list(lo, hi, unit, min_size, max_size);
+  }
+  std::vector<ConfigReader> get_list(std::string_view key, std::size_t min_size, std::size_t max_size) const {
+    return at(key).as_list(min_size, max_size);
+  }
+  ConfigReader section(std::string_view key) const { return at(key).as_section(); }
+
+  // By key, with a default when absent (a present value is still checked).
+  double get_double_or(std::string_view key, double fallback, double lo, double hi, std::string_view unit) const;
+  int get_int_or(std::string_view key, int fallback, int lo, int hi) const;
+  bool get_bool_or(std::string_view key, bool fallback) const;
+  std::string get_choice_or(std::string_view key, const std::string& fallback,
+                            const std::vector<std::string>& allowed) const;
+
+  /// Rejects every key below this node that was never read: "file:line: unknown key 'world.tabel'
+  /// (known: world.table, ...)". Call once on the root after reading everything.
+  void finish() const;
+
+ private:
+  struct State;
+  ConfigReader(std::shared_ptr<State> state, YAML::Node node, std::string path);
+  ConfigReader child(std::string child_path, YAML::Node node) const;
+  std::string describe_value() const;
+
+  std::shared_ptr<State> state_;
+  YAML::Node node_;
+  std::string path_;
+};
+
+}  // namespace hfpc::io
