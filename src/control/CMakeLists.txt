@@ -1,1 +1,4 @@
-# Layer 'control': see README, "Layout".
+# Layer 'control': hybrid impedance control, operational-space inner loop, approach controller (depends on model).
+add_library(hfpc_control status.cpp operational_space.cpp hybrid_controller.cpp approach_controller.cpp)
+target_include_directories(hfpc_control PUBLIC ${HFPC_SOURCE_DIR}/src)
+target_link_libraries(hfpc_control PUBLIC hfpc_model PRIVATE hfpc_kdl hfpc_warnings)

@@ -1,0 +1,93 @@
+#pragma once
+// Approach controller of report section 5: IK to a Cartesian goal of E (configuration time), quintic joint
+// trajectory, joint-space computed torque tau = C qd + B (qdd_d + K_d e_dot + K_p e) (gravity by the robot).
+// update() never allocates, locks, logs or throws.
+#include <memory>
+#include <string>
+
+#include "control/filters.hpp"
+#include "control/output_limits.hpp"
+#include "control/status.hpp"
+#include "control/trajectory.hpp"
+#include "model/kinematics.hpp"
+#include "model/robot_io.hpp"
+#include "model/table_frame.hpp"
+
+namespace hfpc::control {
+
+struct ApproachControllerConfig {
+  std::string palm_frame = "palm";
+  Vector3 p_ws_b_m = Vector3(-0.7, 0.0, 0.075);
+  double k_p = 700.0;  ///< 1/s^2 (FACTS.md section 5)
+  double k_d = 30.0;   ///< 1/s
+  double velocity_smoothing_alpha = 0.2;
+  double max_torque_rate_Nm_per_s = 1000.0;
+  double joint_limit_margin_rad = 0.05;  ///< IK solutions closer than this to a limit are rejected
+  double velocity_limit_fraction = 0.8;  ///< peak planned joint speed must stay below this share of the limit
+  int ik_seeds = 8;                      ///< seeds tried (the current q first)
+  double ik_position_tolerance_m = 1e-5;
+  double ik_orientation_tolerance_rad = 1e-4;
+  void validate() const;
+};
+
+struct ApproachStatus {
+  ControlReason reason = ControlReason::not_configured;
+  JointVector q_ref_rad = JointVector::Zero();
+  JointVector qd_ref_rad_s = JointVector::Zero();
+  JointVector q_error_rad = JointVector::Zero();
+  bool torque_saturated = false;
+  bool rate_limited = false;
+  bool trajectory_done = true;
+};
+
+/// Result of an IK solve.
+struct IkSolution {
+  Outcome outcome;
+  JointVector q_rad = JointVector::Zero();
+  double position_error_m = 0.0;
+  double orientation_error_rad = 0.0;
+};
+
+/// IK of E to T_b_ee_goal with KDL's ChainIkSolverPos_LMA, seeded at q_seed and then at deterministic
+/// perturbations; solutions within margin of a joint limit are rejected. Configuration-time (allocates).
+IkSolution solve_ik(const model::RobotModel& model, const Pose& T_b_ee_goal, const JointVector& q_seed,
+                    const ApproachControllerConfig& config);
+
+class ApproachController {
+ public:
+  ApproachController();
+  ~ApproachController();
+  ApproachController(ApproachController&&) noexcept;
+  ApproachController& operator=(ApproachController&&) noexcept;
+
+  void configure(const model::RobotModel& model, const ApproachControllerConfig& config);
+  /// Hold the measured q (zero rate).
+  Outcome activate(const RobotMeasurement& measurement);
+  /// Plan to a goal pose of E in {b} (IK, limits, quintic from the current reference). Refused goals leave the
+  /// current reference unchanged. Configuration-time (allocates).
+  Outcome plan_to(double t_s, const Pose& T_b_ee_goal, double duration_s);
+  /// The same with the goal in {ws}.
+  Outcome plan_to_ws(double t_s, const Pose& T_ws_ee_goal, double duration_s);
+  /// Plan directly in joint space.
+  Outcome plan_to_joints(double t_s, const JointVector& q_goal_rad, double duration_s);
+  const RobotCommand& update(double t_s, double dt_s, const RobotMeasurement& measurement);
+  void deactivate();
+  bool active() const { return active_; }
+
+  const ApproachStatus& status() const { return status_; }
+  const JointVector& goal_rad() const { return traj_.goal(); }
+
+ private:
+  struct Model;
+  std::unique_ptr<Model> m_;
+  ApproachControllerConfig config_;
+  bool active_ = false;
+  ExponentialRateEstimator<kNumJoints> rates_;
+  QuinticTrajectory<kNumJoints> traj_;
+  ReferenceSample<kNumJoints> ref_;
+  TorqueLimiter limiter_;
+  ApproachStatus status_;
+  RobotCommand command_;
+};
+
+}  // namespace hfpc::control

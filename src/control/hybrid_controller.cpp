@@ -1,0 +1,310 @@
+#include "control/hybrid_controller.hpp"
+
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+#include "model/zyz.hpp"
+
+namespace hfpc::control {
+
+namespace {
+
+void require(bool condition, const std::string& field, const std::string& range) {
+  if (!condition) throw std::invalid_argument("HybridControllerConfig." + field + " must be " + range);
+}
+
+void require_nonnegative(const Vector6& v, const std::string& field) {
+  require(v.allFinite() && (v.array() >= 0.0).all(), field, "finite and >= 0 for every DoF");
+}
+
+Vector6 mask_to_vector(const DofMask& mask) {
+  Vector6 v;
+  for (int i = 0; i < 6; ++i) v(i) = mask[static_cast<std::size_t>(i)] ? 1.0 : 0.0;
+  return v;
+}
+
+}  // namespace
+
+void HybridGains::validate() const {
+  require_nonnegative(stiffness, "gains.stiffness");
+  require_nonnegative(damping, "gains.damping");
+  require_nonnegative(force_gain, "gains.force_gain");
+  require_nonnegative(force_damping, "gains.force_damping");
+  require(std::isfinite(internal_motion.k_p_z) && internal_motion.k_p_z >= 0.0, "gains.internal_motion.k_p_z", ">= 0");
+  require(std::isfinite(internal_motion.k_p_att) && internal_motion.k_p_att >= 0.0, "gains.internal_motion.k_p_att",
+          ">= 0");
+  require(std::isfinite(internal_motion.k_d) && internal_motion.k_d >= 0.0, "gains.internal_motion.k_d", ">= 0");
+}
+
+void HybridControllerConfig::validate() const {
+  gains.validate();
+  require(p_ws_b_m.allFinite(), "p_ws_b_m", "finite");
+  require(std::isnan(link4_height_offset_m) || std::isfinite(link4_height_offset_m), "link4_height_offset_m",
+          "finite or NaN (offset at activation)");
+  require(std::isnan(link5_phi_des_rad) || std::isfinite(link5_phi_des_rad), "link5_phi_des_rad",
+          "finite or NaN (value at activation)");
+  require(gain_time_constant_s >= 0.0 && gain_time_constant_s < 10.0, "gain_time_constant_s", "in [0, 10) s");
+  require(selection_switch_time_s >= 0.0 && selection_switch_time_s < 10.0, "selection_switch_time_s", "in [0, 10) s");
+  require(velocity_smoothing_alpha > 0.0 && velocity_smoothing_alpha <= 1.0, "velocity_smoothing_alpha", "in (0, 1]");
+  require(min_abs_sin_theta > 0.0 && min_abs_sin_theta < 1.0, "min_abs_sin_theta", "in (0, 1)");
+  require(min_lambda_eigenvalue > 0.0, "min_lambda_eigenvalue", "> 0");
+  require(max_torque_rate_Nm_per_s > 0.0, "max_torque_rate_Nm_per_s", "> 0 (Nm/s)");
+  require(hold_damping_Nms_per_rad >= 0.0, "hold_damping_Nms_per_rad", ">= 0");
+}
+
+struct HybridController::Model {
+  explicit Model(const model::RobotModel& robot) : robot(&robot), data(robot) {}
+  const model::RobotModel* robot;
+  model::RobotData data;
+  model::CycleFrames frames{};
+  model::CycleTerms terms{};
+  model::TableFrame table{};
+};
+
+HybridController::HybridController() = default;
+HybridController::~HybridController() = default;
+HybridController::HybridController(HybridController&&) noexcept = default;
+HybridController& HybridController::operator=(HybridController&&) noexcept = default;
+
+void HybridController::configure(const model::RobotModel& model, const HybridControllerConfig& config) {
+  config.validate();
+  auto m = std::make_unique<Model>(model);
+  m->frames = {model.frame_id(config.sensor_frame), model.frame_id(config.palm_frame),
+               model.frame_id(config.link4_frame), model.frame_id(config.link5_frame)};
+  m->table = model::TableFrame::from_offset(config.p_ws_b_m);
+  m_ = std::move(m);
+  config_ = config;
+  gains_ = gains_target_ = config.gains;
+  force_weight_target_ = mask_to_vector(config.force_controlled);
+  rates_.set_alpha(config.velocity_smoothing_alpha);
+  limiter_.configure(model.limits().torque_max_Nm, config.max_torque_rate_Nm_per_s);
+  active_ = false;
+  status_ = {};
+  status_.reason = ControlReason::not_active;
+}
+
+bool HybridController::compute_terms(const JointVector& q, const JointVector& qd) {
+  model::compute_cycle_terms(*m_->robot, m_->data, m_->frames, q, qd, m_->terms);
+  const bool state_ok = compute_operational_state(m_->terms, m_->table, qd, config_.min_abs_sin_theta, op_);
+  status_.abs_sin_theta = op_.abs_sin_theta;
+  if (!state_ok) {
+    status_.reason = ControlReason::zyz_singularity;
+    return false;
+  }
+  const bool lambda_ok = compute_inner_loop_matrices(m_->terms.mass_matrix, m_->terms.J_s, op_.J_A_ws,
+                                                     config_.min_lambda_eigenvalue, matrices_);
+  status_.min_lambda_eigenvalue = matrices_.min_eig_lambda_S_inv;
+  if (!lambda_ok) {
+    status_.reason = ControlReason::lambda_singular;
+    return false;
+  }
+  return true;
+}
+
+Outcome HybridController::activate(const RobotMeasurement& measurement, const Wrench& contact_wrench_s) {
+  if (!m_) return {false, ControlReason::not_configured, "HybridController: activate() before configure()"};
+  const JointVector& q = measurement.q_msr_rad;
+  if (!q.allFinite() || !contact_wrench_s.allFinite()) {
+    return {false, ControlReason::non_finite, "HybridController: non-finite joint positions or contact wrench"};
+  }
+  if (!compute_terms(q, JointVector::Zero())) {
+    const ControlReason reason = status_.reason;
+    const std::string detail =
+        reason == ControlReason::zyz_singularity
+            ? "|sin theta| of R_ws_ee = " + std::to_string(op_.abs_sin_theta) +
+                  " below min_abs_sin_theta = " + std::to_string(config_.min_abs_sin_theta)
+            : "smallest eigenvalue of J_S B^-1 J_S' = " + std::to_string(matrices_.min_eig_lambda_S_inv) +
+                  " below min_lambda_eigenvalue = " + std::to_string(config_.min_lambda_eigenvalue);
+    return {false, reason, std::string("HybridController: activation refused: ") + to_string(reason) + ": " + detail};
+  }
+  rates_.reset(q);
+  pose_traj_.hold(op_.x_ws);
+  pose_traj_.sample(measurement.time_s, ref_);
+  // F from the measured contact wrench: hand on environment, at E, dual coordinates.
+  const Matrix3& R_b_s = m_->terms.T_b_s.linear();
+  Wrench w_S_b;
+  w_S_b.head<3>() = -(R_b_s * contact_wrench_s.head<3>());
+  w_S_b.tail<3>() = -(R_b_s * contact_wrench_s.tail<3>());
+  const Vector6 w_E_ws = m_->table.wrench_in_ws(
+      model::shift_wrench(w_S_b, m_->terms.T_b_ee.translation() - m_->terms.T_b_s.translation()));
+  Vector6 force_ws;
+  force_ws.head<3>() = w_E_ws.head<3>();
+  force_ws.tail<3>() = model::zyz_rate_matrix(op_.x_ws.tail<3>()).transpose() * w_E_ws.tail<3>();
+  force_traj_.hold(force_ws);
+  force_weight_ = force_weight_target_;
+  gains_ = gains_target_;
+  l4_offset_m_ = std::isnan(config_.link4_height_offset_m)
+                     ? m_->terms.T_b_l4.translation().z() - m_->terms.T_b_ee.translation().z()
+                     : config_.link4_height_offset_m;
+  l5_phi_des_rad_ = std::isnan(config_.link5_phi_des_rad) ? model::rotation_to_zyz(m_->terms.T_b_l5.linear())(2)
+                                                          : config_.link5_phi_des_rad;
+  limiter_.reset(JointVector::Zero());
+  command_.tau_add_Nm.setZero();
+  last_t_s_ = measurement.time_s;
+  active_ = true;
+  status_.reason = ControlReason::ok;
+  return {};
+}
+
+void HybridController::deactivate() {
+  active_ = false;
+  status_.reason = ControlReason::not_active;
+  command_.tau_add_Nm.setZero();
+}
+
+const RobotCommand& HybridController::hold(double dt_s, const JointVector& qd, ControlReason reason) {
+  status_.reason = reason;
+  JointVector tau = -config_.hold_damping_Nms_per_rad * qd;
+  if (!tau.allFinite()) tau.setZero();
+  OutputLimitFlags flags;
+  command_.tau_add_Nm = limiter_.apply(tau, dt_s, flags);
+  status_.torque_saturated = flags.torque_saturated;
+  status_.rate_limited = flags.rate_limited;
+  status_.a_cmd_ws.setZero();
+  return command_;
+}
+
+const RobotCommand& HybridController::update(double t_s, double dt_s, const RobotMeasurement& measurement,
+                                             const Wrench& contact_wrench_s) {
+  if (!active_) {
+    command_.tau_add_Nm.setZero();
+    return command_;
+  }
+  const JointVector& q = measurement.q_msr_rad;
+  if (!q.allFinite() || !(dt_s > 0.0) || !std::isfinite(t_s))
+    return hold(dt_s, rates_.velocity(), ControlReason::non_finite);
+  rates_.update(q, dt_s);
+  const JointVector& qd = rates_.velocity();
+  if (!compute_terms(q, qd)) return hold(dt_s, qd, status_.reason);
+  last_t_s_ = t_s;
+
+  // Run-time changes: first-order filters on gains and the selection blend.
+  first_order_toward(gains_.stiffness, gains_target_.stiffness, dt_s, config_.gain_time_constant_s);
+  first_order_toward(gains_.damping, gains_target_.damping, dt_s, config_.gain_time_constant_s);
+  first_order_toward(gains_.force_gain, gains_target_.force_gain, dt_s, config_.gain_time_constant_s);
+  first_order_toward(gains_.force_damping, gains_target_.force_damping, dt_s, config_.gain_time_constant_s);
+  first_order_toward(gains_.internal_motion.k_p_z, gains_target_.internal_motion.k_p_z, dt_s,
+                     config_.gain_time_constant_s);
+  first_order_toward(gains_.internal_motion.k_p_att, gains_target_.internal_motion.k_p_att, dt_s,
+                     config_.gain_time_constant_s);
+  first_order_toward(gains_.internal_motion.k_d, gains_target_.internal_motion.k_d, dt_s, config_.gain_time_constant_s);
+  const double max_blend_step = config_.selection_switch_time_s > 0.0 ? dt_s / config_.selection_switch_time_s : 1.0;
+  force_weight_ += (force_weight_target_ - force_weight_).cwiseMax(-max_blend_step).cwiseMin(max_blend_step);
+
+  // Contact wrench: w_S of eq. 9/18 is the hand on the environment at S, base axes (model/robot_io.hpp).
+  const Matrix3& R_b_s = m_->terms.T_b_s.linear();
+  Wrench w_S_b;
+  w_S_b.head<3>() = -(R_b_s * contact_wrench_s.head<3>());
+  w_S_b.tail<3>() = -(R_b_s * contact_wrench_s.tail<3>());
+  if (!w_S_b.allFinite()) return hold(dt_s, qd, ControlReason::non_finite);
+  const Vector6 w_E_ws = m_->table.wrench_in_ws(
+      model::shift_wrench(w_S_b, m_->terms.T_b_ee.translation() - m_->terms.T_b_s.translation()));
+  Vector6 force_ws;
+  force_ws.head<3>() = w_E_ws.head<3>();
+  force_ws.tail<3>() = model::zyz_rate_matrix(op_.x_ws.tail<3>()).transpose() * w_E_ws.tail<3>();
+
+  pose_traj_.sample(t_s, ref_);
+  Vector6 force_ref, force_ref_rate;
+  force_traj_.sample(t_s, force_ref, force_ref_rate);
+
+  // Eq. 8, every DoF with both laws, blended by the selection weight.
+  Vector6 x_error = ref_.position - op_.x_ws;
+  for (int i = 3; i < 6; ++i) x_error(i) = model::wrap_angle(x_error(i));
+  const Vector6 force_error = force_ref - force_ws;
+  Vector6 a_position = ref_.acceleration + gains_.damping.cwiseProduct(ref_.velocity - op_.xdot_ws) +
+                       gains_.stiffness.cwiseProduct(x_error);
+  for (int i = 0; i < 6; ++i) {
+    if (config_.position_force_feedback[static_cast<std::size_t>(i)]) a_position(i) -= force_ws(i);
+  }
+  const Vector6 a_force = -gains_.force_damping.cwiseProduct(op_.xdot_ws) + gains_.force_gain.cwiseProduct(force_error);
+  const Vector6 a_cmd =
+      force_weight_.cwiseProduct(a_force) + (Vector6::Ones() - force_weight_).cwiseProduct(a_position);
+
+  const double z_l4_des = m_->terms.T_b_ee.translation().z() + l4_offset_m_;
+  const JointVector gamma_0 = internal_motion_torque(m_->terms, qd, z_l4_des, l5_phi_des_rad_, gains_.internal_motion,
+                                                     config_.min_abs_sin_theta, im_);
+  const JointVector tau =
+      inner_loop_torque(m_->terms.coriolis, m_->terms.J_s, matrices_, a_cmd, op_.J_A_dot_qd_ws, w_S_b, gamma_0);
+  if (!tau.allFinite()) return hold(dt_s, qd, ControlReason::non_finite);
+
+  OutputLimitFlags flags;
+  command_.tau_add_Nm = limiter_.apply(tau, dt_s, flags);
+  status_.reason = ControlReason::ok;
+  status_.x_ws = op_.x_ws;
+  status_.xdot_ws = op_.xdot_ws;
+  status_.x_ref_ws = ref_.position;
+  status_.xdot_ref_ws = ref_.velocity;
+  status_.a_cmd_ws = a_cmd;
+  status_.force_ws = force_ws;
+  status_.force_ref_ws = force_ref;
+  status_.force_error_ws = force_error;
+  status_.force_weight = force_weight_;
+  status_.x_im = im_.x_im;
+  status_.z_l4_des_m = z_l4_des;
+  status_.torque_saturated = flags.torque_saturated;
+  status_.rate_limited = flags.rate_limited;
+  return command_;
+}
+
+void HybridController::set_pose_target(double t_s, const Vector6& x_goal_ws, double duration_s) {
+  ReferenceSample<6> now;
+  pose_traj_.sample(t_s, now);
+  Vector6 goal = x_goal_ws;
+  // Attitude goals along the shortest wrapped path from the current reference.
+  for (int i = 3; i < 6; ++i) goal(i) = now.position(i) + model::wrap_angle(x_goal_ws(i) - now.position(i));
+  pose_traj_.plan(t_s, now.position, now.velocity, now.acceleration, goal, duration_s);
+}
+
+void HybridController::set_force_target(double t_s, const Vector6& force_goal_ws, double duration_s) {
+  Vector6 value, rate;
+  force_traj_.sample(t_s, value, rate);
+  force_traj_.plan(t_s, value, rate, force_goal_ws, duration_s);
+}
+
+void HybridController::set_pressing_force(double t_s, double pressing_force_N, double duration_s) {
+  Vector6 value, rate;
+  force_traj_.sample(t_s, value, rate);
+  Vector6 goal = force_traj_.goal();
+  goal(2) = -pressing_force_N;
+  force_traj_.plan(t_s, value, rate, goal, duration_s);
+}
+
+void HybridController::set_gains(const HybridGains& gains) {
+  gains.validate();
+  gains_target_ = gains;
+}
+
+void HybridController::set_force_selection(const DofMask& force_controlled) {
+  const Vector6 target = mask_to_vector(force_controlled);
+  if (active_) {
+    // DoFs leaving force control: the position reference of that DoF restarts at the measured state; DoFs
+    // entering force control: the force reference restarts at the measured force. The blend does the rest.
+    ReferenceSample<6> now;
+    pose_traj_.sample(last_t_s_, now);
+    Vector6 goal = pose_traj_.goal();
+    Vector6 force_value, force_rate;
+    force_traj_.sample(last_t_s_, force_value, force_rate);
+    Vector6 force_goal = force_traj_.goal();
+    for (int i = 0; i < 6; ++i) {
+      if (target(i) == force_weight_target_(i)) continue;
+      if (target(i) == 0.0) {
+        now.position(i) = op_.x_ws(i);
+        now.velocity(i) = 0.0;
+        now.acceleration(i) = 0.0;
+        goal(i) = op_.x_ws(i);
+      } else {
+        force_value(i) = status_.force_ws(i);
+        force_rate(i) = 0.0;
+        force_goal(i) = status_.force_ws(i);
+      }
+    }
+    const double remaining = std::max(pose_traj_.end_time_s() - last_t_s_, 0.0);
+    pose_traj_.plan(last_t_s_, now.position, now.velocity, now.acceleration, goal, remaining);
+    const double remaining_force = std::max(force_traj_.end_time_s() - last_t_s_, 0.0);
+    force_traj_.plan(last_t_s_, force_value, force_rate, force_goal, remaining_force);
+  }
+  force_weight_target_ = target;
+}
+
+}  // namespace hfpc::control

@@ -1,0 +1,141 @@
+#pragma once
+// Hybrid impedance controller (report section 2.6, eq. 8) over the operational-space inner loop of eq. 18 with the
+// internal-motion null-space command of section 3.2.1. Lifecycle as ros2_control: configure / activate / update /
+// deactivate. update() never allocates, locks, logs or throws.
+//
+// DoF order everywhere: x = [r_x, r_y, r_z, psi, theta, phi] of E in {ws} (eq. 1).
+// Force feedback F (eq. 8) is the wrench of the hand on the environment in the coordinates dual to x:
+// F = [f_ws; T(Phi)' tau_E,ws] (so F' xdot is power). Pressing down on the table gives F_z < 0; a force set point
+// pressing `p` N down is F_z,des = -p (see model/robot_io.hpp).
+#include <array>
+#include <cstdint>
+#include <limits>
+#include <memory>
+
+#include "control/filters.hpp"
+#include "control/operational_space.hpp"
+#include "control/output_limits.hpp"
+#include "control/status.hpp"
+#include "control/trajectory.hpp"
+#include "model/robot_io.hpp"
+
+namespace hfpc::control {
+
+using DofMask = std::array<bool, 6>;
+
+/// Gains of eq. 8 (the report's ratios K/M, B/M) and of the internal motion; filtered at run time.
+struct HybridGains {
+  Vector6 stiffness = Vector6::Constant(450.0);     ///< K (1/s^2) of position/attitude laws
+  Vector6 damping = Vector6::Constant(30.0);        ///< B (1/s)
+  Vector6 force_gain = Vector6::Constant(2.5);      ///< K_f (1/kg)
+  Vector6 force_damping = Vector6::Constant(85.0);  ///< B_f (1/s)
+  InternalMotionGains internal_motion{};
+  void validate() const;
+};
+
+struct HybridControllerConfig {
+  std::string sensor_frame = "ft_sensor";
+  std::string palm_frame = "palm";
+  std::string link4_frame = "link_4";
+  std::string link5_frame = "link_5";
+  Vector3 p_ws_b_m = Vector3(-0.7, 0.0, 0.075);                          ///< table origin W in {b} (FACTS.md section 4)
+  DofMask force_controlled = {false, false, true, false, false, false};  ///< default: z force-controlled
+  /// -F feedback in the position laws of eq. 8 (report: x, y). Off by default: see docs/control.md.
+  DofMask position_force_feedback = {false, false, false, false, false, false};
+  HybridGains gains{};
+  /// Link-4 height set point = z_ee (b) + offset; NaN takes the offset at activation.
+  double link4_height_offset_m = std::numeric_limits<double>::quiet_NaN();
+  /// Link-5 ZYZ phi set point; the report uses 0 (comfortable in its set-up); NaN holds the value at activation.
+  double link5_phi_des_rad = std::numeric_limits<double>::quiet_NaN();
+  double gain_time_constant_s = 0.05;        ///< first-order filter of gain changes
+  double selection_switch_time_s = 0.3;      ///< blend time of a force <-> position switch
+  double velocity_smoothing_alpha = 0.2;     ///< report section 6.1.2
+  double min_abs_sin_theta = 0.1;            ///< ZYZ singularity threshold on R_ws_ee
+  double min_lambda_eigenvalue = 1e-3;       ///< on the eigenvalues of J_S B^-1 J_S'
+  double max_torque_rate_Nm_per_s = 1000.0;  ///< 1 Nm per ms
+  double hold_damping_Nms_per_rad = 5.0;     ///< joint damping while holding after a fault
+  void validate() const;
+};
+
+struct HybridStatus {
+  ControlReason reason = ControlReason::not_configured;
+  Vector6 x_ws = Vector6::Zero();
+  Vector6 xdot_ws = Vector6::Zero();
+  Vector6 x_ref_ws = Vector6::Zero();
+  Vector6 xdot_ref_ws = Vector6::Zero();
+  Vector6 a_cmd_ws = Vector6::Zero();
+  Vector6 force_ws = Vector6::Zero();        ///< F (hand on environment, dual coordinates)
+  Vector6 force_ref_ws = Vector6::Zero();    ///< F_des
+  Vector6 force_error_ws = Vector6::Zero();  ///< F_des - F
+  Vector6 force_weight = Vector6::Zero();    ///< 1 = force law, 0 = position law, between while switching
+  Vector6 x_im = Vector6::Zero();
+  double z_l4_des_m = 0.0;
+  double abs_sin_theta = 0.0;
+  double min_lambda_eigenvalue = 0.0;
+  bool torque_saturated = false;
+  bool rate_limited = false;
+};
+
+class HybridController {
+ public:
+  HybridController();
+  ~HybridController();
+  HybridController(HybridController&&) noexcept;
+  HybridController& operator=(HybridController&&) noexcept;
+
+  /// Throws std::invalid_argument / model::ModelError on a bad config or unknown frame names.
+  void configure(const model::RobotModel& model, const HybridControllerConfig& config);
+  /// Start from the measured state: reference = current pose at zero rate, force reference = measured F.
+  /// Refuses (ok = false, reason) near a singularity.
+  Outcome activate(const RobotMeasurement& measurement, const Wrench& contact_wrench_s = Wrench::Zero());
+  /// One cycle: q from the measurement, contact wrench (environment on hand) at S in {s}.
+  const RobotCommand& update(double t_s, double dt_s, const RobotMeasurement& measurement,
+                             const Wrench& contact_wrench_s);
+  void deactivate();
+  bool active() const { return active_; }
+
+  /// Re-plan the pose reference (quintic from the current reference state) to x_goal_ws = [r; ZYZ].
+  void set_pose_target(double t_s, const Vector6& x_goal_ws, double duration_s);
+  /// Re-plan the force reference (cubic) to F_des in dual coordinates (hand on environment).
+  void set_force_target(double t_s, const Vector6& force_goal_ws, double duration_s);
+  /// Convenience: press `pressing_force_N` (> 0 pushes down) along z_ws.
+  void set_pressing_force(double t_s, double pressing_force_N, double duration_s);
+  /// New gain targets; reached through a first-order filter.
+  void set_gains(const HybridGains& gains);
+  /// New force selection; blended bumplessly over selection_switch_time_s.
+  void set_force_selection(const DofMask& force_controlled);
+
+  const HybridStatus& status() const { return status_; }
+  const HybridControllerConfig& config() const { return config_; }
+  /// The operational-space terms of the last cycle (for tests and logging).
+  const InnerLoopMatrices& inner_loop() const { return matrices_; }
+  const OperationalState& operational_state() const { return op_; }
+
+ private:
+  struct Model;
+  bool compute_terms(const JointVector& q, const JointVector& qd);
+  const RobotCommand& hold(double dt_s, const JointVector& qd, ControlReason reason);
+
+  std::unique_ptr<Model> m_;
+  HybridControllerConfig config_;
+  bool active_ = false;
+  HybridGains gains_;
+  HybridGains gains_target_;
+  Vector6 force_weight_ = Vector6::Zero();
+  Vector6 force_weight_target_ = Vector6::Zero();
+  double l4_offset_m_ = 0.0;
+  double l5_phi_des_rad_ = 0.0;
+  ExponentialRateEstimator<kNumJoints> rates_;
+  QuinticTrajectory<6> pose_traj_;
+  CubicTrajectory<6> force_traj_;
+  ReferenceSample<6> ref_;
+  OperationalState op_;
+  InnerLoopMatrices matrices_;
+  InternalMotionState im_;
+  TorqueLimiter limiter_;
+  HybridStatus status_;
+  RobotCommand command_;
+  double last_t_s_ = 0.0;
+};
+
+}  // namespace hfpc::control
