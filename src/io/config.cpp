@@ -184,7 +184,12 @@ ConfigReader ConfigReader::child(std::string child_path, YAML::Node node) const 
 const std::string& ConfigReader::source_name() const { return state_->source_name; }
 
 std::string ConfigReader::location() const {
-  if (state_->overridden_paths.count(path_)) return state_->source_name + ": --set " + path_;
+  for (const std::string& overridden : state_->overridden_paths) {
+    const bool inside = path_.size() > overridden.size() && path_.compare(0, overridden.size(), overridden) == 0 &&
+                        (path_[overridden.size()] == '.' || path_[overridden.size()] == '[');
+    if (path_ == overridden) return state_->source_name + ": --set " + path_;
+    if (inside) return state_->source_name + ": --set " + overridden + ": " + path_;
+  }
   std::string text = state_->source_name;
   const YAML::Mark mark = node_.Mark();
   if (mark.line >= 0) text += ":" + std::to_string(mark.line + 1);

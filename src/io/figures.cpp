@@ -5,6 +5,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include <fcntl.h>
+#include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -131,15 +133,19 @@ FigureResult render_figure(const std::filesystem::path& csv_path, const FigureSp
     cleanup();
     return {false, std::string("figure ") + png.filename().string() + " skipped: " + e.what()};
   }
-  const pid_t pid = ::fork();
-  if (pid == 0) {
-    if (std::freopen(log_path.c_str(), "w", stderr) == nullptr) ::_exit(127);
-    if (std::freopen("/dev/null", "w", stdout) == nullptr) ::_exit(127);
-    ::execl(gnuplot->c_str(), "gnuplot", script_path.c_str(), static_cast<char*>(nullptr));
-    ::_exit(127);
-  }
+  // posix_spawn rather than fork: safe in a multi-threaded process (no allocation in the child).
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, "/dev/null", O_WRONLY, 0);
+  posix_spawn_file_actions_addopen(&actions, STDERR_FILENO, log_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  const std::string gnuplot_path = gnuplot->string();
+  const std::string script_arg = script_path.string();
+  char* const argv[] = {const_cast<char*>("gnuplot"), const_cast<char*>(script_arg.c_str()), nullptr};
+  pid_t pid = -1;
+  const int spawn_error = ::posix_spawn(&pid, gnuplot_path.c_str(), &actions, nullptr, argv, environ);
+  posix_spawn_file_actions_destroy(&actions);
   int status = 0;
-  const bool ran = pid > 0 && ::waitpid(pid, &status, 0) == pid;
+  const bool ran = spawn_error == 0 && ::waitpid(pid, &status, 0) == pid;
   std::string gnuplot_log;
   {
     std::ifstream log(log_path);

@@ -238,6 +238,11 @@ TEST(Overrides, BadValueIsAnErrorNamingTheKey) {
   apply_override(doc, "world.table.height_offset_m=0.5");
   expect_error_containing<ConfigError>([&] { read_scenario(doc); },
                                        {"--set world.table.height_offset_m", "out of range", "[-0.05, 0.05] m"});
+  // An element of an overridden list is located at the override, not at a line of the file.
+  ConfigDocument vector_doc = parse_config_text(kScenario, "drag.yaml");
+  apply_override(vector_doc, "world.gravity_mps2=[0, 0, -99]");
+  expect_error_containing<ConfigError>([&] { read_scenario(vector_doc); },
+                                       {"drag.yaml: --set world.gravity_mps2: world.gravity_mps2[2]", "-99"});
 }
 
 }  // namespace

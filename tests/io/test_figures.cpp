@@ -78,6 +78,21 @@ TEST(Figures, MissingGnuplotIsSkippedWithAMessage) {
   std::filesystem::remove_all(dir);
 }
 
+TEST(Figures, FailingGnuplotIsReportedWithItsMessage) {
+  const auto dir = test::make_scratch_dir("fig_failing");
+  const auto csv = write_force_log(dir);
+  const auto fake = dir / "gnuplot";
+  std::ofstream(fake) << "#!/bin/sh\necho 'boom: bad script' >&2\nexit 3\n";
+  std::filesystem::permissions(fake, std::filesystem::perms::owner_all);
+  const ScopedPath path(dir.string());
+  const FigureResult result = render_figure(csv, force_figure(dir));
+  EXPECT_FALSE(result.rendered);
+  EXPECT_NE(result.message.find("exited with 3"), std::string::npos) << result.message;
+  EXPECT_NE(result.message.find("boom: bad script"), std::string::npos) << result.message;
+  EXPECT_EQ(test::count_entries(dir), 2u);  // log.csv and the fake gnuplot: no temporaries, no PNG
+  std::filesystem::remove_all(dir);
+}
+
 TEST(Figures, UnknownColumnIsReportedNotThrown) {
   const auto dir = test::make_scratch_dir("fig_column");
   const auto csv = write_force_log(dir);
