@@ -1,5 +1,6 @@
 #include "io/csv_log.hpp"
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <limits>
@@ -13,7 +14,9 @@ constexpr double kUnset = std::numeric_limits<double>::quiet_NaN();
 }  // namespace
 
 CsvLogWriter::CsvLogWriter(std::filesystem::path path, std::vector<CsvColumn> columns, int significant_digits)
-    : file_(std::move(path), 1 << 20), columns_(std::move(columns)), significant_digits_(significant_digits) {
+    : file_(std::move(path), 1 << 20),
+      columns_(std::move(columns)),
+      significant_digits_(std::clamp(significant_digits, 0, 17)) {
   if (columns_.empty()) throw std::invalid_argument(file_.final_path().string() + ": CSV log without columns");
   std::size_t line_capacity = 2;
   for (const CsvColumn& c : columns_) {

@@ -21,7 +21,8 @@ struct CsvColumn {
 
 class CsvLogWriter {
  public:
-  /// Creates the temporary file and writes the header. significant_digits = 0: shortest round-trip form.
+  /// Creates the temporary file and writes the header. significant_digits = 0: shortest round-trip form;
+  /// otherwise clamped to 17 (enough for any double).
   CsvLogWriter(std::filesystem::path path, std::vector<CsvColumn> columns, int significant_digits = 0);
 
   /// Column index by header name ("q1_rad"); throws std::out_of_range naming the column (configuration time).

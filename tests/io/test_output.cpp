@@ -156,6 +156,13 @@ TEST(CsvLog, FixedSignificantDigitsAndTruncatedText) {
     log.close();
   }
   EXPECT_EQ(read_text(dir / "log.csv"), "x_m,phase\n3.142,appr\n");
+  {
+    CsvLogWriter log(dir / "wide.csv", {{"x", "m"}}, 99);  // clamped to 17 digits: still round-trips
+    log.set(0, -M_PI * 1e-300);
+    log.end_row();
+    log.close();
+  }
+  EXPECT_EQ(std::stod(read_text(dir / "wide.csv").substr(4)), -M_PI * 1e-300);
   std::filesystem::remove_all(dir);
 }
 
