@@ -115,8 +115,10 @@ TEST(WrenchCompensation, QuinticMovesWithoutContact) {
   ASSERT_GT(truth.inertia_com_kgm2.trace(), 0.0);
   CompensationOptions with_rotation;
   with_rotation.rotational_terms = true;
-  WrenchCompensator full(model, truth, with_rotation);
-  WrenchCompensator report_variant(model, truth);
+  // Compensate with parameters identified from noisy still poses, as in use; the readings come from the truth.
+  const PayloadParameters identified = identified_urdf_hand(3);
+  WrenchCompensator full(model, identified, with_rotation);
+  WrenchCompensator report_variant(model, identified);
   model::RobotData data(model);
   const model::FrameId sensor_frame = model.frame_id("ft_sensor");
 
