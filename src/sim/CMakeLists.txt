@@ -1,1 +1,9 @@
-# Layer 'sim': see README, "Layout".
+# Layer 'sim': the MuJoCo world behind an FRI-like torque interface (docs/sim.md). May use 'model'; 'control'
+# and 'sensing' never include it.
+find_package(PNG REQUIRED)
+find_library(HFPC_OSMESA_LIBRARY OSMesa REQUIRED)
+add_library(hfpc_sim world_config.cpp mjcf_builder.cpp ft_sensor_model.cpp simulated_robot.cpp palm_down_ik.cpp
+                     offscreen_renderer.cpp)
+target_include_directories(hfpc_sim PUBLIC ${HFPC_SOURCE_DIR}/src)
+target_link_libraries(hfpc_sim PUBLIC hfpc_model mujoco::mujoco PRIVATE hfpc_urdfdom PNG::PNG ${HFPC_OSMESA_LIBRARY}
+                                                                        hfpc_warnings)

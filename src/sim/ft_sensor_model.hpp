@@ -1,0 +1,60 @@
+#pragma once
+// ATI Mini45 SI-145-5 model (FACTS.md section 7): Gaussian noise on every raw sample at the physics rate, the
+// built-in 8 Hz low-pass as a 2nd-order Butterworth biquad at that rate, an optional random-walk zero drift, the
+// software offset of the bias command (report section 4.2) and optional output quantisation. Seeded; no heap use
+// after construction.
+#include <array>
+#include <cstdint>
+#include <random>
+
+#include "model/types.hpp"
+#include "sim/world_config.hpp"
+
+namespace hfpc::sim {
+
+/// Direct-form-I biquad, one per channel; coefficients of a Butterworth low-pass by the bilinear transform.
+class ButterworthLowPass2 {
+ public:
+  ButterworthLowPass2() = default;
+  ButterworthLowPass2(double cutoff_Hz, double sample_rate_Hz);
+  /// Start at steady state on x (no start-up transient).
+  void reset(double x);
+  double filter(double x);
+  /// Sum of the squared impulse response: the output variance per unit white-noise input variance.
+  double noise_gain() const;
+
+ private:
+  bool enabled_ = false;
+  double b0_ = 1.0, b1_ = 0.0, b2_ = 0.0, a1_ = 0.0, a2_ = 0.0;
+  double x1_ = 0.0, x2_ = 0.0, y1_ = 0.0, y2_ = 0.0;
+};
+
+class FtSensorModel {
+ public:
+  FtSensorModel(const FtSensorConfig& config, double sample_period_s, std::uint64_t seed);
+
+  /// Reset filter state to `true_reading_s` (noise-free), clear drift and offset, reseed.
+  void reset(const Wrench& true_reading_s, std::uint64_t seed);
+  /// One raw sample at the physics rate: the true wrench the hand exerts on the sensor, at S in {s}.
+  void sample(const Wrench& true_reading_s);
+  /// The sensor output: filtered + drift + software offset, quantised if configured.
+  Wrench output() const;
+  /// The bias command: choose the software offset so that the present output is zero (report 4.2).
+  void bias();
+  const Wrench& offset() const { return offset_s_; }
+  /// Standard deviation of the filtered noise per channel (for tests and documentation).
+  Wrench filtered_noise_sigma() const;
+
+ private:
+  FtSensorConfig config_;
+  double sample_period_s_;
+  std::mt19937_64 rng_;
+  std::normal_distribution<double> unit_normal_{0.0, 1.0};
+  std::array<ButterworthLowPass2, 6> filters_;
+  Wrench sigma_ = Wrench::Zero();
+  Wrench filtered_ = Wrench::Zero();
+  Wrench drift_ = Wrench::Zero();
+  Wrench offset_s_ = Wrench::Zero();
+};
+
+}  // namespace hfpc::sim

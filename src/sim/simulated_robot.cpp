@@ -1,0 +1,234 @@
+#include "sim/simulated_robot.hpp"
+
+#include <unistd.h>
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <stdexcept>
+#include <string>
+
+#include <mujoco/mujoco.h>
+
+#include "sim/mjcf_builder.hpp"
+
+namespace hfpc::sim {
+namespace {
+
+model::RobotModel load_believed_model(const WorldConfig& config) {
+  config.validate();
+  return model::RobotModel::from_urdf_file(config.urdf_path);
+}
+
+int require_id(const mjModel* m, int type, const char* name) {
+  const int id = mj_name2id(m, type, name);
+  if (id < 0) throw std::runtime_error(std::string("sim: generated MJCF lacks '") + name + "'");
+  return id;
+}
+
+Pose body_pose_b(const mjData* d, int body) {
+  Pose T = Pose::Identity();
+  T.translation() = Vector3(d->xpos[3 * body], d->xpos[3 * body + 1], d->xpos[3 * body + 2]);
+  T.linear() = Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(d->xmat + 9 * body);
+  return T;
+}
+
+Pose site_pose_b(const mjData* d, int site) {
+  Pose T = Pose::Identity();
+  T.translation() = Vector3(d->site_xpos[3 * site], d->site_xpos[3 * site + 1], d->site_xpos[3 * site + 2]);
+  T.linear() = Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(d->site_xmat + 9 * site);
+  return T;
+}
+
+}  // namespace
+
+mjModel* load_mjcf_string(const std::string& xml) {
+  static std::atomic<int> counter{0};
+  const auto path = std::filesystem::temp_directory_path() /
+                    ("hfpc_world_" + std::to_string(::getpid()) + "_" + std::to_string(counter++) + ".xml");
+  {
+    std::ofstream out(path);
+    if (!out) throw std::runtime_error("sim: cannot write the generated MJCF to " + path.string());
+    out << xml;
+  }
+  char error[1000] = "";
+  mjModel* m = mj_loadXML(path.c_str(), nullptr, error, sizeof(error));
+  std::filesystem::remove(path);
+  if (!m) throw std::runtime_error(std::string("sim: MuJoCo rejected the generated MJCF: ") + error);
+  return m;
+}
+
+SimulatedRobot::SimulatedRobot(const WorldConfig& config)
+    : config_(config),
+      model_(load_believed_model(config)),
+      model_data_(model_),
+      table_(model::TableFrame::from_offset(config.table.p_ws_b_m)),
+      ft_(config.ft, config.physics_timestep_s, config.seed) {
+  m_ = load_mjcf_string(build_world_mjcf(config_));
+  d_ = mj_makeData(m_);
+  substeps_ = config_.substeps();
+  for (int i = 0; i < kNumJoints; ++i) {
+    const int jnt = require_id(m_, mjOBJ_JOINT, model_.joint_names()[static_cast<std::size_t>(i)].c_str());
+    arm_qpos_[static_cast<std::size_t>(i)] = m_->jnt_qposadr[jnt];
+    arm_dof_[static_cast<std::size_t>(i)] = m_->jnt_dofadr[jnt];
+  }
+  force_adr_ = m_->sensor_adr[require_id(m_, mjOBJ_SENSOR, mjcf_names::force_sensor)];
+  torque_adr_ = m_->sensor_adr[require_id(m_, mjOBJ_SENSOR, mjcf_names::torque_sensor)];
+  hand_body_ = require_id(m_, mjOBJ_BODY, mjcf_names::hand_body);
+  pad_body_ = require_id(m_, mjOBJ_BODY, mjcf_names::pad_body);
+  palm_site_ = require_id(m_, mjOBJ_SITE, mjcf_names::palm_site);
+  ft_site_ = require_id(m_, mjOBJ_SITE, mjcf_names::ft_site);
+  if (config_.pad.compliant) pad_qpos_ = m_->jnt_qposadr[require_id(m_, mjOBJ_JOINT, mjcf_names::pad_joint)];
+  if (config_.object != ObjectKind::none) object_body_ = require_id(m_, mjOBJ_BODY, mjcf_names::object_body);
+  if (config_.object == ObjectKind::button)
+    button_qpos_ = m_->jnt_qposadr[require_id(m_, mjOBJ_JOINT, mjcf_names::button_joint)];
+  JointVector q0 = JointVector::Zero();
+  reset(q0);
+}
+
+SimulatedRobot::~SimulatedRobot() {
+  mj_deleteData(d_);
+  mj_deleteModel(m_);
+}
+
+void SimulatedRobot::reset(const JointVector& q0) {
+  const auto& lim = model_.limits();
+  for (int i = 0; i < kNumJoints; ++i) {
+    if (!std::isfinite(q0[i]) || q0[i] < lim.position_min_rad[i] || q0[i] > lim.position_max_rad[i])
+      throw std::invalid_argument("sim::SimulatedRobot::reset: q0[" + std::to_string(i) +
+                                  "] = " + std::to_string(q0[i]) + " rad is outside the joint limits [" +
+                                  std::to_string(lim.position_min_rad[i]) + ", " +
+                                  std::to_string(lim.position_max_rad[i]) + "]");
+  }
+  mj_resetData(m_, d_);
+  for (int i = 0; i < kNumJoints; ++i) d_->qpos[arm_qpos_[static_cast<std::size_t>(i)]] = q0[i];
+  // Gravity compensation already on, so the first sensor reading is the static one.
+  model::forward_kinematics(model_, model_data_, q0);
+  const JointVector& gravity_Nm = model::compute_gravity(model_, model_data_);
+  for (int i = 0; i < kNumJoints; ++i) d_->qfrc_applied[arm_dof_[static_cast<std::size_t>(i)]] = gravity_Nm[i];
+  mj_forward(m_, d_);
+  cycle_ = 0;
+  tau_add_Nm_.setZero();
+  tau_applied_Nm_.setZero();
+  saturated_ = false;
+  limit_hit_ = on_joint_limit();
+  ft_.reset(true_ft_reading_s(), config_.seed);
+}
+
+void SimulatedRobot::command(const RobotCommand& cmd) { tau_add_Nm_ = cmd.tau_add_Nm; }
+
+void SimulatedRobot::physics_step() {
+  JointVector q;
+  for (int i = 0; i < kNumJoints; ++i) q[i] = d_->qpos[arm_qpos_[static_cast<std::size_t>(i)]];
+  // The KRC's gravity compensation of the arm and its configured load (the URDF: what it believes).
+  model::forward_kinematics(model_, model_data_, q);
+  const JointVector& gravity_Nm = model::compute_gravity(model_, model_data_);
+  const JointVector& limit_Nm = model_.limits().torque_max_Nm;
+  for (int i = 0; i < kNumJoints; ++i) {
+    const double wanted = tau_add_Nm_[i] + gravity_Nm[i];
+    const double clipped = std::clamp(wanted, -limit_Nm[i], limit_Nm[i]);
+    saturated_ = saturated_ || clipped != wanted || !std::isfinite(wanted);
+    tau_applied_Nm_[i] = std::isfinite(clipped) ? clipped : 0.0;
+    d_->qfrc_applied[arm_dof_[static_cast<std::size_t>(i)]] = tau_applied_Nm_[i];
+  }
+  mj_step(m_, d_);
+  // mj_step evaluated the sensors at the start of the step; one raw sample per physics step.
+  ft_.sample(true_ft_reading_s());
+  limit_hit_ = limit_hit_ || on_joint_limit();
+}
+
+void SimulatedRobot::step_cycle() {
+  saturated_ = false;
+  limit_hit_ = false;
+  for (int k = 0; k < substeps_; ++k) physics_step();
+  ++cycle_;
+}
+
+RobotMeasurement SimulatedRobot::measure() const {
+  RobotMeasurement out;
+  out.cycle = cycle_;
+  out.time_s = d_->time;
+  const double res = config_.encoder_resolution_rad;
+  for (int i = 0; i < kNumJoints; ++i) {
+    const double q = d_->qpos[arm_qpos_[static_cast<std::size_t>(i)]];
+    out.q_msr_rad[i] = res > 0.0 ? res * std::round(q / res) : q;
+  }
+  out.tau_msr_Nm = tau_applied_Nm_;
+  out.ft_raw_s = ft_.output();
+  out.torque_saturated = saturated_;
+  out.joint_limit_hit = limit_hit_;
+  return out;
+}
+
+void SimulatedRobot::ft_bias() { ft_.bias(); }
+
+Wrench SimulatedRobot::true_ft_reading_s() const {
+  // MuJoCo: what the parent (arm side) exerts on the child (hand side), at the site, in site axes.
+  // The sensor reports what the hand exerts on the sensor: the opposite (robot_io.hpp conventions).
+  Wrench w;
+  for (int i = 0; i < 3; ++i) {
+    w[i] = -d_->sensordata[force_adr_ + i];
+    w[i + 3] = -d_->sensordata[torque_adr_ + i];
+  }
+  return w;
+}
+
+bool SimulatedRobot::on_joint_limit() const {
+  constexpr double kStopTolerance_rad = 1e-4;
+  const auto& lim = model_.limits();
+  for (int i = 0; i < kNumJoints; ++i) {
+    const double q = d_->qpos[arm_qpos_[static_cast<std::size_t>(i)]];
+    if (q <= lim.position_min_rad[i] + kStopTolerance_rad || q >= lim.position_max_rad[i] - kStopTolerance_rad)
+      return true;
+  }
+  return false;
+}
+
+GroundTruth SimulatedRobot::ground_truth() const {
+  GroundTruth gt;
+  gt.time_s = d_->time;
+  for (int i = 0; i < kNumJoints; ++i) {
+    gt.q_rad[i] = d_->qpos[arm_qpos_[static_cast<std::size_t>(i)]];
+    gt.qd_rad_s[i] = d_->qvel[arm_dof_[static_cast<std::size_t>(i)]];
+  }
+  const Pose T_b_ee = site_pose_b(d_, palm_site_);
+  const Pose T_b_s = site_pose_b(d_, ft_site_);
+  Vector3 force_b = Vector3::Zero();
+  Vector3 torque_at_ee_b = Vector3::Zero();
+  for (int c = 0; c < d_->ncon; ++c) {
+    const mjContact& con = d_->contact[c];
+    const int body1 = m_->geom_bodyid[con.geom1];
+    const int body2 = m_->geom_bodyid[con.geom2];
+    const bool hand1 = body1 == hand_body_ || body1 == pad_body_;
+    const bool hand2 = body2 == hand_body_ || body2 == pad_body_;
+    if (hand1 == hand2) continue;
+    mjtNum local[6];
+    mj_contactForce(m_, d_, c, local);
+    // The contact frame's rows are its axes in world; the force acts on geom2 along +normal (geom1 -> geom2).
+    const Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>> frame(con.frame);
+    Vector3 f_on_geom2 = frame.transpose() * Vector3(local[0], local[1], local[2]);
+    Vector3 t_on_geom2 = frame.transpose() * Vector3(local[3], local[4], local[5]);
+    if (hand1) {
+      f_on_geom2 = -f_on_geom2;
+      t_on_geom2 = -t_on_geom2;
+    }
+    const Vector3 p(con.pos[0], con.pos[1], con.pos[2]);
+    force_b += f_on_geom2;
+    torque_at_ee_b += t_on_geom2 + (p - T_b_ee.translation()).cross(f_on_geom2);
+    ++gt.hand_contact_count;
+  }
+  Wrench at_ee_b;
+  at_ee_b << force_b, torque_at_ee_b;
+  gt.contact_wrench_ws_at_palm = table_.wrench_in_ws(at_ee_b);
+  const Wrench at_s_b = model::shift_wrench(at_ee_b, T_b_s.translation() - T_b_ee.translation());
+  const Matrix3 R_s_b = T_b_s.linear().transpose();
+  gt.contact_wrench_s << R_s_b * at_s_b.head<3>(), R_s_b * at_s_b.tail<3>();
+  gt.ft_true_s = true_ft_reading_s();
+  if (object_body_ >= 0) gt.T_ws_object = table_.pose_in_ws(body_pose_b(d_, object_body_));
+  if (button_qpos_ >= 0) gt.button_travel_m = -d_->qpos[button_qpos_];
+  if (pad_qpos_ >= 0) gt.pad_compression_m = -d_->qpos[pad_qpos_];
+  return gt;
+}
+
+}  // namespace hfpc::sim

@@ -1,0 +1,98 @@
+#pragma once
+// The simulated LWR4+ behind an FRI-like torque interface (FACTS.md section 6, report section 6.1): joint
+// impedance mode with K = 0, D = 0, so the robot applies tau_FRI plus its own gravity compensation of the arm
+// and of the configured load (the URDF values: what the KRC believes), clipped at the joint torque limits.
+// One control cycle = a fixed number of physics steps; the F/T sensor model runs at the physics rate.
+#include <array>
+#include <cstdint>
+
+#include "model/kinematics.hpp"
+#include "model/robot_io.hpp"
+#include "model/table_frame.hpp"
+#include "sim/ft_sensor_model.hpp"
+#include "sim/world_config.hpp"
+
+struct mjModel_;
+struct mjData_;
+
+namespace hfpc::sim {
+
+/// For evaluation only: never feed this to a controller.
+struct GroundTruth {
+  double time_s = 0.0;
+  JointVector q_rad = JointVector::Zero();
+  JointVector qd_rad_s = JointVector::Zero();
+  /// What the environment exerts on the hand (and pad), all contacts summed, axes {ws}, reference point E.
+  Wrench contact_wrench_ws_at_palm = Wrench::Zero();
+  /// The same wrench in {s} axes about S (what the sensing layer should recover).
+  Wrench contact_wrench_s = Wrench::Zero();
+  /// Noise-free sensor reading: what the hand exerts on the sensor, at S in {s} (ft_raw_s without noise/offset).
+  Wrench ft_true_s = Wrench::Zero();
+  int hand_contact_count = 0;
+  /// Object pose in {ws} (identity when there is no object); for the button: the head.
+  Pose T_ws_object = Pose::Identity();
+  double button_travel_m = 0.0;    ///< how far the button head is pressed in (>= 0)
+  double pad_compression_m = 0.0;  ///< how far the palm pad is pressed in (>= 0)
+};
+
+class SimulatedRobot {
+ public:
+  /// Validates the config (std::invalid_argument), builds and loads the world (std::runtime_error on failure).
+  explicit SimulatedRobot(const WorldConfig& config);
+  ~SimulatedRobot();
+  SimulatedRobot(const SimulatedRobot&) = delete;
+  SimulatedRobot& operator=(const SimulatedRobot&) = delete;
+
+  /// Back to t = 0 at rest at q0 (objects at their initial poses, sensor reseeded, command zero, no offset).
+  /// Throws std::invalid_argument when q0 is outside the joint limits or not finite.
+  void reset(const JointVector& q0);
+  /// What the robot sends this cycle. Allocation-free.
+  RobotMeasurement measure() const;
+  /// The torque to add during the next cycle (held constant over it, like FRI). Allocation-free.
+  void command(const RobotCommand& cmd);
+  /// Advance the physics by one control cycle. Allocation-free.
+  void step_cycle();
+  /// The sensor's bias (software offset) command: the present reading becomes zero (report section 4.2).
+  void ft_bias();
+  const Wrench& ft_offset() const { return ft_.offset(); }
+
+  GroundTruth ground_truth() const;
+
+  const WorldConfig& config() const { return config_; }
+  /// What the controller and the KRC believe (the URDF).
+  const model::RobotModel& believed_model() const { return model_; }
+  const model::TableFrame& table_frame() const { return table_; }
+  const mjModel_* mj_model() const { return m_; }
+  mjData_* mj_data() const { return d_; }
+  /// Standard deviation of the filtered F/T noise per channel.
+  Wrench ft_filtered_noise_sigma() const { return ft_.filtered_noise_sigma(); }
+  /// MuJoCo dof index of arm joint i.
+  int arm_dof(int joint) const { return arm_dof_[static_cast<std::size_t>(joint)]; }
+
+ private:
+  void physics_step();
+  Wrench true_ft_reading_s() const;
+  bool on_joint_limit() const;
+
+  WorldConfig config_;
+  model::RobotModel model_;
+  model::RobotData model_data_;
+  model::TableFrame table_;
+  mjModel_* m_ = nullptr;
+  mjData_* d_ = nullptr;
+  FtSensorModel ft_;
+  int substeps_ = 1;
+  std::array<int, kNumJoints> arm_qpos_{};
+  std::array<int, kNumJoints> arm_dof_{};
+  int force_adr_ = -1, torque_adr_ = -1;
+  int hand_body_ = -1, pad_body_ = -1, object_body_ = -1;
+  int palm_site_ = -1, ft_site_ = -1;
+  int pad_qpos_ = -1, button_qpos_ = -1;
+  std::uint64_t cycle_ = 0;
+  JointVector tau_add_Nm_ = JointVector::Zero();
+  JointVector tau_applied_Nm_ = JointVector::Zero();
+  bool saturated_ = false;
+  bool limit_hit_ = false;
+};
+
+}  // namespace hfpc::sim

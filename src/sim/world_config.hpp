@@ -1,0 +1,136 @@
+#pragma once
+// Every parameter of the simulated world (issue 3), with units in the names and documented defaults.
+// Plain data: a scenario fills it, validate() checks it, SimulatedRobot builds the world from it.
+#include <cstdint>
+#include <string>
+
+#include "model/types.hpp"
+
+namespace hfpc::sim {
+
+enum class ObjectKind { none, button, banana, ruler };
+
+/// Parse "none" | "button" | "banana" | "ruler"; throws std::invalid_argument naming the allowed values.
+ObjectKind object_kind_from_string(const std::string& name);
+const char* to_string(ObjectKind kind);
+
+/// Planar pose of an object on the table, in {ws}: position of its base/centre on the table top, yaw about z_ws.
+struct TablePose {
+  double x_ws_m = 0.0;
+  double y_ws_m = 0.0;
+  double yaw_rad = 0.0;
+};
+
+struct TableConfig {
+  /// The table frame {ws} as the controller believes it: origin p_ws in {b}; the believed top is z_ws = 0.
+  Vector3 p_ws_b_m = Vector3(-0.7, 0.0, 0.075);
+  /// True top height minus believed top height (model mismatch), m.
+  double height_offset_m = 0.0;
+  /// The far straight edge (parallel to y), as an x coordinate in {ws}; objects dragged past it stick out.
+  double edge_x_ws_m = -0.25;
+  /// The robot-side end of the top, as an x coordinate in {b} (keep it clear of the base).
+  double robot_side_x_b_m = -0.2;
+  double width_y_m = 1.2;
+  double thickness_m = 0.04;
+  double friction = 0.6;
+};
+
+/// The soft palm: a light pad on a passive slide joint along the palm normal +x_ee (FACTS.md section 4).
+struct PadConfig {
+  /// false: the pad is welded to the hand (no extra dof; used by the inertia cross-check).
+  bool compliant = true;
+  double stiffness_N_m = 1500.0;
+  double damping_N_s_m = 6.0;
+  double mass_kg = 0.01;  ///< taken out of the hand's mass, so hand + pad = the URDF hand
+  double half_thickness_m = 0.005;
+  double half_width_m = 0.03;    ///< along y_ee
+  double half_length_m = 0.045;  ///< along z_ee (the hand's long axis)
+  double travel_m = 0.02;        ///< compression stop
+  double friction = 1.0;
+};
+
+struct ButtonConfig {
+  TablePose pose;
+  double base_radius_m = 0.035;
+  double base_height_m = 0.04;
+  double head_radius_m = 0.025;
+  double head_height_m = 0.015;
+  double head_mass_kg = 0.02;
+  double spring_stiffness_N_m = 300.0;
+  double spring_preload_N = 1.0;
+  double damping_N_s_m = 2.0;
+  double travel_m = 0.006;
+  double friction = 1.0;
+};
+
+struct BananaConfig {
+  TablePose pose;
+  double mass_kg = 0.15;
+  double length_m = 0.18;  ///< chord of the arc
+  double radius_m = 0.018;
+  double curvature_sag_m = 0.03;  ///< height of the arc above its chord (in the table plane)
+  double friction = 0.8;
+};
+
+struct RulerConfig {
+  TablePose pose = {-0.12, 0.0, 0.0};
+  double mass_kg = 0.03;
+  double length_m = 0.30;
+  double width_m = 0.03;
+  double thickness_m = 0.003;
+  double friction = 0.5;
+};
+
+/// ATI Mini45 SI-145-5 (FACTS.md section 7). Noise on raw samples at the physics rate, then the built-in filter.
+struct FtSensorConfig {
+  Vector3 force_noise_sigma_N = Vector3(0.02, 0.02, 0.05);
+  Vector3 torque_noise_sigma_Nm = Vector3(0.0005, 0.0005, 0.0003);
+  /// Built-in low-pass: 2nd-order Butterworth at the physics rate; <= 0 disables it.
+  double filter_cutoff_Hz = 8.0;
+  /// Quantise the output to the SI-145-5 resolution (1/16 N, 1/752 Nm, 1/1504 Nm). Off by default: it hides
+  /// errors below 0.03 N (FACTS.md section 7).
+  bool quantise = false;
+  Vector3 force_resolution_N = Vector3::Constant(1.0 / 16.0);
+  Vector3 torque_resolution_Nm = Vector3(1.0 / 752.0, 1.0 / 752.0, 1.0 / 1504.0);
+  /// Slow zero drift, a random walk: standard deviation growth per sqrt(second).
+  double force_drift_N_per_sqrt_s = 0.0;
+  double torque_drift_Nm_per_sqrt_s = 0.0;
+};
+
+/// The world may differ from what the controller (and the KRC) believe.
+struct MismatchConfig {
+  /// Scales mass and rotational inertia of links 1..7 (arm bodies) in the true world.
+  double link_mass_scale = 1.0;
+  /// True hand (payload past S) mass; < 0 means "as in the URDF".
+  double payload_mass_kg = -1.0;
+  /// True hand CoM in {s}, used only when payload_mass_kg >= 0.
+  Vector3 payload_com_s_m = Vector3(0.0032, 0.0028, 0.112);
+};
+
+struct WorldConfig {
+  std::string urdf_path = "models/lwr4plus.urdf";  ///< relative paths are resolved by the caller's cwd
+  double physics_timestep_s = 0.001;
+  double control_period_s = 0.003;  ///< must be a whole multiple of the physics step
+  /// Encoder quantum of the measured joint positions.
+  double encoder_resolution_rad = 1e-6;
+  std::uint64_t seed = 1;
+  TableConfig table;
+  PadConfig pad;
+  ObjectKind object = ObjectKind::none;
+  ButtonConfig button;
+  BananaConfig banana;
+  RulerConfig ruler;
+  FtSensorConfig ft;
+  MismatchConfig mismatch;
+  /// Contact softness of table and objects (MuJoCo solref time constant and damping ratio; solimp dmin dmax).
+  double contact_timeconst_s = 0.004;
+  double contact_dampratio = 1.0;
+  double contact_solimp_dmin = 0.95;
+  double contact_solimp_dmax = 0.99;
+  /// Number of physics steps per control cycle (valid after validate()).
+  int substeps() const;
+  /// Throws std::invalid_argument naming the parameter and its allowed range.
+  void validate() const;
+};
+
+}  // namespace hfpc::sim
