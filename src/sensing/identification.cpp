@@ -3,6 +3,7 @@
 #include <Eigen/QR>
 #include <Eigen/SVD>
 #include <cmath>
+#include <limits>
 #include <sstream>
 
 namespace hfpc::sensing {
@@ -82,7 +83,8 @@ IdentificationResult identify_payload(const std::vector<PoseSample>& samples, co
   for (Eigen::Index k = 0; k < sv.size(); ++k) {
     if (sv(k) > options.rank_threshold * sv(0)) ++result.rank;
   }
-  result.condition_number = sv(sv.size() - 1) > 0.0 ? sv(0) / sv(sv.size() - 1) : INFINITY;
+  result.condition_number =
+      sv(sv.size() - 1) > 0.0 ? sv(0) / sv(sv.size() - 1) : std::numeric_limits<double>::infinity();
   if (result.rank < kNumPayloadParameters) {
     throw IdentificationError(refusal("H_n has rank " + std::to_string(result.rank) + " < 10", distinct, n));
   }
