@@ -185,6 +185,12 @@ bool SimulatedRobot::on_joint_limit() const {
   return false;
 }
 
+JointVector SimulatedRobot::true_joint_velocities_rad_s() const {
+  JointVector qd;
+  for (int i = 0; i < kNumJoints; ++i) qd[i] = d_->qvel[arm_dof_[static_cast<std::size_t>(i)]];
+  return qd;
+}
+
 GroundTruth SimulatedRobot::ground_truth() const {
   GroundTruth gt;
   gt.time_s = d_->time;

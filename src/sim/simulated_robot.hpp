@@ -57,6 +57,8 @@ class SimulatedRobot {
   const Wrench& ft_offset() const { return ft_.offset(); }
 
   GroundTruth ground_truth() const;
+  /// Only the true joint velocities (cheap part of the ground truth; evaluation and test damping only).
+  JointVector true_joint_velocities_rad_s() const;
 
   const WorldConfig& config() const { return config_; }
   /// What the controller and the KRC believe (the URDF).

@@ -1,0 +1,120 @@
+// Bare MuJoCo stepping of the pressing scene versus one full interface cycle (physics + gravity compensation +
+// F/T sensor model + bookkeeping), and 10 simulated seconds of pressing at 3 N (real-time factor).
+#include <benchmark/benchmark.h>
+
+#include <algorithm>
+#include <vector>
+
+#include <mujoco/mujoco.h>
+
+#include "model/kinematics.hpp"
+#include "sim/palm_down_ik.hpp"
+#include "sim/simulated_robot.hpp"
+
+namespace {
+
+using namespace hfpc;
+
+/// The palm pressed on the table at 3 N by tau = J_S' w_S (recomputed each cycle at the measured q, as a
+/// controller would) plus a joint damping B(q0) / 0.03 s standing in for the controller's damping.
+struct PressingScene {
+  sim::SimulatedRobot robot;
+  const model::RobotModel& model;
+  model::RobotData data;
+  model::FrameId sensor, palm;
+  JointMatrix damping_Nms;
+  std::vector<double> settled_qpos, settled_qvel;
+
+  explicit PressingScene(sim::ObjectKind object = sim::ObjectKind::none)
+      : robot([object] {
+          sim::WorldConfig config;
+          config.urdf_path = std::string(HFPC_SOURCE_DIR) + "/models/lwr4plus.urdf";
+          config.object = object;
+          return config;
+        }()),
+        model(robot.believed_model()),
+        data(model),
+        sensor(model.frame_id("ft_sensor")),
+        palm(model.frame_id("palm")) {
+    const auto q0 =
+        sim::palm_down_configuration(model, robot.table_frame(), Vector3(0.0, 0.0, 0.0005), 0.0, sim::palm_down_seed());
+    robot.reset(*q0);
+    model::forward_kinematics(model, data, *q0);
+    damping_Nms = model::compute_mass_matrix(model, data) / 0.03;
+    for (int k = 0; k < 700; ++k) cycle();  // settled in contact before timing
+    const mjModel* m = robot.mj_model();
+    settled_qpos.assign(robot.mj_data()->qpos, robot.mj_data()->qpos + m->nq);
+    settled_qvel.assign(robot.mj_data()->qvel, robot.mj_data()->qvel + m->nv);
+  }
+  /// One control cycle: measure, pressing command, step.
+  void cycle() {
+    const RobotMeasurement msr = robot.measure();
+    model::forward_kinematics(model, data, msr.q_msr_rad);
+    Jacobian J_s;
+    model::frame_jacobian(model, data, sensor, J_s);
+    const Vector3 p_s = model::frame_pose(model, data, sensor).translation();
+    const Vector3 p_e = model::frame_pose(model, data, palm).translation();
+    const Vector3 f_push_b(0.0, 0.0, -3.0);
+    Wrench w_s;
+    w_s << f_push_b, (p_e - p_s).cross(f_push_b);
+    RobotCommand cmd;
+    cmd.tau_add_Nm.noalias() = J_s.transpose() * w_s - damping_Nms * robot.true_joint_velocities_rad_s();
+    robot.command(cmd);
+    robot.step_cycle();
+  }
+  /// Back to the settled pressing state (bare stepping holds the last torques, so it would drift off).
+  void restore() {
+    mjData* d = robot.mj_data();
+    std::copy(settled_qpos.begin(), settled_qpos.end(), d->qpos);
+    std::copy(settled_qvel.begin(), settled_qvel.end(), d->qvel);
+  }
+};
+
+void BM_BareMjStep(benchmark::State& state) {
+  PressingScene scene;
+  const mjModel* m = scene.robot.mj_model();
+  mjData* d = scene.robot.mj_data();
+  int steps = 0;
+  for (auto _ : state) {
+    mj_step(m, d);
+    benchmark::DoNotOptimize(d->qacc);
+    if (++steps % 300 == 0) scene.restore();
+  }
+  state.counters["contacts"] = d->ncon;
+  state.counters["sim_s_per_s"] = benchmark::Counter(m->opt.timestep, benchmark::Counter::kIsIterationInvariantRate);
+}
+BENCHMARK(BM_BareMjStep);
+
+void BM_InterfaceCycle(benchmark::State& state) {
+  PressingScene scene;
+  const int substeps = scene.robot.config().substeps();
+  int cycles = 0;
+  for (auto _ : state) {
+    scene.cycle();
+    if (++cycles % 100 == 0) scene.restore();
+  }
+  state.counters["physics_steps"] = substeps;
+  state.counters["contacts"] = scene.robot.mj_data()->ncon;
+  state.counters["sim_s_per_s"] =
+      benchmark::Counter(scene.robot.config().control_period_s, benchmark::Counter::kIsIterationInvariantRate);
+}
+BENCHMARK(BM_InterfaceCycle);
+
+void BM_TenSecondsPressing(benchmark::State& state) {
+  const auto object = static_cast<sim::ObjectKind>(state.range(0));
+  PressingScene scene(object);
+  const int cycles = static_cast<int>(10.0 / scene.robot.config().control_period_s);
+  for (auto _ : state) {
+    for (int k = 0; k < cycles; ++k) scene.cycle();
+  }
+  state.SetLabel(sim::to_string(object));
+  state.counters["contact_force_N"] = scene.robot.ground_truth().contact_wrench_ws_at_palm[2];
+  state.counters["realtime_factor"] = benchmark::Counter(10.0, benchmark::Counter::kIsIterationInvariantRate);
+}
+BENCHMARK(BM_TenSecondsPressing)
+    ->Arg(static_cast<int>(sim::ObjectKind::none))
+    ->Arg(static_cast<int>(sim::ObjectKind::ruler))
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(3);
+
+}  // namespace
