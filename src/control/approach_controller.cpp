@@ -12,8 +12,8 @@ namespace hfpc::control {
 
 namespace {
 
-void require(bool condition, const std::string& field, const std::string& range) {
-  if (!condition) throw std::invalid_argument("ApproachControllerConfig." + field + " must be " + range);
+void require(bool condition, const char* field, const char* range) {
+  if (!condition) throw std::invalid_argument(std::string("ApproachControllerConfig.") + field + " must be " + range);
 }
 
 /// Damped least squares on the geometric Jacobian of E, each step clamped into the joint limits (with margin).

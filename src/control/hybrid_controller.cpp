@@ -10,11 +10,11 @@ namespace hfpc::control {
 
 namespace {
 
-void require(bool condition, const std::string& field, const std::string& range) {
-  if (!condition) throw std::invalid_argument("HybridControllerConfig." + field + " must be " + range);
+void require(bool condition, const char* field, const char* range) {
+  if (!condition) throw std::invalid_argument(std::string("HybridControllerConfig.") + field + " must be " + range);
 }
 
-void require_nonnegative(const Vector6& v, const std::string& field) {
+void require_nonnegative(const Vector6& v, const char* field) {
   require(v.allFinite() && (v.array() >= 0.0).all(), field, "finite and >= 0 for every DoF");
 }
 
