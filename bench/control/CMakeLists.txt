@@ -1,0 +1,1 @@
+hfpc_add_bench(bench_control SOURCES bench_control.cpp LIBS hfpc_control hfpc_model)
