@@ -17,7 +17,8 @@ struct mjData_;
 
 namespace hfpc::sim {
 
-/// For evaluation only: never feed this to a controller.
+/// For evaluation only: never feed this to a controller. Poses, contacts and the sensor reading are those MuJoCo
+/// evaluated at the start of the last physics step (like the sensor sample); q and qd are the current state.
 struct GroundTruth {
   double time_s = 0.0;
   JointVector q_rad = JointVector::Zero();

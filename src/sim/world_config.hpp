@@ -73,7 +73,7 @@ struct BananaConfig {
 };
 
 struct RulerConfig {
-  TablePose pose = {-0.12, 0.0, 0.0};
+  TablePose pose = {-0.08, 0.0, 0.0};  ///< spans x_ws -0.23..0.07: a 15 cm drag to -x_ws makes it stick out
   double mass_kg = 0.03;
   double length_m = 0.30;
   double width_m = 0.03;
