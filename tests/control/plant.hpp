@@ -63,8 +63,12 @@ class Plant {
   }
   /// Contact force on the hand along +z_ws (N, > 0 when pressed).
   double contact_force_z_N() const { return contact_force_b_.z(); }
+  /// Re-evaluate the contact after changing pad or external_force_b.
+  void refresh_contact() { update_contact(); }
 
   PadContact pad;
+  /// A constant force of the environment on the hand at E, base axes (e.g. a lateral push).
+  Vector3 external_force_b = Vector3::Zero();
   const JointVector& q() const { return q_; }
   const JointVector& qd() const { return qd_; }
   const JointVector& qdd() const { return qdd_; }
@@ -78,14 +82,14 @@ class Plant {
     model::forward_kinematics(model_, data_, q_, qd_);
     T_b_ee_ = model::frame_pose(model_, data_, palm_);
     T_b_s_ = model::frame_pose(model_, data_, sensor_);
-    contact_force_b_.setZero();
+    contact_force_b_ = external_force_b;
     if (!pad.enabled) return;
     const double z_ws = table_.point_in_ws(T_b_ee_.translation()).z();
     const double depth = pad.surface_z_ws_m - z_ws;
     if (depth <= 0.0) return;
     const Twist v = model::frame_twist(model_, data_, palm_);
     const double force = pad.stiffness_N_per_m * depth - pad.damping_Ns_per_m * v.z();
-    contact_force_b_.z() = std::max(force, 0.0);
+    contact_force_b_.z() += std::max(force, 0.0);
   }
 
   const model::RobotModel& model_;

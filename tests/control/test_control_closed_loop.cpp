@@ -109,9 +109,12 @@ struct ForceRun {
   double steady_error_max_N = 0.0;
   double steady_error_rms_N = 0.0;
   bool contact_lost = false;
+  Vector6 start_x_ws = Vector6::Zero();
+  Vector6 final_x_ws = Vector6::Zero();
 };
 
-ForceRun press_table(double noise_sigma_N, const HybridGains& gains) {
+ForceRun press_table(double noise_sigma_N, const HybridGains& gains,
+                     const DofMask& selection = {false, false, true, false, false, false}) {
   test::Plant plant(lwr_model(), test::nominal_q());
   const double z_ee0_ws = plant.table().point_in_ws(plant.T_b_ee().translation()).z();
   plant.pad.enabled = true;
@@ -120,11 +123,14 @@ ForceRun press_table(double noise_sigma_N, const HybridGains& gains) {
   plant.pad.damping_Ns_per_m = 2.0 * 0.3 * std::sqrt(1500.0 * 0.2);
   HybridControllerConfig config;
   config.gains = gains;
+  config.force_controlled = selection;
   HybridController controller;
   controller.configure(lwr_model(), config);
   EXPECT_TRUE(controller.activate(plant.measurement()).ok);
   // The report's sequence: ~1 N until contact, then the set point.
   controller.set_pressing_force(0.0, 1.0, 0.5);
+  controller.update(0.0, 0.003, plant.measurement(), Wrench::Zero());
+  const Vector6 start_x_ws = controller.status().x_ws;
   std::mt19937 rng(7);
   std::normal_distribution<double> noise(0.0, noise_sigma_N);
   ButterworthLowPass2<6> sensor(8.0, 1000.0);
@@ -160,6 +166,8 @@ ForceRun press_table(double noise_sigma_N, const HybridGains& gains) {
         }
       });
   run.steady_error_rms_N = std::sqrt(sum_sq / std::max(samples, 1));
+  run.final_x_ws = controller.status().x_ws;
+  run.start_x_ws = start_x_ws;
   EXPECT_TRUE(in_contact);
   return run;
 }
@@ -172,12 +180,60 @@ TEST(HybridClosedLoop, PressesAtThreeNewtonWithoutNoise) {
   EXPECT_FALSE(run.contact_lost);
 }
 
+TEST(HybridClosedLoop, AnyForceSelectionWorks) {
+  // x, y and z force-controlled (zero lateral force set point): z presses at 3 N, x and y only damped.
+  const ForceRun run = press_table(0.0, HybridGains{}, {true, true, true, false, false, false});
+  const double lateral_drift_m = (run.final_x_ws - run.start_x_ws).head<2>().norm();
+  std::printf("force on x, y, z: max |error z| %.4f N, lateral drift %.4f mm\n", run.steady_error_max_N,
+              1e3 * lateral_drift_m);
+  EXPECT_LT(run.steady_error_max_N, 0.05);
+  EXPECT_FALSE(run.contact_lost);
+  EXPECT_LT(lateral_drift_m, 1e-3);
+}
+
 TEST(HybridClosedLoop, PressesAtThreeNewtonWithSensorNoise) {
   const ForceRun run = press_table(0.05, HybridGains{});
   std::printf("force, noise 0.05 N + 8 Hz: rms error %.4f N, max error %.4f N, contact lost %d\n",
               run.steady_error_rms_N, run.steady_error_max_N, run.contact_lost);
   EXPECT_LT(run.steady_error_rms_N, 0.15);
   EXPECT_FALSE(run.contact_lost);
+}
+
+double max_torque_step_after_stiffness_change(double gain_time_constant_s) {
+  test::Plant plant(lwr_model(), test::nominal_q());
+  HybridControllerConfig config = position_only_config();
+  config.gain_time_constant_s = gain_time_constant_s;
+  config.max_torque_rate_Nm_per_s = 1e6;  // let the torque jump show
+  HybridController controller;
+  controller.configure(lwr_model(), config);
+  EXPECT_TRUE(controller.activate(plant.measurement()).ok);
+  JointVector disturbance = JointVector::Zero();
+  disturbance(0) = 2.0;
+  JointVector tau_prev = JointVector::Zero();
+  double max_step_Nm = 0.0;
+  bool measuring = false;
+  auto step = [&](double t, double dt) {
+    const JointVector tau = controller.update(t, dt, plant.measurement(), Wrench::Zero()).tau_add_Nm;
+    if (measuring) max_step_Nm = std::max(max_step_Nm, (tau - tau_prev).cwiseAbs().maxCoeff());
+    tau_prev = tau;
+    return tau;
+  };
+  test::run_closed_loop(
+      plant, 2.0, step, [](int) {}, disturbance);
+  HybridGains stiffer;
+  stiffer.stiffness *= 3.0;
+  controller.set_gains(stiffer);
+  measuring = true;
+  test::run_closed_loop(
+      plant, 0.5, step, [](int) {}, disturbance);
+  return max_step_Nm;
+}
+
+TEST(HybridClosedLoop, GainFilterRemovesTheTorqueJump) {
+  const double unfiltered = max_torque_step_after_stiffness_change(0.0);
+  const double filtered = max_torque_step_after_stiffness_change(0.05);
+  std::printf("stiffness x3: max torque step %.4f Nm unfiltered, %.4f Nm filtered\n", unfiltered, filtered);
+  EXPECT_GT(unfiltered, 3.0 * filtered);
 }
 
 TEST(HybridClosedLoop, GainAndSelectionChangesAreBumpless) {
@@ -235,6 +291,38 @@ TEST(HybridClosedLoop, GainAndSelectionChangesAreBumpless) {
   EXPECT_LT(to_force_step_Nm, 0.3);
   EXPECT_GT(force_after_switch_N, 1.0);  // still in contact after the switch
   EXPECT_EQ(controller.status().reason, ControlReason::ok);
+}
+
+// The -F term of eq. 8 in the position laws: with the contact wrench already cancelled by the inner loop (w_S in
+// eq. 18), the term only turns a lateral contact force into a position error F/K. Measured here, it decides the
+// default (off, as in the authors' final code).
+double lateral_displacement_m(bool force_feedback_on) {
+  test::Plant plant(lwr_model(), test::nominal_q());
+  HybridControllerConfig config = position_only_config();
+  config.position_force_feedback = {force_feedback_on, force_feedback_on, false, false, false, false};
+  HybridController controller;
+  controller.configure(lwr_model(), config);
+  EXPECT_TRUE(controller.activate(plant.measurement()).ok);
+  const Vector3 p0 = plant.T_b_ee().translation();
+  plant.external_force_b = Vector3(3.0, 0.0, 0.0);  // the environment pushes the hand along +x (ws = b axes)
+  plant.refresh_contact();
+  test::run_closed_loop(
+      plant, 2.0,
+      [&](double t, double dt) {
+        return controller.update(t, dt, plant.measurement(), plant.contact_wrench_s()).tau_add_Nm;
+      },
+      [](int) {});
+  return plant.T_b_ee().translation().x() - p0.x();
+}
+
+TEST(HybridClosedLoop, PositionForceFeedbackTurnsContactForceIntoPositionError) {
+  const double off_m = lateral_displacement_m(false);
+  const double on_m = lateral_displacement_m(true);
+  const double K = HybridGains{}.stiffness(0);
+  std::printf("-F feedback: lateral 3 N gives %.4f mm (off), %.4f mm (on; F/K = %.4f mm)\n", 1e3 * off_m, 1e3 * on_m,
+              1e3 * 3.0 / K);
+  EXPECT_LT(std::abs(off_m), 0.05e-3);
+  EXPECT_NEAR(on_m, 3.0 / K, 0.05 * 3.0 / K);
 }
 
 TEST(ApproachClosedLoop, ReachesAGoalFortyCentimetresAwayInThreeSeconds) {
