@@ -1,6 +1,5 @@
 #include "sim/mjcf_builder.hpp"
 
-#include <cmath>
 #include <memory>
 #include <sstream>
 #include <stdexcept>
@@ -138,6 +137,16 @@ void visual_capsule(Xml& xml, const Vector3& a, const Vector3& b, double radius,
   xml.out() << "\" rgba=\"" << rgba << "\"/>\n";
 }
 
+/// The pad box (outer surface at x = 0) in the pad body's frame, which sits at E.
+model::BodyInertia pad_inertia_in_pad(const PadConfig& pad) {
+  model::BodyInertia in;
+  in.mass_kg = pad.mass_kg;
+  in.com_m = Vector3(-pad.half_thickness_m, 0.0, 0.0);
+  const double a = pad.half_thickness_m, b = pad.half_width_m, c = pad.half_length_m;
+  in.inertia_com_kgm2 = (pad.mass_kg / 3.0) * Vector3(b * b + c * c, a * a + c * c, a * a + b * b).asDiagonal();
+  return in;
+}
+
 void emit_pad(Xml& xml, const WorldConfig& config, const Pose& T_hand_palm) {
   const PadConfig& pad = config.pad;
   auto& o = xml.out();
@@ -150,27 +159,12 @@ void emit_pad(Xml& xml, const WorldConfig& config, const Pose& T_hand_palm) {
       << -pad.travel_m << ' ' << pad.travel_m << "\" stiffness=\"" << pad.stiffness_N_m << "\" damping=\""
       << pad.damping_N_s_m << "\" springref=\"0\" armature=\"0\"/>\n";
   }
-  model::BodyInertia pad_inertia;
-  pad_inertia.mass_kg = pad.mass_kg;
-  pad_inertia.com_m = Vector3(-pad.half_thickness_m, 0.0, 0.0);
   const double a = pad.half_thickness_m, b = pad.half_width_m, c = pad.half_length_m;
-  pad_inertia.inertia_com_kgm2 =
-      (pad.mass_kg / 3.0) * Vector3(b * b + c * c, a * a + c * c, a * a + b * b).asDiagonal();
-  xml.inertial(pad_inertia);
+  xml.inertial(pad_inertia_in_pad(pad));
   // Outer surface at x = 0, i.e. on E while the pad is relaxed.
   o << "<geom name=\"" << mjcf_names::pad_geom << "\" type=\"box\" size=\"" << a << ' ' << b << ' ' << c << "\" pos=\""
     << -a << " 0 0\" friction=\"" << pad.friction << " 0.005 0.0001\" rgba=\"0.9 0.5 0.3 1\"/>\n";
   o << "</body>\n";
-}
-
-model::BodyInertia pad_inertia_in_hand(const WorldConfig& config, const Pose& T_hand_palm) {
-  const PadConfig& pad = config.pad;
-  model::BodyInertia in;
-  in.mass_kg = pad.mass_kg;
-  in.com_m = Vector3(-pad.half_thickness_m, 0.0, 0.0);
-  const double a = pad.half_thickness_m, b = pad.half_width_m, c = pad.half_length_m;
-  in.inertia_com_kgm2 = (pad.mass_kg / 3.0) * Vector3(b * b + c * c, a * a + c * c, a * a + b * b).asDiagonal();
-  return model::transform(in, T_hand_palm);
 }
 
 void emit_body(Xml& xml, const BodySpec& body, const WorldConfig& config, bool is_root) {
@@ -362,7 +356,7 @@ std::string build_world_mjcf(const WorldConfig& config) {
     hand->inertia.inertia_com_kgm2 *= ratio;
   }
   // Hand + pad together are the configured payload: take the pad out of the hand body.
-  hand->inertia = subtract(hand->inertia, pad_inertia_in_hand(config, palm->T_body_site));
+  hand->inertia = subtract(hand->inertia, model::transform(pad_inertia_in_pad(config.pad), palm->T_body_site));
 
   Xml xml;
   emit_header(xml, config);
