@@ -102,6 +102,19 @@ TEST(SimContact, ObjectsRestOnTheTable) {
   }
 }
 
+TEST(SimContact, TableHeightOffsetMovesTheTrueTop) {
+  for (const double offset_m : {0.0, 0.012}) {
+    WorldConfig config = test_config();
+    config.object = ObjectKind::ruler;
+    config.table.height_offset_m = offset_m;
+    SimulatedRobot robot(config);
+    robot.reset(palm_down_q(robot, Vector3(0.1, 0.3, 0.2)));
+    for (int k = 0; k < 200; ++k) robot.step_cycle();
+    // The ruler's centre rests half its thickness above the true top, in the believed table frame.
+    EXPECT_NEAR(robot.ground_truth().T_ws_object.translation().z(), offset_m + 0.5 * config.ruler.thickness_m, 2e-4);
+  }
+}
+
 TEST(SimContact, PressingTheButtonMovesItsHead) {
   WorldConfig config = test_config();
   config.object = ObjectKind::button;
