@@ -4,8 +4,11 @@
 
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
+#include <fstream>
 #include <numbers>
 #include <random>
+#include <string>
 
 #include "control/approach_controller.hpp"
 #include "control/filters.hpp"
@@ -18,6 +21,12 @@ namespace {
 
 using test::lwr_model;
 constexpr double kDeg = std::numbers::pi / 180.0;
+
+/// Optional CSV traces for the figures of docs/control.md: set HFPC_CONTROL_TRACE_DIR to a directory.
+std::ofstream open_trace(const std::string& name) {
+  const char* dir = std::getenv("HFPC_CONTROL_TRACE_DIR");
+  return dir ? std::ofstream(std::string(dir) + "/" + name) : std::ofstream();
+}
 
 double angle_error_rad(const Vector6& a, const Vector6& b) {
   // Rotation angle between the two ZYZ attitudes.
@@ -46,12 +55,17 @@ TEST(HybridClosedLoop, FreeSpaceRegulationFiveCentimetresTenDegrees) {
   ASSERT_NEAR((goal - x_start).head<3>().norm(), 0.05, 1e-3);
   controller.set_pose_target(0.0, goal, 2.0);
   double max_tracking_m = 0.0;
+  std::ofstream trace = open_trace("free_space.csv");
   test::run_closed_loop(
       plant, 3.5,
       [&](double t, double dt) { return controller.update(t, dt, plant.measurement(), Wrench::Zero()).tau_add_Nm; },
       [&](int) {
         const HybridStatus& s = controller.status();
         max_tracking_m = std::max(max_tracking_m, (s.x_ref_ws - s.x_ws).head<3>().norm());
+        if (trace.is_open()) {
+          trace << plant.time_s() << ' ' << 1e3 * (s.x_ref_ws - s.x_ws).head<3>().norm() << ' '
+                << 1e3 * (s.x_ref_ws - x_start).head<3>().norm() << ' ' << (s.x_ws(3) - x_start(3)) / kDeg << '\n';
+        }
       });
   controller.update(plant.time_s(), 0.003, plant.measurement(), Wrench::Zero());
   const HybridStatus& s = controller.status();
@@ -137,6 +151,9 @@ ForceRun press_table(double noise_sigma_N, const HybridGains& gains,
   sensor.reset(Wrench::Zero());
   bool in_contact = false, set_point_sent = false;
   ForceRun run;
+  std::ofstream trace = open_trace(selection[0]          ? "force_press_xyz.csv"
+                                   : noise_sigma_N > 0.0 ? "force_press_noise.csv"
+                                                         : "force_press.csv");
   double sum_sq = 0.0;
   int samples = 0;
   test::run_closed_loop(
@@ -157,6 +174,11 @@ ForceRun press_table(double noise_sigma_N, const HybridGains& gains,
         sensor.update(raw);
         if (plant.contact_force_z_N() > 0.0) in_contact = true;
         const double t = (k + 1) * 1e-3;
+        if (trace.is_open()) {
+          const HybridStatus& st = controller.status();
+          trace << t << ' ' << plant.contact_force_z_N() << ' ' << -st.force_ws(2) << ' ' << -st.force_ref_ws(2) << ' '
+                << st.x_ws(2) << '\n';
+        }
         if (in_contact && plant.contact_force_z_N() <= 0.0) run.contact_lost = true;
         if (t > 5.0) {
           const double error = 3.0 - plant.contact_force_z_N();
