@@ -333,6 +333,37 @@ TEST(Singularity, UpdateHoldsWithoutNaN) {
   EXPECT_EQ(controller.status().reason, ControlReason::ok);
 }
 
+TEST(Singularity, UpdateHoldsAtAKinematicSingularity) {
+  HybridController controller;
+  controller.configure(lwr_model(), HybridControllerConfig{});
+  ASSERT_TRUE(controller.activate(measurement_at(test::nominal_q())).ok);
+  JointVector q_stretched = JointVector::Zero();
+  q_stretched(5) = std::numbers::pi / 2;
+  const RobotCommand& cmd = controller.update(0.003, 0.003, measurement_at(q_stretched), Wrench::Zero());
+  EXPECT_TRUE(cmd.tau_add_Nm.allFinite());
+  EXPECT_EQ(controller.status().reason, ControlReason::lambda_singular);
+  EXPECT_LT(controller.status().min_lambda_eigenvalue, HybridControllerConfig{}.min_lambda_eigenvalue);
+}
+
+TEST(Approach, TooFastPlanIsRefusedWithTheJointNamed) {
+  ApproachController controller;
+  controller.configure(lwr_model(), ApproachControllerConfig{});
+  ASSERT_TRUE(controller.activate(measurement_at(test::nominal_q())).ok);
+  JointVector goal = test::nominal_q();
+  goal(0) += 1.5;
+  const Outcome fast = controller.plan_to_joints(0.0, goal, 0.5);
+  EXPECT_FALSE(fast.ok);
+  EXPECT_EQ(fast.reason, ControlReason::trajectory_too_fast);
+  EXPECT_NE(fast.message.find("joint_a1"), std::string::npos) << fast.message;
+  EXPECT_LT((controller.goal_rad() - test::nominal_q()).norm(), 1e-12);
+  EXPECT_TRUE(controller.plan_to_joints(0.0, goal, 3.0).ok);
+  JointVector outside = test::nominal_q();
+  outside(3) = 2.1;
+  const Outcome limit = controller.plan_to_joints(0.0, outside, 3.0);
+  EXPECT_FALSE(limit.ok);
+  EXPECT_EQ(limit.reason, ControlReason::ik_outside_limits);
+}
+
 TEST(Config, ValidateNamesTheField) {
   HybridControllerConfig config;
   config.min_abs_sin_theta = 2.0;
