@@ -1,4 +1,9 @@
-add_executable(hfpc main.cpp model_check.cpp)
-target_link_libraries(hfpc PRIVATE hfpc_model CLI11::CLI11 hfpc_warnings)
+add_library(hfpc_app_lib scenario.cpp run_scenario.cpp sim_calibration.cpp calibrate.cpp payload_io.cpp model_check.cpp)
+target_include_directories(hfpc_app_lib PUBLIC ${HFPC_SOURCE_DIR}/src)
+target_link_libraries(hfpc_app_lib PUBLIC hfpc_task hfpc_sim hfpc_io hfpc_sensing hfpc_control hfpc_model
+                      PRIVATE hfpc_warnings)
+target_compile_definitions(hfpc_app_lib PUBLIC HFPC_DEFAULT_URDF="${HFPC_SOURCE_DIR}/models/lwr4plus.urdf")
+
+add_executable(hfpc main.cpp)
+target_link_libraries(hfpc PRIVATE hfpc_app_lib CLI11::CLI11 hfpc_warnings)
 set_target_properties(hfpc PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
-target_compile_definitions(hfpc PRIVATE HFPC_DEFAULT_URDF="${HFPC_SOURCE_DIR}/models/lwr4plus.urdf")

@@ -1,21 +1,101 @@
+// hfpc: the command line. Exit codes: 0 done, 1 a run failed, 2 bad input (nothing written).
 #include <CLI/CLI.hpp>
+#include <csignal>
 #include <exception>
 #include <iostream>
 
+#include "app/calibrate.hpp"
 #include "app/model_check.hpp"
+#include "app/run_scenario.hpp"
+#include "io/config.hpp"
+#include "model/robot_model.hpp"
+
+namespace {
+
+void on_sigint(int) { hfpc::app::g_interrupt_requested.store(true); }
+
+}  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"hfpc: hybrid force/position control of a KUKA LWR4+ (simulated in MuJoCo)"};
+  CLI::App app{
+      "hfpc: hybrid force/position control of a KUKA LWR4+ with an ATI Mini45 and a soft hand, simulated in MuJoCo.\n"
+      "Runs the report's experiments (press a button, drag a banana, drag a ruler) and the F/T calibration.\n"
+      "Exit codes: 0 done (see summary.json for success), 1 a run failed, 2 bad input (nothing written)."};
   app.require_subcommand(1);
+  app.footer(
+      "Examples:\n  hfpc run scenarios/drag_ruler.yaml\n"
+      "  hfpc run scenarios/drag_banana.yaml --set world.table.height_offset_m=0.005 --controller position\n"
+      "  hfpc calibrate --out runs/calibration\n  hfpc model-check");
+
+  hfpc::app::RunOptions run;
+  std::string controller = "hybrid";
+  std::uint64_t seed = 0;
+  std::string out_dir, calibration_file;
+  CLI::App* run_cmd = app.add_subcommand("run",
+                                         "Run a scenario: calibrate the F/T payload, approach, contact, task, "
+                                         "release, retreat; write log.csv, summary.json and figures");
+  run_cmd->add_option("scenario", run.scenario_file, "Scenario file (scenarios/*.yaml)")->required();
+  run_cmd->add_option("--out", out_dir, "Output directory (default runs/<scenario name>)");
+  run_cmd->add_option("--set", run.overrides,
+                      "Override a scenario key by its dotted path, e.g. --set world.table.height_offset_m=0.005 "
+                      "(repeatable; the key must exist)");
+  CLI::Option* seed_opt =
+      run_cmd->add_option("--seed", seed, "Random seed of the simulated sensor (overrides world.seed)");
+  run_cmd
+      ->add_option("--controller", controller,
+                   "hybrid: the report's hybrid impedance controller; position: pure position control on all six "
+                   "DoFs (the baseline the report argues against)")
+      ->check(CLI::IsMember({"hybrid", "position"}))
+      ->capture_default_str();
+  run_cmd->add_option("--calibration", calibration_file,
+                      "calibration.yaml from `hfpc calibrate` (skips the calibration run; overrides calibration.file)");
+  run_cmd->add_flag("--render", run.render, "Also write snapshot.png, a rendered frame at the end of the task");
+  run_cmd->add_flag(
+      "--no-figures", [&](std::int64_t) { run.figures = false; }, "Do not render force.png and tracking.png");
+  run_cmd->add_flag("--quiet", run.quiet, "No progress bar and no summary table");
+
+  hfpc::app::CalibrateOptions cal;
+  CLI::App* cal_cmd = app.add_subcommand(
+      "calibrate",
+      "Identify the F/T payload (mass, centre of mass, offsets; report section 4.3) from still poses of "
+      "the simulated robot, or offline from a CSV of recorded readings; writes calibration.yaml/json");
+  cal_cmd->add_option("--out", cal.out_dir, "Output directory")->capture_default_str();
+  cal_cmd->add_option("--poses", cal.poses_file,
+                      "Pose list (.yaml with `poses:` [and `unit: deg`] or .csv with q1..q7); default: the built-in "
+                      "60 poses");
+  cal_cmd->add_option("--from-csv", cal.csv_file,
+                      "Identify offline from recorded readings (columns q1..q7 or gx,gy,gz, then fx,fy,fz,tx,ty,tz)");
+  cal_cmd->add_option("--seed", cal.seed, "Random seed of the simulated sensor")->capture_default_str();
+  cal_cmd->add_option("--samples", cal.samples_per_pose, "Samples averaged per pose")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 100000));
+  cal_cmd->add_flag("--quiet", cal.quiet, "No progress bar");
+
   std::string urdf_path = HFPC_DEFAULT_URDF;
-  CLI::App* model_check = app.add_subcommand("model-check", "Print the robot's frames, masses and mass matrix");
-  model_check->add_option("--urdf", urdf_path, "Robot description")->capture_default_str()->check(CLI::ExistingFile);
+  CLI::App* model_cmd = app.add_subcommand("model-check", "Print the robot's frames, masses and mass matrix");
+  model_cmd->add_option("--urdf", urdf_path, "Robot description")->capture_default_str()->check(CLI::ExistingFile);
+
   CLI11_PARSE(app, argc, argv);
+  std::signal(SIGINT, on_sigint);
   try {
-    if (model_check->parsed()) return hfpc::app::run_model_check(urdf_path, std::cout);
-  } catch (const std::exception& e) {
+    if (run_cmd->parsed()) {
+      if (!out_dir.empty()) run.out_dir = out_dir;
+      if (!calibration_file.empty()) run.calibration_file = calibration_file;
+      if (seed_opt->count() > 0) run.seed = seed;
+      run.controller = controller == "position" ? hfpc::task::ControlMode::position : hfpc::task::ControlMode::hybrid;
+      return hfpc::app::run_scenario(run);
+    }
+    if (cal_cmd->parsed()) return hfpc::app::run_calibrate(cal);
+    if (model_cmd->parsed()) return hfpc::app::run_model_check(urdf_path, std::cout);
+  } catch (const hfpc::io::ConfigError& e) {
     std::cerr << "hfpc: " << e.what() << "\n";
     return 2;
+  } catch (const std::invalid_argument& e) {
+    std::cerr << "hfpc: " << e.what() << "\n";
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "hfpc: " << e.what() << "\n";
+    return 1;
   }
   return 0;
 }

@@ -38,8 +38,10 @@ int run_model_check(const std::filesystem::path& urdf_path, std::ostream& out) {
     out << "  " << std::setw(10) << robot.frames()[f].name << "  p = (" << std::setw(7) << T.translation().transpose()
         << ")  zyz = (" << model::rotation_to_zyz(T.linear()).transpose() << ")\n";
   }
-  out << "\njoint-space inertia B(q) (kg m^2)\n" << std::setprecision(5) << model::compute_mass_matrix(robot, data) << "\n";
-  out << "\ngravity torques G(q) (Nm): " << std::setprecision(3) << model::compute_gravity(robot, data).transpose() << "\n";
+  out << "\njoint-space inertia B(q) (kg m^2)\n"
+      << std::setprecision(5) << model::compute_mass_matrix(robot, data) << "\n";
+  out << "\ngravity torques G(q) (Nm): " << std::setprecision(3) << model::compute_gravity(robot, data).transpose()
+      << "\n";
   return 0;
 }
 

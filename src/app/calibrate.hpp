@@ -1,0 +1,21 @@
+#pragma once
+// `hfpc calibrate`: F/T payload identification (report section 4.3) on the simulated robot or from a CSV.
+#include <cstdint>
+#include <filesystem>
+#include <string>
+
+namespace hfpc::app {
+
+struct CalibrateOptions {
+  std::filesystem::path out_dir = "runs/calibration";
+  std::string poses_file;  ///< empty: the built-in pose set
+  std::string csv_file;    ///< non-empty: offline identification from recorded readings
+  std::uint64_t seed = 1;
+  int samples_per_pose = 100;
+  bool quiet = false;
+};
+
+/// Exit codes: 0 identified and written, 1 identification failed, 2 bad input.
+int run_calibrate(const CalibrateOptions& options);
+
+}  // namespace hfpc::app

@@ -1,0 +1,433 @@
+#include "app/run_scenario.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <iostream>
+#include <numbers>
+
+#include "app/payload_io.hpp"
+#include "app/scenario.hpp"
+#include "app/sim_calibration.hpp"
+#include "io/atomic_file.hpp"
+#include "io/calibration_file.hpp"
+#include "io/config.hpp"
+#include "io/console.hpp"
+#include "io/csv_log.hpp"
+#include "io/figures.hpp"
+#include "io/json_summary.hpp"
+#include "io/statistics.hpp"
+#include "model/zyz.hpp"
+#include "sim/offscreen_renderer.hpp"
+#include "sim/simulated_robot.hpp"
+
+namespace hfpc::app {
+
+std::atomic<bool> g_interrupt_requested{false};
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+/// What the metrics need of every control cycle.
+struct CycleRecord {
+  double t_s;
+  double force_ref_N;
+  double force_meas_N;
+  double force_true_N;
+  double xy_error_mm;
+  double orientation_error_deg;
+  double step_us;
+  bool in_window;
+};
+
+const char* kPhaseLog = "phase";
+
+std::vector<io::CsvColumn> log_columns() {
+  std::vector<io::CsvColumn> c = {{"t", "s"}, {kPhaseLog, "", true, 16}};
+  for (int j = 1; j <= kNumJoints; ++j) c.push_back({"q" + std::to_string(j), "rad"});
+  for (int j = 1; j <= kNumJoints; ++j) c.push_back({"qd_est" + std::to_string(j), "rad_s"});
+  for (int j = 1; j <= kNumJoints; ++j) c.push_back({"tau_cmd" + std::to_string(j), "Nm"});
+  for (const char* prefix : {"", "ref_"}) {
+    c.push_back({std::string(prefix) + "x_ws", "m"});
+    c.push_back({std::string(prefix) + "y_ws", "m"});
+    c.push_back({std::string(prefix) + "z_ws", "m"});
+    c.push_back({std::string(prefix) + "psi", "rad"});
+    c.push_back({std::string(prefix) + "theta", "rad"});
+    c.push_back({std::string(prefix) + "phi", "rad"});
+  }
+  for (const char* prefix : {"ft_", "true_"}) {
+    for (const char* axis : {"fx_ws", "fy_ws", "fz_ws"}) c.push_back({std::string(prefix) + axis, "N"});
+    for (const char* axis : {"tx_ws", "ty_ws", "tz_ws"}) c.push_back({std::string(prefix) + axis, "Nm"});
+  }
+  c.push_back({"force_ref", "N"});
+  c.push_back({"force_meas", "N"});
+  c.push_back({"force_true", "N"});
+  c.push_back({"force_err", "N"});
+  c.push_back({"force_true_err", "N"});
+  c.push_back({"ex", "mm"});
+  c.push_back({"ey", "mm"});
+  c.push_back({"obj_x_ws", "m"});
+  c.push_back({"obj_y_ws", "m"});
+  c.push_back({"obj_z_ws", "m"});
+  c.push_back({"obj_yaw", "rad"});
+  c.push_back({"button_travel", "m"});
+  c.push_back({"pad_compression", "m"});
+  c.push_back({"in_window", ""});
+  c.push_back({"torque_saturated", ""});
+  c.push_back({"control_step", "us"});
+  return c;
+}
+
+double overhang_of_ruler(const sim::WorldConfig& world, const Pose& T_ws_ruler) {
+  // Ends of the ruler along its own x axis; the table's far edge is at x_ws = edge (objects past it, x < edge).
+  const Vector3 half_axis = T_ws_ruler.linear().col(0) * (0.5 * world.ruler.length_m);
+  const double min_x = std::min((T_ws_ruler.translation() + half_axis).x(), (T_ws_ruler.translation() - half_axis).x());
+  return world.table.edge_x_ws_m - min_x;
+}
+
+nlohmann::json window_json(const io::WindowStats& s) {
+  return {{"error_min_N", io::number_or_null(s.min)},
+          {"error_max_N", io::number_or_null(s.max)},
+          {"error_rms_N", io::number_or_null(s.rms)}};
+}
+
+struct Metrics {
+  nlohmann::json force;
+  nlohmann::json tracking;
+  double window_t0 = kNaN, window_t1 = kNaN;
+  double error_min = kNaN, error_max = kNaN, error_rms = kNaN, true_error_max_abs = kNaN, peak = kNaN;
+  double position_rms_mm = kNaN, position_max_mm = kNaN, orientation_max_deg = kNaN;
+};
+
+Metrics compute_metrics(const std::vector<CycleRecord>& records, const std::vector<task::ForceSegment>& segments) {
+  Metrics m;
+  io::RunningStats err, true_err, xy, orient;
+  double peak = 0.0;
+  for (const CycleRecord& r : records) {
+    peak = std::max(peak, r.force_true_N);
+    if (!r.in_window) continue;
+    err.add(r.force_ref_N - r.force_meas_N);
+    true_err.add(r.force_ref_N - r.force_true_N);
+    xy.add(r.xy_error_mm);
+    orient.add(r.orientation_error_deg);
+  }
+  if (!segments.empty()) {
+    m.window_t0 = segments.front().t0_s;
+    m.window_t1 = segments.back().t1_s;
+  }
+  const io::WindowStats e = err.stats(), te = true_err.stats(), p = xy.stats(), o = orient.stats();
+  m.error_min = e.min;
+  m.error_max = e.max;
+  m.error_rms = e.rms;
+  m.true_error_max_abs = std::max(std::abs(te.min), std::abs(te.max));
+  m.peak = peak;
+  m.position_rms_mm = p.rms;
+  m.position_max_mm = p.max;
+  m.orientation_max_deg = o.max;
+  nlohmann::json segs = nlohmann::json::array();
+  for (const task::ForceSegment& s : segments) {
+    io::RunningStats seg;
+    for (const CycleRecord& r : records)
+      if (r.t_s >= s.t0_s && r.t_s <= s.t1_s) seg.add(r.force_ref_N - r.force_meas_N);
+    nlohmann::json j = window_json(seg.stats());
+    j["setpoint_N"] = s.setpoint_N;
+    j["window_s"] = {s.t0_s, s.t1_s};
+    segs.push_back(j);
+  }
+  m.force = {{"window_s", {io::number_or_null(m.window_t0), io::number_or_null(m.window_t1)}},
+             {"error_min_N", io::number_or_null(e.min)},
+             {"error_max_N", io::number_or_null(e.max)},
+             {"error_rms_N", io::number_or_null(e.rms)},
+             {"true_error_min_N", io::number_or_null(te.min)},
+             {"true_error_max_N", io::number_or_null(te.max)},
+             {"true_error_rms_N", io::number_or_null(te.rms)},
+             {"peak_N", peak},
+             {"segments", segs}};
+  m.tracking = {{"position_rms_mm", io::number_or_null(p.rms)},
+                {"position_max_mm", io::number_or_null(p.max)},
+                {"orientation_max_deg", io::number_or_null(o.max)}};
+  return m;
+}
+
+void render_figures(const std::filesystem::path& dir, const Scenario& scenario,
+                    const std::vector<task::PhaseEvent>& events, double t_end, bool quiet) {
+  std::vector<io::ShadedInterval> shaded;
+  if (!events.empty()) shaded.push_back({0.0, events.front().t_s, task::to_string(events.front().from)});
+  for (std::size_t i = 0; i < events.size(); ++i) {
+    const double t1 = i + 1 < events.size() ? events[i + 1].t_s : t_end;
+    shaded.push_back({events[i].t_s, t1, task::to_string(events[i].to)});
+  }
+  io::FigureSpec force;
+  force.output_png = dir / "force.png";
+  force.title = scenario.name + ": pressing force (positive pushes down)";
+  force.shaded = shaded;
+  force.panels.push_back({"force",
+                          "t_s",
+                          "time [s]",
+                          "force [N]",
+                          {{"force_ref_N", "set point"},
+                           {"force_meas_N", "measured (compensated F/T)"},
+                           {"force_true_N", "true contact force"}}});
+  force.panels.push_back({"error",
+                          "t_s",
+                          "time [s]",
+                          "error [N]",
+                          {{"force_err_N", "set point - measured"}, {"force_true_err_N", "set point - true"}}});
+  io::FigureSpec tracking;
+  tracking.output_png = dir / "tracking.png";
+  tracking.title = scenario.name + ": palm position in the table frame";
+  tracking.shaded = shaded;
+  tracking.panels.push_back(
+      {"x, y",
+       "t_s",
+       "time [s]",
+       "position [m]",
+       {{"ref_x_ws_m", "x reference"}, {"x_ws_m", "x"}, {"ref_y_ws_m", "y reference"}, {"y_ws_m", "y"}}});
+  tracking.panels.push_back({"tracking error", "t_s", "time [s]", "error [mm]", {{"ex_mm", "x"}, {"ey_mm", "y"}}});
+  for (const io::FigureSpec& spec : {force, tracking}) {
+    const io::FigureResult r = io::render_figure(dir / "log.csv", spec);
+    if (!r.rendered && !quiet)
+      std::cerr << "hfpc: " << spec.output_png.filename().string() << ": " << r.message << "\n";
+  }
+}
+
+}  // namespace
+
+int run_scenario(const RunOptions& options) {
+  const model::RobotModel model = model::RobotModel::from_urdf_file(HFPC_DEFAULT_URDF);
+  Scenario scenario = load_scenario(options.scenario_file, options.overrides, model);
+  scenario.world.urdf_path = HFPC_DEFAULT_URDF;
+  if (options.seed) scenario.world.seed = *options.seed;
+  scenario.task.mode = options.controller;
+  std::optional<io::CalibrationRecord> calibration_record;
+  const std::string calibration_path =
+      options.calibration_file ? options.calibration_file->string() : scenario.calibration_file;
+  if (!calibration_path.empty()) {
+    try {
+      calibration_record = io::read_calibration_yaml(calibration_path);
+    } catch (const io::CalibrationFileError& e) {
+      throw io::ConfigError(e.what());
+    }
+  }
+
+  // The pre-contact pose must be reachable from the start: refuse before anything is written.
+  {
+    const Vector3& cp = scenario.task.contact_point_ws_m;
+    Vector3 zyz(scenario.task.hand_heading_rad, std::numbers::pi / 2.0, 0.0);
+    Pose T_ws = Pose::Identity();
+    T_ws.linear() = model::zyz_to_rotation(zyz);
+    T_ws.translation() = cp + Vector3(0.0, 0.0, scenario.task.hover_height_m);
+    const Pose T_b = model::TableFrame::from_offset(scenario.world.table.p_ws_b_m).T_b_ws() * T_ws;
+    const control::IkSolution ik = control::solve_ik(model, T_b, scenario.initial_q_rad, scenario.task.approach);
+    if (!ik.outcome.ok)
+      throw io::ConfigError(
+          scenario.file.string() +
+          ": task.contact_point_ws_m: the pre-contact pose is outside the workspace: " + ik.outcome.message);
+  }
+
+  const std::filesystem::path out_dir =
+      options.out_dir ? *options.out_dir : std::filesystem::path("runs") / scenario.name;
+  sim::SimulatedRobot robot(scenario.world);
+  robot.reset(scenario.initial_q_rad);
+  robot.ft_bias();  // report 4.2: bias with the hand still and free
+  const auto wall_start = Clock::now();
+
+  io::OutputDir out(out_dir);
+  sensing::PayloadParameters payload;
+  double calibration_time_s = 0.0;
+  if (calibration_record) {
+    payload = to_payload(*calibration_record, model);
+  } else {
+    if (!options.quiet)
+      std::cerr << "hfpc: calibrating the F/T payload (" << scenario.calibration.poses_rad.size() << " poses)\n";
+    const SimCalibrationResult cal = calibrate_in_simulation(robot, model, scenario.calibration, options.quiet);
+    calibration_time_s = cal.sim_time_s;
+    calibration_record = to_record(cal.identification, "simulation seed " + std::to_string(scenario.world.seed));
+    io::write_calibration_files(out_dir, *calibration_record);
+    payload = cal.identification.params;
+    payload.inertia_com_kgm2 = model.inertia_past_frame(model.frame_id("ft_sensor")).inertia_com_kgm2;
+  }
+
+  task::ContactTask task;
+  task.configure(model, scenario.task, payload);
+  RobotMeasurement measurement = robot.measure();
+  const double t_task_start = measurement.time_s;
+  const control::Outcome started = task.start(measurement.time_s, measurement);
+  if (!started.ok) throw std::runtime_error("approach refused: " + started.message);
+
+  io::CsvLogWriter log(out.file("log.csv"), log_columns());
+  const std::size_t c_phase = log.column("phase"), c_q = log.column("q1_rad"), c_qd = log.column("qd_est1_rad_s"),
+                    c_tau = log.column("tau_cmd1_Nm"), c_x = log.column("x_ws_m"), c_xref = log.column("ref_x_ws_m"),
+                    c_ft = log.column("ft_fx_ws_N"), c_true = log.column("true_fx_ws_N"),
+                    c_force = log.column("force_ref_N"), c_ex = log.column("ex_mm"), c_obj = log.column("obj_x_ws_m"),
+                    c_button = log.column("button_travel_m"), c_window = log.column("in_window"),
+                    c_step = log.column("control_step_us");
+
+  std::vector<CycleRecord> records;
+  const double dt = scenario.world.control_period_s;
+  records.reserve(static_cast<std::size_t>(scenario.max_duration_s / dt) + 16);
+  std::vector<double> step_us;
+  step_us.reserve(records.capacity());
+  const Pose T_ws_object_start = robot.ground_truth().T_ws_object;
+  io::ProgressBar progress(scenario.max_duration_s, options.quiet ? nullptr : stderr);
+  double max_button_travel_m = 0.0;
+  bool time_limit_hit = false;
+
+  while (!task.finished()) {
+    measurement = robot.measure();
+    // The task runs on the robot's clock; logs and metrics count from the start of the task.
+    const double t_robot = measurement.time_s;
+    const double t = t_robot - t_task_start;
+    if (g_interrupt_requested.load()) task.request_safe_stop(t_robot, "interrupted (SIGINT)");
+    if (t > scenario.max_duration_s && !time_limit_hit) {
+      time_limit_hit = true;
+      task.request_safe_stop(t_robot, "scenario time limit reached");
+    }
+    if (t > scenario.max_duration_s + 10.0) break;
+    const auto step_start = Clock::now();
+    RobotCommand command = task.update(t_robot, dt, measurement);
+    const double step = std::chrono::duration<double, std::micro>(Clock::now() - step_start).count();
+    if (!command.tau_add_Nm.allFinite()) {
+      command.tau_add_Nm.setZero();
+      task.request_safe_stop(t_robot, "non-finite torque command");
+    }
+    robot.command(command);
+    const sim::GroundTruth truth = robot.ground_truth();
+    const task::TaskStatus& st = task.status();
+
+    const Wrench true_ws = truth.contact_wrench_ws_at_palm;
+    const Vector3 e_xyz = st.x_ref_ws.head<3>() - st.x_ws.head<3>();
+    const Matrix3 R_err =
+        model::zyz_to_rotation(st.x_ref_ws.tail<3>()).transpose() * model::zyz_to_rotation(st.x_ws.tail<3>());
+    const double orientation_error_deg = Eigen::AngleAxisd(R_err).angle() * 180.0 / std::numbers::pi;
+    const double force_ref = st.pressing_force_ref_N;
+    records.push_back({t, force_ref, st.pressing_force_N, true_ws(2), 1000.0 * e_xyz.head<2>().norm(),
+                       orientation_error_deg, step, st.in_window});
+    step_us.push_back(step);
+    max_button_travel_m = std::max(max_button_travel_m, truth.button_travel_m);
+
+    log.set(0, t);
+    log.set_text(c_phase, task::to_string(st.phase));
+    log.set_range(c_q, measurement.q_msr_rad.data(), kNumJoints);
+    log.set_range(c_qd, st.qd_estimate_rad_s.data(), kNumJoints);
+    log.set_range(c_tau, command.tau_add_Nm.data(), kNumJoints);
+    log.set_range(c_x, st.x_ws.data(), 6);
+    log.set_range(c_xref, st.x_ref_ws.data(), 6);
+    log.set_range(c_ft, st.contact_wrench_ee_ws.data(), 6);
+    log.set_range(c_true, true_ws.data(), 6);
+    log.set(c_force, force_ref);
+    log.set(c_force + 1, st.pressing_force_N);
+    log.set(c_force + 2, true_ws(2));
+    log.set(c_force + 3, force_ref - st.pressing_force_N);
+    log.set(c_force + 4, force_ref - true_ws(2));
+    log.set(c_ex, 1000.0 * e_xyz.x());
+    log.set(c_ex + 1, 1000.0 * e_xyz.y());
+    const Vector3 p_obj = truth.T_ws_object.translation();
+    log.set_range(c_obj, p_obj.data(), 3);
+    log.set(c_obj + 3, std::atan2(truth.T_ws_object.linear()(1, 0), truth.T_ws_object.linear()(0, 0)));
+    log.set(c_button, truth.button_travel_m);
+    log.set(c_button + 1, truth.pad_compression_m);
+    log.set(c_window, st.in_window ? 1.0 : 0.0);
+    log.set(c_window + 1, measurement.torque_saturated ? 1.0 : 0.0);
+    log.set(c_step, step);
+    log.end_row();
+
+    robot.step_cycle();
+    progress.update(t);
+  }
+  progress.finish();
+  const double t_end = robot.measure().time_s - t_task_start;
+  log.close();
+  const double wall_s = std::chrono::duration<double>(Clock::now() - wall_start).count();
+  const double sim_time_s = robot.measure().time_s;
+
+  // Metrics and success.
+  std::vector<task::ForceSegment> segments = task.segments();
+  for (task::ForceSegment& seg : segments) {
+    seg.t0_s -= t_task_start;
+    seg.t1_s -= t_task_start;
+  }
+  std::vector<task::PhaseEvent> phase_events = task.events();
+  for (task::PhaseEvent& e : phase_events) e.t_s -= t_task_start;
+  const Metrics metrics = compute_metrics(records, segments);
+  const sim::GroundTruth truth = robot.ground_truth();
+  const Vector3 displacement = truth.T_ws_object.translation() - T_ws_object_start.translation();
+  const double displacement_m = displacement.head<2>().norm();
+  std::optional<double> overhang_m;
+  if (scenario.world.object == sim::ObjectKind::ruler)
+    overhang_m = overhang_of_ruler(scenario.world, truth.T_ws_object);
+  const bool aborted = task.safe_stopped();
+  bool criteria = task.phase() == task::Phase::done && !aborted && !segments.empty();
+  if (scenario.success.overhang_min_m)
+    criteria = criteria && overhang_m && *overhang_m >= *scenario.success.overhang_min_m;
+  if (scenario.success.displacement_min_m)
+    criteria = criteria && displacement_m >= *scenario.success.displacement_min_m;
+  if (scenario.success.button_travel_min_m)
+    criteria = criteria && max_button_travel_m >= *scenario.success.button_travel_min_m;
+  const io::SampleSummary steps = io::summarize_samples(step_us);
+
+  nlohmann::json events = nlohmann::json::array();
+  for (const task::PhaseEvent& e : phase_events)
+    events.push_back(
+        {{"t_s", e.t_s}, {"from", task::to_string(e.from)}, {"to", task::to_string(e.to)}, {"reason", e.reason}});
+  nlohmann::json summary = {
+      {"scenario", scenario.name},
+      {"controller", options.controller == task::ControlMode::hybrid ? "hybrid" : "position"},
+      {"success", criteria},
+      {"aborted", aborted},
+      {"abort_reason", aborted ? nlohmann::json(task.safe_stop_reason()) : nlohmann::json(nullptr)},
+      {"sim_time_s", sim_time_s},
+      {"wall_time_s", wall_s},
+      {"realtime_factor", sim_time_s / wall_s},
+      {"calibration_sim_time_s", calibration_time_s},
+      {"force", metrics.force},
+      {"tracking", metrics.tracking},
+      {"object",
+       {{"displacement_m", displacement_m},
+        {"overhang_m", overhang_m ? nlohmann::json(*overhang_m) : nlohmann::json(nullptr)},
+        {"button_travel_max_m", max_button_travel_m}}},
+      {"control_step_us", {{"median", steps.median}, {"p99", steps.p99}, {"max", steps.max}}},
+      {"calibration",
+       {{"mass_kg", calibration_record->mass_kg},
+        {"com_m", {calibration_record->com_m.x(), calibration_record->com_m.y(), calibration_record->com_m.z()}},
+        {"residual_rms_N", calibration_record->residual_rms_N}}},
+      {"seed", scenario.world.seed},
+      {"table_height_offset_m", scenario.world.table.height_offset_m},
+      {"phases", events}};
+  io::write_json_atomic(out.file("summary.json"), summary);
+
+  if (options.figures) render_figures(out_dir, scenario, phase_events, t_end, options.quiet);
+  if (options.render) {
+    try {
+      sim::OffscreenRenderer renderer(robot.mj_model(), 960, 720);
+      sim::write_png(out.file("snapshot.png"), renderer.render(robot.mj_data(), "overview"));
+    } catch (const std::exception& e) {
+      if (!options.quiet) std::cerr << "hfpc: snapshot skipped: " << e.what() << "\n";
+    }
+  }
+
+  if (!options.quiet) {
+    io::TextTable table({"metric", "value"});
+    table.add_row({"success", criteria ? "yes" : "no"});
+    table.add_row({"aborted", aborted ? task.safe_stop_reason() : "no"});
+    table.add_row({"force error min / max [N]",
+                   io::TextTable::number(metrics.error_min, 3) + " / " + io::TextTable::number(metrics.error_max, 3)});
+    table.add_row({"force error RMS [N]", io::TextTable::number(metrics.error_rms, 3)});
+    table.add_row({"true force error max |.| [N]", io::TextTable::number(metrics.true_error_max_abs, 3)});
+    table.add_row({"peak true force [N]", io::TextTable::number(metrics.peak, 2)});
+    table.add_row({"x/y tracking RMS / max [mm]", io::TextTable::number(metrics.position_rms_mm, 2) + " / " +
+                                                      io::TextTable::number(metrics.position_max_mm, 2)});
+    table.add_row({"orientation max [deg]", io::TextTable::number(metrics.orientation_max_deg, 2)});
+    table.add_row({"object displacement [m]", io::TextTable::number(displacement_m, 3)});
+    if (overhang_m) table.add_row({"overhang [m]", io::TextTable::number(*overhang_m, 3)});
+    table.add_row({"real-time factor", io::TextTable::number(sim_time_s / wall_s, 1)});
+    std::cout << scenario.name << " (" << (options.controller == task::ControlMode::hybrid ? "hybrid" : "position")
+              << " controller)\n"
+              << table.render() << "results in " << out_dir.string() << "/\n";
+  }
+  return 0;
+}
+
+}  // namespace hfpc::app

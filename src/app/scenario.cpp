@@ -1,0 +1,213 @@
+#include "app/scenario.hpp"
+
+#include <limits>
+#include <stdexcept>
+
+#include "io/config.hpp"
+
+namespace hfpc::app {
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+sim::TablePose read_table_pose(const io::ConfigReader& r) {
+  sim::TablePose pose;
+  pose.x_ws_m = r.get_double("x_ws_m", -1.0, 1.0, "m");
+  pose.y_ws_m = r.get_double("y_ws_m", -1.0, 1.0, "m");
+  pose.yaw_rad = r.get_double("yaw_rad", -3.1416, 3.1416, "rad");
+  return pose;
+}
+
+void read_world(const io::ConfigReader& w, sim::WorldConfig& world) {
+  world.physics_timestep_s = w.get_double("physics_timestep_s", 1e-4, 0.005, "s");
+  world.control_period_s = w.get_double("control_period_s", 0.001, 0.1, "s");
+  world.encoder_resolution_rad = w.get_double("encoder_resolution_rad", 0.0, 1e-3, "rad");
+  world.seed = static_cast<std::uint64_t>(w.get_int("seed", 0, std::numeric_limits<int>::max()));
+
+  const io::ConfigReader table = w.section("table");
+  world.table.height_offset_m = table.get_double("height_offset_m", -0.05, 0.05, "m");
+  world.table.edge_x_ws_m = table.get_double("edge_x_ws_m", -1.0, 0.0, "m");
+  world.table.friction = table.get_double("friction", 0.0, 2.0, "");
+
+  const io::ConfigReader pad = w.section("hand");
+  world.pad.stiffness_N_m = pad.get_double("pad_stiffness_N_m", 50.0, 1e5, "N/m");
+  world.pad.damping_N_s_m = pad.get_double("pad_damping_N_s_m", 0.0, 1000.0, "N s/m");
+  world.pad.friction = pad.get_double("friction", 0.0, 3.0, "");
+
+  const io::ConfigReader object = w.section("object");
+  world.object = sim::object_kind_from_string(object.get_choice("type", {"none", "button", "banana", "ruler"}));
+  switch (world.object) {
+    case sim::ObjectKind::button: {
+      sim::ButtonConfig& b = world.button;
+      b.pose = read_table_pose(object);
+      b.spring_stiffness_N_m = object.get_double("spring_stiffness_N_m", 1.0, 1e5, "N/m");
+      b.spring_preload_N = object.get_double("spring_preload_N", 0.0, 50.0, "N");
+      b.travel_m = object.get_double("travel_m", 0.0005, 0.05, "m");
+      b.friction = object.get_double("friction", 0.0, 3.0, "");
+      break;
+    }
+    case sim::ObjectKind::banana: {
+      sim::BananaConfig& b = world.banana;
+      b.pose = read_table_pose(object);
+      b.mass_kg = object.get_double("mass_kg", 0.001, 5.0, "kg");
+      b.length_m = object.get_double("length_m", 0.02, 0.5, "m");
+      b.radius_m = object.get_double("radius_m", 0.003, 0.1, "m");
+      b.friction = object.get_double("friction", 0.0, 3.0, "");
+      break;
+    }
+    case sim::ObjectKind::ruler: {
+      sim::RulerConfig& r = world.ruler;
+      r.pose = read_table_pose(object);
+      r.mass_kg = object.get_double("mass_kg", 0.001, 5.0, "kg");
+      r.length_m = object.get_double("length_m", 0.02, 1.0, "m");
+      r.width_m = object.get_double("width_m", 0.005, 0.2, "m");
+      r.thickness_m = object.get_double("thickness_m", 0.0005, 0.05, "m");
+      r.friction = object.get_double("friction", 0.0, 3.0, "");
+      break;
+    }
+    case sim::ObjectKind::none:
+      break;
+  }
+
+  const io::ConfigReader sensor = w.section("sensor");
+  world.ft.force_noise_sigma_N = sensor.get_vector3("force_noise_sigma_N", 0.0, 10.0, "N");
+  world.ft.torque_noise_sigma_Nm = sensor.get_vector3("torque_noise_sigma_Nm", 0.0, 1.0, "Nm");
+  world.ft.filter_cutoff_Hz = sensor.get_double("filter_cutoff_Hz", 0.0, 500.0, "Hz");
+  world.ft.quantise = sensor.get_bool("quantise");
+  world.ft.force_drift_N_per_sqrt_s = sensor.get_double("force_drift_N_per_sqrt_s", 0.0, 1.0, "N/sqrt(s)");
+
+  const io::ConfigReader mismatch = w.section("mismatch");
+  world.mismatch.link_mass_scale = mismatch.get_double("link_mass_scale", 0.5, 2.0, "");
+  world.mismatch.payload_mass_kg = mismatch.get_double("payload_mass_kg", -1.0, 5.0, "kg (-1: as in the URDF)");
+  world.mismatch.payload_com_s_m = mismatch.get_vector3("payload_com_s_m", -0.5, 0.5, "m");
+}
+
+control::HybridGains read_gains(const io::ConfigReader& c, const control::HybridGains& defaults) {
+  control::HybridGains g = defaults;
+  g.stiffness = c.at("stiffness").as_vector<6>(0.0, 1e5, "1/s^2");
+  g.damping = c.at("damping").as_vector<6>(0.0, 1e4, "1/s");
+  return g;
+}
+
+void read_controller(const io::ConfigReader& c, task::ContactTaskConfig& task) {
+  control::HybridControllerConfig& h = task.hybrid;
+  h.gains = read_gains(c.section("impedance"), h.gains);
+  const io::ConfigReader force = c.section("force");
+  h.gains.force_gain = Vector6::Constant(force.get_double("K_f", 0.0, 1000.0, "1/kg"));
+  h.gains.force_damping = Vector6::Constant(force.get_double("B_f", 0.0, 10000.0, "1/s"));
+  const bool feedback_xy = c.get_bool("force_feedback_xy");
+  h.position_force_feedback = {feedback_xy, feedback_xy, false, false, false, false};
+  const io::ConfigReader im = c.section("internal_motion");
+  h.gains.internal_motion.k_p_z = im.get_double("k_p_z", 0.0, 1e4, "1/s^2");
+  h.gains.internal_motion.k_p_att = im.get_double("k_p_att", 0.0, 1e4, "1/s^2");
+  h.gains.internal_motion.k_d = im.get_double("k_d", 0.0, 1e4, "1/s");
+  h.max_torque_rate_Nm_per_s = c.get_double("torque_rate_limit_Nm_per_s", 1.0, 1e6, "Nm/s");
+  h.min_abs_sin_theta = c.get_double("min_abs_sin_theta", 0.0, 1.0, "");
+  const io::ConfigReader approach = c.section("approach");
+  task.approach.k_p = approach.get_double("k_p", 0.0, 1e5, "1/s^2");
+  task.approach.k_d = approach.get_double("k_d", 0.0, 1e4, "1/s");
+  task.approach.max_torque_rate_Nm_per_s = h.max_torque_rate_Nm_per_s;
+  const io::ConfigReader baseline = c.section("position_baseline");
+  task.baseline_gains = read_gains(baseline, h.gains);
+  task.baseline_hand_stiffness_N_m = baseline.get_double("hand_stiffness_N_m", 1.0, 1e6, "N/m");
+}
+
+void read_task(const io::ConfigReader& t, task::ContactTaskConfig& task) {
+  task.kind = t.get_choice("kind", {"press", "drag"}) == "press" ? task::TaskKind::press : task::TaskKind::drag;
+  task.contact_point_ws_m = t.get_vector3("contact_point_ws_m", -1.0, 1.0, "m");
+  task.hand_heading_rad = t.get_double("hand_heading_rad", -3.1416, 3.1416, "rad");
+  task.hover_height_m = t.get_double("hover_height_m", 0.005, 0.3, "m");
+  task.approach_duration_s = t.get_double("approach_duration_s", 0.5, 60.0, "s");
+  task.approach_settle_s = t.get_double("approach_settle_s", 0.0, 10.0, "s");
+  const io::ConfigReader contact = t.section("contact");
+  task.contact_force_N = contact.get_double("force_N", 0.1, 20.0, "N");
+  task.contact_force_ramp_s = contact.get_double("ramp_s", 0.0, 10.0, "s");
+  task.contact_detect_N = contact.get_double("detect_N", 0.05, 20.0, "N");
+  task.contact_timeout_s = contact.get_double("timeout_s", 0.1, 60.0, "s");
+  task.contact_settle_s = contact.get_double("settle_s", 0.0, 10.0, "s");
+  if (task.kind == task::TaskKind::press) {
+    for (const io::ConfigReader& sp : t.get_list("setpoints", 1, 32)) {
+      task::ForceSetpoint s;
+      s.force_N = sp.get_double("force_N", 0.1, 20.0, "N");
+      s.ramp_s = sp.get_double("ramp_s", 0.0, 10.0, "s");
+      s.hold_s = sp.get_double("hold_s", 0.1, 60.0, "s");
+      task.setpoints.push_back(s);
+    }
+  } else {
+    const io::ConfigReader drag = t.section("drag");
+    task.drag_force_N = drag.get_double("force_N", 0.1, 20.0, "N");
+    task.drag_force_ramp_s = drag.get_double("force_ramp_s", 0.0, 10.0, "s");
+    task.drag_settle_s = drag.get_double("settle_s", 0.0, 10.0, "s");
+    task.drag_displacement_ws_m = drag.at("displacement_ws_m").as_vector<2>(-0.5, 0.5, "m");
+    task.drag_duration_s = drag.get_double("duration_s", 0.1, 60.0, "s");
+    task.drag_hold_s = drag.get_double("hold_s", 0.0, 10.0, "s");
+  }
+  const io::ConfigReader release = t.section("release");
+  task.release_force_N = release.get_double("force_N", 0.0, 20.0, "N");
+  task.release_ramp_s = release.get_double("ramp_s", 0.0, 10.0, "s");
+  const io::ConfigReader retreat = t.section("retreat");
+  task.retreat_height_m = retreat.get_double("height_m", 0.01, 0.5, "m");
+  task.retreat_duration_s = retreat.get_double("duration_s", 0.1, 10.0, "s");
+}
+
+}  // namespace
+
+Scenario load_scenario(const std::filesystem::path& file, const std::vector<std::string>& overrides,
+                       const model::RobotModel& model) {
+  io::ConfigDocument doc = io::load_config_file(file);
+  io::apply_overrides(doc, overrides);
+  const io::ConfigReader root(doc);
+  Scenario s;
+  s.file = file;
+  s.name = root.get_string("name");
+  const model::JointLimits& lim = model.limits();
+  s.initial_q_rad = root.get_joint_vector("initial_q_rad", lim.position_min_rad, lim.position_max_rad, "rad");
+  s.max_duration_s = root.get_double("max_duration_s", 1.0, 3600.0, "s");
+
+  const io::ConfigReader calibration = root.section("calibration");
+  s.calibration_file = calibration.get_string("file");
+  const int poses = calibration.get_int("poses", 3, 60);
+  s.calibration.poses_rad.resize(static_cast<std::size_t>(poses));
+  s.calibration.samples_per_pose = calibration.get_int("samples_per_pose", 1, 10000);
+  s.calibration.settle_s = calibration.get_double("settle_s", 0.0, 10.0, "s");
+
+  read_world(root.section("world"), s.world);
+  read_task(root.section("task"), s.task);
+  read_controller(root.section("controller"), s.task);
+
+  const io::ConfigReader success = root.section("success");
+  if (auto v = success.find("overhang_min_m")) s.success.overhang_min_m = v->as_double(0.0, 1.0, "m");
+  if (auto v = success.find("displacement_min_m")) s.success.displacement_min_m = v->as_double(0.0, 1.0, "m");
+  if (auto v = success.find("button_travel_min_m")) s.success.button_travel_min_m = v->as_double(0.0, 0.1, "m");
+  root.finish();
+
+  // Checks across keys, each reported at the key that breaks it.
+  if (s.world.object == sim::ObjectKind::ruler && s.success.overhang_min_m && s.world.table.edge_x_ws_m >= 0.0)
+    root.at("world").at("table").at("edge_x_ws_m").fail("the ruler's edge must lie on the far side (< 0)");
+  s.task.approach.p_ws_b_m = s.world.table.p_ws_b_m;
+  s.task.hybrid.p_ws_b_m = s.world.table.p_ws_b_m;
+  try {
+    s.world.validate();
+  } catch (const std::invalid_argument& e) {
+    root.at("world").fail(e.what());
+  }
+  try {
+    s.task.validate();
+  } catch (const std::invalid_argument& e) {
+    root.at("task").fail(e.what());
+  }
+  if (s.task.kind == task::TaskKind::drag) {
+    // A drag must stay on the table: the palm's end point inside the table top.
+    const double end_x = s.task.contact_point_ws_m.x() + s.task.drag_displacement_ws_m.x();
+    if (end_x <= s.world.table.edge_x_ws_m + 0.02)
+      root.at("task")
+          .at("drag")
+          .at("displacement_ws_m")
+          .fail("the drag ends off the table (palm x_ws = " + std::to_string(end_x) + " m, edge at " +
+                std::to_string(s.world.table.edge_x_ws_m) + " m)");
+  }
+  (void)kInf;
+  return s;
+}
+
+}  // namespace hfpc::app

@@ -1,0 +1,38 @@
+#pragma once
+// A scenario file (scenarios/*.yaml) read strictly: every key typed, bounded and required, unknown keys
+// rejected, errors naming the file, line and key (io::ConfigError, exit code 2).
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "model/robot_model.hpp"
+#include "sim/world_config.hpp"
+#include "task/calibration_task.hpp"
+#include "task/contact_task.hpp"
+
+namespace hfpc::app {
+
+struct SuccessCriteria {
+  std::optional<double> overhang_min_m;      ///< ruler: overhang past the table edge
+  std::optional<double> displacement_min_m;  ///< object displacement on the table
+  std::optional<double> button_travel_min_m;
+};
+
+struct Scenario {
+  std::string name;
+  std::filesystem::path file;
+  JointVector initial_q_rad = JointVector::Zero();
+  double max_duration_s = 60.0;
+  std::string calibration_file;  ///< empty: calibrate first
+  task::CalibrationTaskConfig calibration;
+  sim::WorldConfig world;
+  task::ContactTaskConfig task;
+  SuccessCriteria success;
+};
+
+/// Load and check a scenario, with `--set KEY=VALUE` overrides applied first. Throws io::ConfigError.
+Scenario load_scenario(const std::filesystem::path& file, const std::vector<std::string>& overrides,
+                       const model::RobotModel& model);
+
+}  // namespace hfpc::app

@@ -1,0 +1,372 @@
+#include "task/contact_task.hpp"
+
+#include <cmath>
+#include <numbers>
+#include <stdexcept>
+#include <string>
+
+#include "model/zyz.hpp"
+
+namespace hfpc::task {
+namespace {
+
+void require(bool ok, const std::string& field, const std::string& range) {
+  if (!ok) throw std::invalid_argument("task." + field + ": must be " + range);
+}
+
+bool positive(double v) { return std::isfinite(v) && v > 0.0; }
+bool non_negative(double v) { return std::isfinite(v) && v >= 0.0; }
+
+constexpr control::DofMask kForceZ = {false, false, true, false, false, false};
+constexpr control::DofMask kNoForce = {false, false, false, false, false, false};
+
+// Drag stages inside Phase::task.
+enum DragStage { drag_ramp = 0, drag_settle = 1, drag_move = 2, drag_hold = 3 };
+
+}  // namespace
+
+void ContactTaskConfig::validate() const {
+  require(contact_point_ws_m.allFinite(), "contact_point_ws_m", "finite");
+  require(std::isfinite(hand_heading_rad), "hand_heading_rad", "finite");
+  require(positive(hover_height_m) && hover_height_m <= 0.3, "hover_height_m", "in (0, 0.3] m");
+  require(positive(approach_duration_s), "approach_duration_s", "> 0 s");
+  require(non_negative(approach_settle_s), "approach_settle_s", ">= 0 s");
+  require(positive(contact_force_N) && contact_force_N <= 20.0, "contact_force_N", "in (0, 20] N");
+  require(non_negative(contact_force_ramp_s), "contact_force_ramp_s", ">= 0 s");
+  require(positive(contact_detect_N) && contact_detect_N < contact_force_N, "contact_detect_N",
+          "in (0, contact_force_N) N");
+  require(contact_detect_cycles >= 1, "contact_detect_cycles", ">= 1");
+  require(positive(contact_timeout_s), "contact_timeout_s", "> 0 s");
+  require(non_negative(contact_settle_s), "contact_settle_s", ">= 0 s");
+  if (kind == TaskKind::press) {
+    require(!setpoints.empty(), "setpoints", "a non-empty list for a press task");
+    for (std::size_t i = 0; i < setpoints.size(); ++i) {
+      const std::string f = "setpoints[" + std::to_string(i) + "].";
+      require(positive(setpoints[i].force_N) && setpoints[i].force_N <= 20.0, f + "force_N", "in (0, 20] N");
+      require(non_negative(setpoints[i].ramp_s), f + "ramp_s", ">= 0 s");
+      require(positive(setpoints[i].hold_s), f + "hold_s", "> 0 s");
+    }
+  } else {
+    require(positive(drag_force_N) && drag_force_N <= 20.0, "drag_force_N", "in (0, 20] N");
+    require(non_negative(drag_force_ramp_s), "drag_force_ramp_s", ">= 0 s");
+    require(non_negative(drag_settle_s), "drag_settle_s", ">= 0 s");
+    require(drag_displacement_ws_m.allFinite() && drag_displacement_ws_m.norm() <= 0.5, "drag_displacement_ws_m",
+            "finite with a length <= 0.5 m");
+    require(positive(drag_duration_s), "drag_duration_s", "> 0 s");
+    require(non_negative(drag_hold_s), "drag_hold_s", ">= 0 s");
+  }
+  require(non_negative(release_force_N), "release_force_N", ">= 0 N");
+  require(non_negative(release_ramp_s), "release_ramp_s", ">= 0 s");
+  require(positive(retreat_height_m) && retreat_height_m <= 0.5, "retreat_height_m", "in (0, 0.5] m");
+  require(positive(retreat_duration_s), "retreat_duration_s", "> 0 s");
+  require(non_negative(safe_stop_hold_s), "safe_stop_hold_s", ">= 0 s");
+  require(positive(baseline_hand_stiffness_N_m), "baseline_hand_stiffness_N_m", "> 0 N/m");
+  require(positive(baseline_press_duration_s), "baseline_press_duration_s", "> 0 s");
+  require(velocity_smoothing_alpha > 0.0 && velocity_smoothing_alpha <= 1.0, "velocity_smoothing_alpha", "in (0, 1]");
+  baseline_gains.validate();
+  hybrid.validate();
+  approach.validate();
+}
+
+void ContactTask::configure(const model::RobotModel& model, const ContactTaskConfig& config,
+                            const sensing::PayloadParameters& payload) {
+  config.validate();
+  model_ = &model;
+  config_ = config;
+  table_ = model::TableFrame::from_offset(config.hybrid.p_ws_b_m);
+  palm_id_ = model.frame_id(config.hybrid.palm_frame);
+  data_ = std::make_unique<model::RobotData>(model);
+  sensing::CompensationOptions compensation;
+  compensation.sensor_frame = config.hybrid.sensor_frame;
+  compensation.contact_frame = config.hybrid.palm_frame;
+  compensator_ = std::make_unique<sensing::WrenchCompensator>(model, payload, compensation);
+  rates_.set_alpha(config.velocity_smoothing_alpha);
+  control::HybridControllerConfig hybrid = config.hybrid;
+  if (config.mode == ControlMode::position) {
+    hybrid.force_controlled = kNoForce;
+    hybrid.gains = config.baseline_gains;
+  } else {
+    hybrid.force_controlled = kNoForce;  // z joins force control at contact, bumplessly
+  }
+  hybrid_.configure(model, hybrid);
+  approach_.configure(model, config.approach);
+  events_.clear();
+  events_.reserve(64);
+  segments_.clear();
+  segments_.reserve(config.setpoints.size() + 4);
+}
+
+control::Outcome ContactTask::start(double t_s, const RobotMeasurement& measurement) {
+  if (!model_) return {false, control::ControlReason::not_configured, "ContactTask: start() before configure()"};
+  const Vector3& cp = config_.contact_point_ws_m;
+  hover_ws_ << cp.x(), cp.y(), cp.z() + config_.hover_height_m, config_.hand_heading_rad, std::numbers::pi / 2.0, 0.0;
+  Pose T_ws_ee = Pose::Identity();
+  T_ws_ee.linear() = model::zyz_to_rotation(hover_ws_.tail<3>());
+  T_ws_ee.translation() = hover_ws_.head<3>();
+  T_b_ee_hover_ = table_.T_b_ws() * T_ws_ee;
+  control::Outcome outcome = approach_.activate(measurement);
+  if (!outcome.ok) return outcome;
+  outcome = approach_.plan_to(t_s, T_b_ee_hover_, config_.approach_duration_s);
+  if (!outcome.ok) return outcome;
+  approach_end_s_ = t_s + config_.approach_duration_s;
+  last_measurement_ = measurement;
+  phase_ = Phase::approach;
+  phase_start_s_ = t_s;
+  last_t_s_ = t_s;
+  finished_ = false;
+  safe_stop_reason_ = nullptr;
+  rates_.reset(measurement.q_msr_rad);
+  rates_started_ = true;
+  fill_status(measurement);
+  return outcome;
+}
+
+void ContactTask::enter(double t_s, Phase to, const char* reason) {
+  if (events_.size() < events_.capacity()) events_.push_back({t_s, phase_, to, reason});
+  phase_ = to;
+  phase_start_s_ = t_s;
+  stage_start_s_ = t_s;
+  stage_ = 0;
+}
+
+void ContactTask::begin_contact(double t_s, const RobotMeasurement& measurement) {
+  approach_.deactivate();
+  const control::Outcome outcome = hybrid_.activate(measurement, compensator_->contact_wrench_s());
+  if (!outcome.ok) {
+    // Refused (singularity): stay under the joint-space controller and stop safely.
+    approach_.activate(measurement);
+    safe_stop_reason_ = "hybrid controller refused to activate";
+    enter(t_s, Phase::safe_stop, safe_stop_reason_);
+    return;
+  }
+  hybrid_.set_pose_target(t_s, hover_ws_, 0.5);
+  contact_cycles_ = 0;
+  enter(t_s, Phase::contact, "approach trajectory done and settled");
+  if (config_.mode == ControlMode::hybrid) {
+    hybrid_.set_force_selection(kForceZ);
+    hybrid_.set_pressing_force(t_s, config_.contact_force_N, config_.contact_force_ramp_s);
+    current_force_ref_N_ = config_.contact_force_N;
+  } else {
+    // Baseline: drive z to the depth that would give the contact force on the believed surface and hand.
+    Vector6 goal = hover_ws_;
+    goal(2) = config_.contact_point_ws_m.z() - config_.contact_force_N / config_.baseline_hand_stiffness_N_m;
+    hybrid_.set_pose_target(t_s, goal, config_.baseline_press_duration_s);
+  }
+}
+
+void ContactTask::start_setpoint(double t_s, std::size_t index) {
+  const ForceSetpoint& sp = config_.setpoints[index];
+  setpoint_index_ = index;
+  stage_start_s_ = t_s;
+  current_force_ref_N_ = sp.force_N;
+  if (config_.mode == ControlMode::hybrid) {
+    hybrid_.set_pressing_force(t_s, sp.force_N, sp.ramp_s);
+  } else {
+    Vector6 goal = hybrid_.status().x_ref_ws;
+    goal(2) = config_.contact_point_ws_m.z() - sp.force_N / config_.baseline_hand_stiffness_N_m;
+    hybrid_.set_pose_target(t_s, goal, std::max(sp.ramp_s, 0.1));
+  }
+}
+
+void ContactTask::close_segment(double t_s) {
+  if (segment_open_ && !segments_.empty()) segments_.back().t1_s = t_s;
+  segment_open_ = false;
+}
+
+void ContactTask::begin_task(double t_s) {
+  enter(t_s, Phase::task, "contact detected and settled");
+  if (config_.kind == TaskKind::press) {
+    start_setpoint(t_s, 0);
+    return;
+  }
+  current_force_ref_N_ = config_.drag_force_N;
+  if (config_.mode == ControlMode::hybrid) {
+    hybrid_.set_pressing_force(t_s, config_.drag_force_N, config_.drag_force_ramp_s);
+  } else {
+    Vector6 goal = hybrid_.status().x_ref_ws;
+    goal(2) = config_.contact_point_ws_m.z() - config_.drag_force_N / config_.baseline_hand_stiffness_N_m;
+    hybrid_.set_pose_target(t_s, goal, std::max(config_.drag_force_ramp_s, 0.1));
+  }
+  stage_ = drag_ramp;
+}
+
+void ContactTask::update_task(double t_s) {
+  const double in_stage = t_s - stage_start_s_;
+  if (config_.kind == TaskKind::press) {
+    const ForceSetpoint& sp = config_.setpoints[setpoint_index_];
+    // Metric window: from the end of the ramp + 0.5 s to the next set point change (issue 6).
+    if (!segment_open_ && in_stage >= sp.ramp_s + 0.5 && segments_.size() < segments_.capacity()) {
+      segments_.push_back({sp.force_N, t_s, t_s});
+      segment_open_ = true;
+    }
+    if (segment_open_) segments_.back().t1_s = t_s;
+    if (in_stage >= sp.ramp_s + sp.hold_s) {
+      close_segment(t_s);
+      if (setpoint_index_ + 1 < config_.setpoints.size()) {
+        start_setpoint(t_s, setpoint_index_ + 1);
+      } else {
+        begin_release(t_s);
+      }
+    }
+    return;
+  }
+  switch (stage_) {
+    case drag_ramp:
+      if (in_stage >= config_.drag_force_ramp_s) {
+        stage_ = drag_settle;
+        stage_start_s_ = t_s;
+      }
+      break;
+    case drag_settle:
+      if (in_stage >= config_.drag_settle_s) {
+        Vector6 goal = hybrid_.status().x_ref_ws;
+        goal(0) += config_.drag_displacement_ws_m.x();
+        goal(1) += config_.drag_displacement_ws_m.y();
+        hybrid_.set_pose_target(t_s, goal, config_.drag_duration_s);
+        if (segments_.size() < segments_.capacity()) segments_.push_back({config_.drag_force_N, t_s, t_s});
+        segment_open_ = true;
+        stage_ = drag_move;
+        stage_start_s_ = t_s;
+      }
+      break;
+    case drag_move:
+      if (segment_open_) segments_.back().t1_s = t_s;
+      if (in_stage >= config_.drag_duration_s) {
+        close_segment(t_s);
+        stage_ = drag_hold;
+        stage_start_s_ = t_s;
+      }
+      break;
+    default:
+      if (in_stage >= config_.drag_hold_s) begin_release(t_s);
+      break;
+  }
+}
+
+void ContactTask::begin_release(double t_s) {
+  enter(t_s, Phase::release, "task complete");
+  current_force_ref_N_ = config_.release_force_N;
+  if (config_.mode == ControlMode::hybrid) {
+    hybrid_.set_pressing_force(t_s, config_.release_force_N, config_.release_ramp_s);
+  } else {
+    Vector6 goal = hybrid_.status().x_ref_ws;
+    goal(2) = config_.contact_point_ws_m.z();
+    hybrid_.set_pose_target(t_s, goal, std::max(config_.release_ramp_s, 0.1));
+  }
+}
+
+void ContactTask::begin_retreat(double t_s) {
+  enter(t_s, Phase::retreat, safe_stopped() ? safe_stop_reason_ : "contact force released");
+  current_force_ref_N_ = std::numeric_limits<double>::quiet_NaN();
+  if (hybrid_.active()) {
+    hybrid_.set_force_selection(kNoForce);
+    Vector6 goal = hybrid_.status().x_ws;
+    goal(2) += config_.retreat_height_m;
+    hybrid_.set_pose_target(t_s, goal, config_.retreat_duration_s);
+  }
+}
+
+void ContactTask::request_safe_stop(double t_s, const char* reason) {
+  if (safe_stopped() || finished_ || phase_ == Phase::done) return;
+  safe_stop_reason_ = reason;
+  current_force_ref_N_ = std::numeric_limits<double>::quiet_NaN();
+  close_segment(t_s);
+  if (hybrid_.active()) {
+    // Hold the current pose under position control on every DoF (bumpless), then retreat.
+    hybrid_.set_force_selection(kNoForce);
+    hybrid_.set_pose_target(t_s, hybrid_.status().x_ws, config_.safe_stop_hold_s + 0.05);
+  } else {
+    approach_.activate(last_measurement_);  // hold the measured joint positions
+  }
+  enter(t_s, Phase::safe_stop, reason);
+}
+
+void ContactTask::fill_status(const RobotMeasurement& measurement) {
+  model::forward_kinematics(*model_, *data_, measurement.q_msr_rad);
+  const Pose T_ws_ee = table_.pose_in_ws(model::frame_pose(*model_, *data_, palm_id_));
+  status_.phase = phase_;
+  status_.x_ws.head<3>() = T_ws_ee.translation();
+  status_.x_ws.tail<3>() = model::rotation_to_zyz(T_ws_ee.linear());
+  if (hybrid_.active()) {
+    status_.x_ref_ws = hybrid_.status().x_ref_ws;
+    status_.torque_saturated = hybrid_.status().torque_saturated;
+    status_.control_reason = hybrid_.status().reason;
+  } else {
+    model::forward_kinematics(*model_, *data_, approach_.status().q_ref_rad);
+    const Pose T_ws_ref = table_.pose_in_ws(model::frame_pose(*model_, *data_, palm_id_));
+    status_.x_ref_ws.head<3>() = T_ws_ref.translation();
+    status_.x_ref_ws.tail<3>() = model::rotation_to_zyz(T_ws_ref.linear());
+    status_.torque_saturated = approach_.status().torque_saturated;
+    status_.control_reason = approach_.status().reason;
+  }
+  status_.contact_wrench_ee_ws = compensator_->wrench_at_contact_ws(table_);
+  status_.pressing_force_N = status_.contact_wrench_ee_ws(2);
+  status_.pressing_force_ref_N = current_force_ref_N_;
+  status_.qd_estimate_rad_s = rates_.velocity();
+  status_.in_window = segment_open_;
+}
+
+const RobotCommand& ContactTask::update(double t_s, double dt_s, const RobotMeasurement& measurement) {
+  if (rates_started_) rates_.update(measurement.q_msr_rad, dt_s);
+  compensator_->compensate(measurement.q_msr_rad, rates_.velocity(), rates_.acceleration(), measurement.ft_raw_s);
+  const double pressing_N = compensator_->wrench_at_contact_ws(table_)(2);
+  const double in_phase = t_s - phase_start_s_;
+  last_t_s_ = t_s;
+
+  switch (phase_) {
+    case Phase::approach:
+      if (approach_.status().trajectory_done && t_s >= approach_end_s_ + config_.approach_settle_s) {
+        begin_contact(t_s, measurement);
+      }
+      break;
+    case Phase::contact: {
+      const bool touching = pressing_N >= config_.contact_detect_N;
+      contact_cycles_ = touching ? contact_cycles_ + 1 : 0;
+      if (config_.mode == ControlMode::position) {
+        if (in_phase >= config_.baseline_press_duration_s + config_.contact_settle_s) begin_task(t_s);
+      } else if (contact_cycles_ >= config_.contact_detect_cycles && stage_ == 0) {
+        stage_ = 1;
+        stage_start_s_ = t_s;
+      } else if (stage_ == 1 && t_s - stage_start_s_ >= config_.contact_settle_s) {
+        begin_task(t_s);
+      } else if (stage_ == 0 && in_phase >= config_.contact_timeout_s) {
+        request_safe_stop(t_s, "no contact before the contact timeout");
+      }
+      break;
+    }
+    case Phase::task:
+      update_task(t_s);
+      break;
+    case Phase::release:
+      if (in_phase >= config_.release_ramp_s) begin_retreat(t_s);
+      break;
+    case Phase::retreat:
+      if (in_phase >= config_.retreat_duration_s) {
+        enter(t_s, Phase::done, safe_stopped() ? "safe stop complete" : "retreat complete");
+        finished_ = true;
+      }
+      break;
+    case Phase::safe_stop:
+      if (in_phase >= config_.safe_stop_hold_s) {
+        if (hybrid_.active()) {
+          begin_retreat(t_s);
+        } else {
+          enter(t_s, Phase::done, "safe stop complete");
+          finished_ = true;
+        }
+      }
+      break;
+    case Phase::done:
+      break;
+  }
+
+  last_measurement_ = measurement;
+  const RobotCommand& command = hybrid_.active()
+                                    ? hybrid_.update(t_s, dt_s, measurement, compensator_->contact_wrench_s())
+                                    : approach_.update(t_s, dt_s, measurement);
+  command_ = command;
+  fill_status(measurement);
+  return command_;
+}
+
+}  // namespace hfpc::task

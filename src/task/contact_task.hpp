@@ -1,0 +1,170 @@
+#pragma once
+// One scenario's phase machine (report section 1.2 and 6): approach with the joint-space controller to a
+// pre-contact pose above the object, contact with the hybrid controller and a small force reference until the
+// compensated F/T signal shows contact, the task (force set points, or a drag: quintic x/y motion while
+// regulating F_z), release and retreat. Transitions are automatic (contact detection, trajectory completion,
+// timeouts) and each is recorded with its time and reason. A safe stop can be requested at any cycle.
+//
+// update() allocates nothing: every plan it makes is a polynomial re-plan; the IK of the approach goal is solved
+// in start(). Forces are magnitudes pressed onto the surface (positive = pushing down).
+#include <limits>
+#include <vector>
+
+#include "control/approach_controller.hpp"
+#include "control/filters.hpp"
+#include "control/hybrid_controller.hpp"
+#include "model/kinematics.hpp"
+#include "model/table_frame.hpp"
+#include "sensing/compensation.hpp"
+#include "task/phase.hpp"
+
+namespace hfpc::task {
+
+enum class TaskKind { press, drag };
+/// hybrid: the report's controller. position: the baseline the report argues against, every DoF of the same
+/// operational-space controller position-controlled and stiff, z driven to where the force would be right if the
+/// world were as believed.
+enum class ControlMode { hybrid, position };
+
+struct ForceSetpoint {
+  double force_N = 1.0;  ///< pressing force (> 0 pushes down)
+  double ramp_s = 1.0;   ///< cubic ramp from the previous set point
+  double hold_s = 2.0;   ///< hold after the ramp
+};
+
+struct ContactTaskConfig {
+  TaskKind kind = TaskKind::drag;
+  ControlMode mode = ControlMode::hybrid;
+
+  /// Where the palm touches the object, in {ws}: x, y on the object and the believed height of its top.
+  Vector3 contact_point_ws_m = Vector3::Zero();
+  /// ZYZ psi of the palm-down attitude (psi, pi/2, 0): the heading of the hand's long axis on the table.
+  double hand_heading_rad = -1.5707963267948966;
+  double hover_height_m = 0.03;  ///< pre-contact pose: palm this far above the contact point
+  double approach_duration_s = 3.0;
+  double approach_settle_s = 0.5;
+
+  double contact_force_N = 1.0;  ///< report 6.2: about 1 N until contact
+  double contact_force_ramp_s = 0.3;
+  double contact_detect_N = 0.5;  ///< compensated pressing force that counts as contact
+  int contact_detect_cycles = 5;  ///< ... for this many consecutive cycles
+  double contact_timeout_s = 5.0;
+  double contact_settle_s = 1.0;  ///< after contact, before the task
+
+  std::vector<ForceSetpoint> setpoints;  ///< press: the set points after contact
+
+  double drag_force_N = 3.0;
+  double drag_force_ramp_s = 1.0;
+  double drag_settle_s = 1.0;
+  Eigen::Vector2d drag_displacement_ws_m = Eigen::Vector2d(0.15, 0.0);
+  double drag_duration_s = 5.0;
+  double drag_hold_s = 0.5;
+
+  double release_force_N = 0.3;
+  double release_ramp_s = 0.5;
+  double retreat_height_m = 0.08;
+  double retreat_duration_s = 1.5;
+  double safe_stop_hold_s = 0.3;  ///< hold (position control, damping) before the safe-stop retreat
+
+  double baseline_hand_stiffness_N_m = 1500.0;  ///< position mode: stiffness the controller believes
+  double baseline_press_duration_s = 2.0;       ///< position mode: quintic from hover to the pressing depth
+  control::HybridGains baseline_gains{};        ///< position mode: gains of all six DoFs
+
+  double velocity_smoothing_alpha = 0.2;  ///< joint rate estimates for compensation (report 6.1.2)
+  control::HybridControllerConfig hybrid{};
+  control::ApproachControllerConfig approach{};
+
+  /// Throws std::invalid_argument naming the field and its range.
+  void validate() const;
+};
+
+/// A metric window: one force set point held (press) or the drag motion.
+struct ForceSegment {
+  double setpoint_N = 0.0;
+  double t0_s = 0.0;
+  double t1_s = 0.0;
+};
+
+/// What the task did this cycle, for logs and metrics.
+struct TaskStatus {
+  Phase phase = Phase::approach;
+  Vector6 x_ws = Vector6::Zero();                ///< palm E in {ws}: position and ZYZ
+  Vector6 x_ref_ws = Vector6::Zero();            ///< its reference (from the active controller)
+  Wrench contact_wrench_ee_ws = Wrench::Zero();  ///< compensated, environment on hand, at E in {ws}
+  double pressing_force_N = 0.0;                 ///< compensated force pressed down on the surface
+  double pressing_force_ref_N = std::numeric_limits<double>::quiet_NaN();  ///< NaN where force is not controlled
+  JointVector qd_estimate_rad_s = JointVector::Zero();
+  bool in_window = false;  ///< inside a metric window
+  bool torque_saturated = false;
+  control::ControlReason control_reason = control::ControlReason::ok;
+};
+
+class ContactTask {
+ public:
+  /// Configuration time: validates, configures the controllers and the compensator. The model outlives the task.
+  void configure(const model::RobotModel& model, const ContactTaskConfig& config,
+                 const sensing::PayloadParameters& payload);
+  /// Configuration time: solves the IK of the pre-contact pose from the measured q and starts the approach.
+  control::Outcome start(double t_s, const RobotMeasurement& measurement);
+  const RobotCommand& update(double t_s, double dt_s, const RobotMeasurement& measurement);
+  /// Hold the current pose, relieve the contact force and retreat (supervisor, SIGINT). reason: static string.
+  void request_safe_stop(double t_s, const char* reason);
+
+  Phase phase() const { return phase_; }
+  /// Done, or the safe stop has finished its retreat.
+  bool finished() const { return finished_; }
+  bool safe_stopped() const { return safe_stop_reason_ != nullptr; }
+  const char* safe_stop_reason() const { return safe_stop_reason_; }
+  const TaskStatus& status() const { return status_; }
+  const std::vector<PhaseEvent>& events() const { return events_; }
+  const std::vector<ForceSegment>& segments() const { return segments_; }
+  /// The pre-contact and contact poses of E in {ws} ([r; ZYZ]).
+  const Vector6& hover_pose_ws() const { return hover_ws_; }
+  const control::HybridController& hybrid() const { return hybrid_; }
+  const control::ApproachController& approach() const { return approach_; }
+  const sensing::WrenchCompensator& compensator() const { return *compensator_; }
+
+ private:
+  void enter(double t_s, Phase to, const char* reason);
+  void begin_contact(double t_s, const RobotMeasurement& measurement);
+  void begin_task(double t_s);
+  void update_task(double t_s);
+  void begin_release(double t_s);
+  void begin_retreat(double t_s);
+  void start_setpoint(double t_s, std::size_t index);
+  void close_segment(double t_s);
+  void fill_status(const RobotMeasurement& measurement);
+
+  const model::RobotModel* model_ = nullptr;
+  ContactTaskConfig config_;
+  model::TableFrame table_;
+  model::FrameId palm_id_ = 0;
+  std::unique_ptr<model::RobotData> data_;
+  std::unique_ptr<sensing::WrenchCompensator> compensator_;
+  control::ExponentialRateEstimator<kNumJoints> rates_;
+  control::ApproachController approach_;
+  control::HybridController hybrid_;
+  Vector6 hover_ws_ = Vector6::Zero();
+  Pose T_b_ee_hover_ = Pose::Identity();
+
+  Phase phase_ = Phase::approach;
+  double phase_start_s_ = 0.0;
+  double approach_end_s_ = 0.0;
+  RobotMeasurement last_measurement_;
+  double stage_start_s_ = 0.0;
+  int stage_ = 0;
+  std::size_t setpoint_index_ = 0;
+  int contact_cycles_ = 0;
+  bool rates_started_ = false;
+  bool finished_ = false;
+  bool segment_open_ = false;
+  double last_t_s_ = 0.0;
+  double current_force_ref_N_ = std::numeric_limits<double>::quiet_NaN();
+  const char* safe_stop_reason_ = nullptr;
+  std::vector<PhaseEvent> events_;
+  std::vector<ForceSegment> segments_;
+  TaskStatus status_;
+  RobotCommand command_;
+};
+
+}  // namespace hfpc::task

@@ -1,0 +1,19 @@
+#pragma once
+// Task phases (report section 1.2: approach -> contact -> the task, then release and retreat) and the record of
+// each transition: its time and a reason that is a static string (nothing is allocated when a phase changes).
+#include <cstdint>
+
+namespace hfpc::task {
+
+enum class Phase : std::uint8_t { approach, contact, task, release, retreat, done, safe_stop };
+
+const char* to_string(Phase phase);
+
+struct PhaseEvent {
+  double t_s = 0.0;
+  Phase from = Phase::approach;
+  Phase to = Phase::approach;
+  const char* reason = "";
+};
+
+}  // namespace hfpc::task
