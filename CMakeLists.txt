@@ -11,6 +11,7 @@ endif()
 
 option(HFPC_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(HFPC_BUILD_BENCH "Build the Google Benchmark binaries" ON)
+option(HFPC_BUILD_FUZZERS "Build the libFuzzer targets in fuzz/ (needs clang; see scripts/fuzz)" OFF)
 
 # Dependencies: Debian 12 packages only (see README, "Dependencies").
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
@@ -53,4 +54,7 @@ endif()
 if(HFPC_BUILD_BENCH)
   find_package(benchmark REQUIRED)
   add_subdirectory(bench)
+endif()
+if(HFPC_BUILD_FUZZERS)
+  add_subdirectory(fuzz)
 endif()
