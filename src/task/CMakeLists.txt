@@ -1,3 +1,3 @@
-add_library(hfpc_task phase.cpp contact_task.cpp calibration_task.cpp)
+add_library(hfpc_task phase.cpp contact_task.cpp calibration_task.cpp supervisor.cpp)
 target_include_directories(hfpc_task PUBLIC ${HFPC_SOURCE_DIR}/src)
 target_link_libraries(hfpc_task PUBLIC hfpc_control hfpc_sensing hfpc_model PRIVATE hfpc_warnings)

@@ -1,0 +1,271 @@
+#include "task/supervisor.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+
+namespace hfpc::task {
+namespace {
+
+void require(bool ok, const std::string& name, const std::string& allowed, double value) {
+  if (!ok) {
+    std::ostringstream msg;
+    msg << "task::SupervisorConfig: " << name << " = " << value << " is invalid; allowed: " << allowed;
+    throw std::invalid_argument(msg.str());
+  }
+}
+
+SupervisorVerdict fault(FaultCode code, int joint, double value, double limit) {
+  return SupervisorVerdict{code, to_string(code), joint, value, limit};
+}
+
+template <int N>
+bool all_finite(const Eigen::Matrix<double, N, 1>& v) {
+  return v.array().isFinite().all();
+}
+
+/// Bit-identical comparison (a noisy reading never repeats exactly; NaN never equals itself and is reported
+/// separately).
+bool identical(const Wrench& a, const Wrench& b) {
+  for (int i = 0; i < 6; ++i) {
+    if (a[i] != b[i]) return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+const char* to_string(FaultCode code) {
+  switch (code) {
+    case FaultCode::none:
+      return "ok";
+    case FaultCode::contact_force:
+      return "contact force above the safety limit";
+    case FaultCode::joint_torque:
+      return "joint torque near its limit";
+    case FaultCode::robot_saturation:
+      return "the robot clipped the command at a joint torque limit";
+    case FaultCode::torque_rate:
+      return "joint torque command changes too fast";
+    case FaultCode::joint_position:
+      return "joint position inside the limit margin";
+    case FaultCode::joint_velocity:
+      return "joint velocity above the limit";
+    case FaultCode::workspace:
+      return "palm outside the workspace box";
+    case FaultCode::zyz_singularity:
+      return "ZYZ singularity of the palm attitude";
+    case FaultCode::lambda_singular:
+      return "operational-space inertia Lambda near singular";
+    case FaultCode::controller_non_finite:
+      return "controller reports a non-finite value";
+    case FaultCode::non_finite_joint:
+      return "non-finite joint measurement";
+    case FaultCode::non_finite_ft:
+      return "non-finite F/T reading";
+    case FaultCode::non_finite_command:
+      return "non-finite torque command";
+    case FaultCode::stale_ft:
+      return "stale F/T reading";
+    case FaultCode::stale_joint:
+      return "stale joint measurement";
+    case FaultCode::watchdog:
+      return "watchdog: missed or late control cycle";
+  }
+  return "unknown fault";
+}
+
+void SupervisorConfig::validate() const {
+  require(std::isfinite(contact_force_factor) && contact_force_factor >= 1.0, "contact_force_factor", "finite and >= 1",
+          contact_force_factor);
+  require(std::isfinite(contact_force_floor_N) && contact_force_floor_N > 0.0, "contact_force_floor_N",
+          "finite and > 0 N", contact_force_floor_N);
+  require(std::isfinite(torque_limit_fraction) && torque_limit_fraction > 0.0 && torque_limit_fraction <= 1.0,
+          "torque_limit_fraction", "(0, 1]", torque_limit_fraction);
+  require(std::isfinite(torque_rate_limit_per_s), "torque_rate_limit_per_s", "finite (<= 0: off)",
+          torque_rate_limit_per_s);
+  require(
+      std::isfinite(joint_position_margin_rad) && joint_position_margin_rad >= 0.0 && joint_position_margin_rad < 0.5,
+      "joint_position_margin_rad", "[0, 0.5) rad", joint_position_margin_rad);
+  require(std::isfinite(velocity_limit_fraction) && velocity_limit_fraction > 0.0 && velocity_limit_fraction <= 1.0,
+          "velocity_limit_fraction", "(0, 1]", velocity_limit_fraction);
+  constexpr const char* kMinNames[3] = {"workspace_min_ws_m[0]", "workspace_min_ws_m[1]", "workspace_min_ws_m[2]"};
+  constexpr const char* kMaxNames[3] = {"workspace_max_ws_m[0]", "workspace_max_ws_m[1]", "workspace_max_ws_m[2]"};
+  for (int i = 0; i < 3; ++i) {
+    require(std::isfinite(workspace_min_ws_m[i]), kMinNames[i], "finite", workspace_min_ws_m[i]);
+    require(std::isfinite(workspace_max_ws_m[i]) && workspace_max_ws_m[i] > workspace_min_ws_m[i], kMaxNames[i],
+            std::string("finite and > ") + kMinNames[i], workspace_max_ws_m[i]);
+  }
+  require(ft_stale_cycles >= 0 && ft_stale_cycles != 1, "ft_stale_cycles", "0 (off) or >= 2", ft_stale_cycles);
+  require(std::isfinite(watchdog_factor) && watchdog_factor > 1.0, "watchdog_factor", "finite and > 1",
+          watchdog_factor);
+  require(std::isfinite(ft_spike_force_N) && ft_spike_force_N > 0.0, "ft_spike_force_N", "finite and > 0 N",
+          ft_spike_force_N);
+  require(std::isfinite(ft_spike_torque_Nm) && ft_spike_torque_Nm > 0.0, "ft_spike_torque_Nm", "finite and > 0 Nm",
+          ft_spike_torque_Nm);
+}
+
+void Supervisor::configure(const model::RobotModel& model, const SupervisorConfig& config) {
+  config.validate();
+  model_ = &model;
+  config_ = config;
+  reset();
+}
+
+void Supervisor::reset() {
+  have_previous_ = false;
+  ft_repeat_count_ = 0;
+  ft_started_ = false;
+  ft_pending_outlier_ = false;
+  rejected_ft_samples_ = 0;
+  first_fault_ = SupervisorVerdict{};
+  first_fault_time_s_ = std::numeric_limits<double>::quiet_NaN();
+}
+
+SupervisorVerdict Supervisor::check(double t_s, double dt_s, const RobotMeasurement& raw, const TaskStatus& status,
+                                    const RobotCommand& command) {
+  if (model_ == nullptr) return fault(FaultCode::controller_non_finite, -1, 0.0, 0.0);
+  // Stale F/T: count consecutive bit-identical raw readings.
+  ft_repeat_count_ = have_previous_ && identical(raw.ft_raw_s, previous_ft_) ? ft_repeat_count_ + 1 : 0;
+  const SupervisorVerdict verdict = evaluate(dt_s, raw, status, command);
+  remember(raw, command);
+  if (!verdict.ok() && first_fault_.ok()) {
+    first_fault_ = verdict;
+    first_fault_time_s_ = t_s;
+  }
+  return verdict;
+}
+
+void Supervisor::remember(const RobotMeasurement& raw, const RobotCommand& command) {
+  have_previous_ = true;
+  previous_cycle_ = raw.cycle;
+  previous_time_s_ = raw.time_s;
+  previous_ft_ = raw.ft_raw_s;
+  previous_tau_add_Nm_ = command.tau_add_Nm;
+}
+
+SupervisorVerdict Supervisor::evaluate(double dt_s, const RobotMeasurement& raw, const TaskStatus& status,
+                                       const RobotCommand& command) const {
+  const model::JointLimits& lim = model_->limits();
+
+  // Signals first: a limit check on corrupt data means nothing.
+  if (!std::isfinite(raw.time_s)) return fault(FaultCode::non_finite_joint, -1, raw.time_s, 0.0);
+  for (int i = 0; i < kNumJoints; ++i) {
+    if (!std::isfinite(raw.q_msr_rad[i])) return fault(FaultCode::non_finite_joint, i, raw.q_msr_rad[i], 0.0);
+    if (!std::isfinite(raw.tau_msr_Nm[i])) return fault(FaultCode::non_finite_joint, i, raw.tau_msr_Nm[i], 0.0);
+  }
+  if (!all_finite(raw.ft_raw_s)) return fault(FaultCode::non_finite_ft, -1, 0.0, 0.0);
+  for (int i = 0; i < kNumJoints; ++i) {
+    if (!std::isfinite(command.tau_add_Nm[i]))
+      return fault(FaultCode::non_finite_command, i, command.tau_add_Nm[i], 0.0);
+  }
+  if (have_previous_) {
+    if (raw.cycle == previous_cycle_ || !(raw.time_s > previous_time_s_)) {
+      return fault(FaultCode::stale_joint, -1, raw.time_s - previous_time_s_, 0.0);
+    }
+    const double gap_s = raw.time_s - previous_time_s_;
+    const double max_gap_s = config_.watchdog_factor * dt_s;
+    if (gap_s > max_gap_s) return fault(FaultCode::watchdog, -1, gap_s, max_gap_s);
+    if (raw.cycle > previous_cycle_ + 1) {
+      return fault(FaultCode::watchdog, -1, static_cast<double>(raw.cycle - previous_cycle_) * dt_s, max_gap_s);
+    }
+  }
+  if (config_.ft_stale_cycles > 0 && ft_repeat_count_ + 1 >= config_.ft_stale_cycles) {
+    return fault(FaultCode::stale_ft, -1, ft_repeat_count_ + 1, config_.ft_stale_cycles);
+  }
+
+  // What the controller reports.
+  switch (status.control_reason) {
+    case control::ControlReason::zyz_singularity:
+      return fault(FaultCode::zyz_singularity, -1, status.x_ws[4], 0.0);
+    case control::ControlReason::lambda_singular:
+      return fault(FaultCode::lambda_singular, -1, 0.0, 0.0);
+    case control::ControlReason::non_finite:
+      return fault(FaultCode::controller_non_finite, -1, 0.0, 0.0);
+    default:
+      break;
+  }
+
+  // Contact force.
+  const double force_N = std::max(std::abs(status.pressing_force_N), status.contact_wrench_ee_ws.head<3>().norm());
+  const double ref_N = status.pressing_force_ref_N;
+  const double force_limit_N =
+      std::isfinite(ref_N) ? std::max(config_.contact_force_factor * std::abs(ref_N), config_.contact_force_floor_N)
+                           : config_.contact_force_floor_N;
+  if (!(force_N <= force_limit_N)) return fault(FaultCode::contact_force, -1, force_N, force_limit_N);
+
+  // Joints: torque, saturation, torque rate, position margin, velocity.
+  for (int i = 0; i < kNumJoints; ++i) {
+    const double torque_limit_Nm = config_.torque_limit_fraction * lim.torque_max_Nm[i];
+    if (std::abs(raw.tau_msr_Nm[i]) > torque_limit_Nm)
+      return fault(FaultCode::joint_torque, i, raw.tau_msr_Nm[i], torque_limit_Nm);
+  }
+  if (config_.abort_on_robot_saturation && raw.torque_saturated) {
+    return fault(FaultCode::robot_saturation, -1, 0.0, 0.0);
+  }
+  if (have_previous_ && config_.torque_rate_limit_per_s > 0.0 && dt_s > 0.0) {
+    for (int i = 0; i < kNumJoints; ++i) {
+      const double rate_Nm_s = (command.tau_add_Nm[i] - previous_tau_add_Nm_[i]) / dt_s;
+      const double rate_limit_Nm_s = config_.torque_rate_limit_per_s * lim.torque_max_Nm[i];
+      if (std::abs(rate_Nm_s) > rate_limit_Nm_s) return fault(FaultCode::torque_rate, i, rate_Nm_s, rate_limit_Nm_s);
+    }
+  }
+  for (int i = 0; i < kNumJoints; ++i) {
+    const double q = raw.q_msr_rad[i];
+    const double low = lim.position_min_rad[i] + config_.joint_position_margin_rad;
+    const double high = lim.position_max_rad[i] - config_.joint_position_margin_rad;
+    if (q < low) return fault(FaultCode::joint_position, i, q, low);
+    if (q > high) return fault(FaultCode::joint_position, i, q, high);
+  }
+  for (int i = 0; i < kNumJoints; ++i) {
+    const double qd = status.qd_estimate_rad_s[i];
+    const double qd_limit = config_.velocity_limit_fraction * lim.velocity_max_rad_s[i];
+    if (!(std::abs(qd) <= qd_limit)) return fault(FaultCode::joint_velocity, i, qd, qd_limit);
+  }
+
+  // Workspace box of the palm in {ws}.
+  if (!(config_.workspace_after_approach_only && status.phase == Phase::approach)) {
+    for (int a = 0; a < 3; ++a) {
+      const double p = status.x_ws[a];
+      if (!(p >= config_.workspace_min_ws_m[a]))
+        return fault(FaultCode::workspace, a, p, config_.workspace_min_ws_m[a]);
+      if (!(p <= config_.workspace_max_ws_m[a]))
+        return fault(FaultCode::workspace, a, p, config_.workspace_max_ws_m[a]);
+    }
+  }
+  return SupervisorVerdict{};
+}
+
+const Wrench& Supervisor::filter_ft(const Wrench& raw_s) {
+  if (!all_finite(raw_s)) {
+    ++rejected_ft_samples_;
+    return ft_accepted_;
+  }
+  if (!ft_started_) {
+    ft_started_ = true;
+    ft_accepted_ = raw_s;
+    return ft_accepted_;
+  }
+  const auto near = [this](const Wrench& a, const Wrench& b) {
+    return (a.head<3>() - b.head<3>()).norm() <= config_.ft_spike_force_N &&
+           (a.tail<3>() - b.tail<3>()).norm() <= config_.ft_spike_torque_Nm;
+  };
+  if (near(raw_s, ft_accepted_)) {
+    ft_pending_outlier_ = false;
+    ft_accepted_ = raw_s;
+  } else if (ft_pending_outlier_ && near(raw_s, ft_outlier_)) {
+    // The second sample in a row away from the accepted value and near the first: a real step.
+    ft_pending_outlier_ = false;
+    ft_accepted_ = raw_s;
+  } else {
+    ft_pending_outlier_ = true;
+    ft_outlier_ = raw_s;
+    ++rejected_ft_samples_;
+  }
+  return ft_accepted_;
+}
+
+}  // namespace hfpc::task

@@ -1,0 +1,132 @@
+#pragma once
+// The safety supervisor (issue 7): one allocation-free check per control cycle of the measurement, the task's
+// status and the command about to be sent, against the safety limits (contact force, joint torque and torque
+// rate, joint position margins, joint velocities, a workspace box of the palm in {ws}, the ZYZ singularity and a
+// near-singular Lambda as the controller reports them) and the health of the signals (non-finite or stale joint
+// and F/T data, missed or late cycles). It only judges: the caller reacts to a fault (ContactTask::
+// request_safe_stop). filter_ft() rejects single-sample F/T outliers before the task sees the reading.
+//
+// Per cycle:  raw = robot.measure();  m = raw;  m.ft_raw_s = supervisor.filter_ft(raw.ft_raw_s);
+//             cmd = task.update(t, dt, m);  verdict = supervisor.check(t, dt, raw, task.status(), cmd);
+// check() sees the raw reading (so NaN and stale F/T data are reported), the task only the filtered one.
+#include <cstdint>
+
+#include "control/status.hpp"
+#include "model/robot_io.hpp"
+#include "model/robot_model.hpp"
+#include "task/contact_task.hpp"
+
+namespace hfpc::task {
+
+enum class FaultCode {
+  none,
+  contact_force,          ///< compensated contact force above max(factor x set point, floor)
+  joint_torque,           ///< measured joint torque above the fraction of the model's torque limit
+  robot_saturation,       ///< the robot clipped the last command at a torque limit
+  torque_rate,            ///< the commanded torque changes faster than the allowed rate
+  joint_position,         ///< a joint closer to its position limit than the margin
+  joint_velocity,         ///< a joint rate estimate above the fraction of the model's velocity limit
+  workspace,              ///< the palm E left the workspace box in {ws}
+  zyz_singularity,        ///< the controller reports the ZYZ singularity (sin theta ~ 0)
+  lambda_singular,        ///< the controller reports a near-singular Lambda
+  controller_non_finite,  ///< the controller reports NaN/inf in its inputs or output
+  non_finite_joint,       ///< NaN/inf in q_msr or tau_msr
+  non_finite_ft,          ///< NaN/inf in the raw F/T reading
+  non_finite_command,     ///< NaN/inf in the command about to be sent
+  stale_ft,               ///< the raw F/T reading repeated bit for bit for ft_stale_cycles cycles
+  stale_joint,            ///< the measurement's cycle counter or time stamp did not advance
+  watchdog,               ///< a gap of more than watchdog_factor x dt between time stamps (missed or late cycle)
+};
+
+const char* to_string(FaultCode code);
+
+struct SupervisorVerdict {
+  FaultCode code = FaultCode::none;
+  const char* reason = "ok";  ///< static string: never freed, safe to keep
+  int joint = -1;             ///< the joint concerned, or -1
+  double value = 0.0;         ///< the offending value (N, Nm, Nm/s, rad, rad/s, m or s)
+  double limit = 0.0;         ///< the limit it crossed, same unit
+  bool ok() const { return code == FaultCode::none; }
+};
+
+struct SupervisorConfig {
+  /// Contact force limit: max(contact_force_factor x set point, contact_force_floor_N); the set point is
+  /// TaskStatus::pressing_force_ref_N, where it is NaN the floor alone applies. The force checked is the larger
+  /// of |pressing force| and the norm of the compensated contact force.
+  double contact_force_factor = 3.0;
+  double contact_force_floor_N = 15.0;
+  /// |tau_msr| above this fraction of the model's torque limit trips.
+  double torque_limit_fraction = 0.95;
+  /// The robot's torque saturation flag trips.
+  bool abort_on_robot_saturation = true;
+  /// |d tau_add / dt| above this many times the model's torque limit per second trips (25: the wrist's 38 Nm
+  /// limit allows 2.85 Nm per 3 ms cycle). <= 0: off.
+  double torque_rate_limit_per_s = 25.0;
+  /// Joints must stay this far inside their position limits.
+  double joint_position_margin_rad = 0.035;
+  /// |qd estimate| above this fraction of the model's velocity limit trips.
+  double velocity_limit_fraction = 0.9;
+  /// Workspace box of the palm E in {ws} (the table frame), m.
+  Vector3 workspace_min_ws_m = Vector3(-0.45, -0.6, -0.05);
+  Vector3 workspace_max_ws_m = Vector3(0.75, 0.6, 1.0);
+  /// Check the box only once the hybrid phases begin (the approach starts wherever the robot is).
+  bool workspace_after_approach_only = true;
+  /// Stale F/T: the raw reading bit-identical for this many consecutive cycles. A noisy sensor never repeats
+  /// exactly; set 0 (off) for a noise-free or quantised sensor.
+  int ft_stale_cycles = 5;
+  /// Watchdog: a time stamp gap above watchdog_factor x dt is a missed or late cycle.
+  double watchdog_factor = 1.5;
+  /// filter_ft: a sample whose force (torque) differs from the last accepted one by more than this is an
+  /// outlier and replaced by the last accepted sample; a second sample in a row near the outlier is accepted.
+  double ft_spike_force_N = 5.0;
+  double ft_spike_torque_Nm = 0.5;
+
+  /// Throws std::invalid_argument naming the field and its range.
+  void validate() const;
+};
+
+class Supervisor {
+ public:
+  /// Configuration time: validates and takes the limits from the model. The model outlives the supervisor.
+  void configure(const model::RobotModel& model, const SupervisorConfig& config);
+  /// Forget the history (first cycle, stale counters, spike filter, latched fault).
+  void reset();
+  /// One cycle's verdict. Allocation-free, never throws. The first fault is latched (first_fault()).
+  SupervisorVerdict check(double t_s, double dt_s, const RobotMeasurement& raw, const TaskStatus& status,
+                          const RobotCommand& command);
+  /// Single-sample outlier rejection of the raw F/T reading; non-finite samples are never accepted.
+  const Wrench& filter_ft(const Wrench& raw_s);
+  /// Number of samples filter_ft replaced.
+  std::uint64_t rejected_ft_samples() const { return rejected_ft_samples_; }
+
+  bool faulted() const { return !first_fault_.ok(); }
+  const SupervisorVerdict& first_fault() const { return first_fault_; }
+  /// Time (t_s of check) of the first fault; NaN before.
+  double first_fault_time_s() const { return first_fault_time_s_; }
+  const SupervisorConfig& config() const { return config_; }
+
+ private:
+  SupervisorVerdict evaluate(double dt_s, const RobotMeasurement& raw, const TaskStatus& status,
+                             const RobotCommand& command) const;
+  void remember(const RobotMeasurement& raw, const RobotCommand& command);
+
+  const model::RobotModel* model_ = nullptr;
+  SupervisorConfig config_;
+  bool have_previous_ = false;
+  std::uint64_t previous_cycle_ = 0;
+  double previous_time_s_ = 0.0;
+  Wrench previous_ft_ = Wrench::Zero();
+  JointVector previous_tau_add_Nm_ = JointVector::Zero();
+  int ft_repeat_count_ = 0;
+
+  bool ft_started_ = false;
+  bool ft_pending_outlier_ = false;
+  Wrench ft_accepted_ = Wrench::Zero();
+  Wrench ft_outlier_ = Wrench::Zero();
+  std::uint64_t rejected_ft_samples_ = 0;
+
+  SupervisorVerdict first_fault_;
+  double first_fault_time_s_ = 0.0;
+};
+
+}  // namespace hfpc::task
