@@ -1,0 +1,93 @@
+#pragma once
+// Closed-loop rig of the control layer in the MuJoCo world (issue 4, "Tests, closed loop in the simulator"):
+// sim::SimulatedRobot behind its FRI-like interface, the F/T reading compensated by sensing::WrenchCompensator
+// with the URDF payload, the controllers fed q only (they estimate their own joint rates).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+#include <stdexcept>
+#include <string>
+
+#include "control/filters.hpp"
+#include "model/kinematics.hpp"
+#include "model/zyz.hpp"
+#include "sensing/compensation.hpp"
+#include "sim/palm_down_ik.hpp"
+#include "sim/simulated_robot.hpp"
+
+namespace hfpc::control_sim {
+
+inline constexpr double kDeg = std::numbers::pi / 180.0;
+/// Palm-down yaw of the working pose in sim::palm_down_rotation_ws (z_ee = -(cos yaw, sin yaw, 0), so ZYZ
+/// psi = yaw + pi = 2.1416): the orientation of the working seed below.
+inline constexpr double kWorkingYaw_rad = -1.0;
+
+/// A seed >= 0.66 rad from every joint limit that converges to palm-down poses near {ws} with kWorkingYaw_rad.
+inline JointVector working_seed() {
+  JointVector q;
+  q << 0.53, 1.13, -0.25, -1.41, -1.57, 1.30, -0.60;
+  return q;
+}
+
+/// The default world; sensor noise off unless asked for.
+inline sim::WorldConfig world_config(bool sensor_noise) {
+  sim::WorldConfig config;
+  config.urdf_path = std::string(HFPC_SOURCE_DIR) + "/models/lwr4plus.urdf";
+  if (!sensor_noise) {
+    config.ft.force_noise_sigma_N.setZero();
+    config.ft.torque_noise_sigma_Nm.setZero();
+  }
+  return config;
+}
+
+/// The payload past S as the URDF describes it. No offset: after reset() the simulated sensor has none.
+inline sensing::PayloadParameters urdf_payload(const model::RobotModel& model) {
+  const model::BodyInertia hand = model.inertia_past_frame(model.frame_id("ft_sensor"));
+  sensing::PayloadParameters payload;
+  payload.mass_kg = hand.mass_kg;
+  payload.com_m = hand.com_m;
+  payload.inertia_com_kgm2 = hand.inertia_com_kgm2;
+  return payload;
+}
+
+/// Palm-down q with E at p_ee_ws, kWorkingYaw_rad, from the working seed; throws if the IK does not converge.
+inline JointVector palm_down_q(const sim::SimulatedRobot& robot, const Vector3& p_ee_ws) {
+  const auto q = sim::palm_down_configuration(robot.believed_model(), robot.table_frame(), p_ee_ws, kWorkingYaw_rad,
+                                              working_seed());
+  if (!q) throw std::runtime_error("palm_down_q: no palm-down configuration at the requested point");
+  return *q;
+}
+
+/// True pose of frame `name` in {ws} at the true joint angles (evaluation only).
+inline Pose true_pose_ws(const sim::SimulatedRobot& robot, model::RobotData& data, const std::string& name) {
+  const model::RobotModel& model = robot.believed_model();
+  model::forward_kinematics(model, data, robot.ground_truth().q_rad);
+  return robot.table_frame().pose_in_ws(model::frame_pose(model, data, model.frame_id(name)));
+}
+
+/// Rotation angle between two orientations.
+inline double rotation_angle_rad(const Matrix3& R_a, const Matrix3& R_b) {
+  return Eigen::AngleAxisd(R_a.transpose() * R_b).angle();
+}
+
+/// The sensing chain of one cycle: joint rates from q by the report's smoothing (6.1.2), then eqs. 20-24.
+class SensingChain {
+ public:
+  SensingChain(const model::RobotModel& model, double alpha)
+      : compensator_(model, urdf_payload(model)), rates_(alpha) {}
+  void reset(const JointVector& q) { rates_.reset(q); }
+  /// Contact wrench (environment on hand) at S in {s}.
+  const Wrench& update(const RobotMeasurement& measurement, double dt_s) {
+    rates_.update(measurement.q_msr_rad, dt_s);
+    return compensator_.compensate(measurement.q_msr_rad, rates_.velocity(), rates_.acceleration(),
+                                   measurement.ft_raw_s);
+  }
+  const sensing::WrenchCompensator& compensator() const { return compensator_; }
+
+ private:
+  sensing::WrenchCompensator compensator_;
+  control::ExponentialRateEstimator<kNumJoints> rates_;
+};
+
+}  // namespace hfpc::control_sim

@@ -1,0 +1,218 @@
+// HybridController closed loop in the MuJoCo world (issue 4): free-space regulation, an internal-motion
+// disturbance on the elbow, pressing the flat table at 3 N without and with sensor noise.
+#include <mujoco/mujoco.h>
+
+#include <Eigen/LU>
+#include <algorithm>
+#include <cstdio>
+
+#include "control/hybrid_controller.hpp"
+#include "control_sim_rig.hpp"
+
+namespace hfpc::control_sim {
+namespace {
+
+/// One simulated robot driven by the hybrid controller through the FRI-like interface.
+class HybridRig {
+ public:
+  HybridRig(const sim::WorldConfig& world, const Vector3& p_start_ws, const control::HybridControllerConfig& config)
+      : robot_(world),
+        data_(robot_.believed_model()),
+        sensing_(robot_.believed_model(), config.velocity_smoothing_alpha) {
+    const JointVector q0 = palm_down_q(robot_, p_start_ws);
+    robot_.reset(q0);
+    sensing_.reset(q0);
+    controller_.configure(robot_.believed_model(), config);
+    const RobotMeasurement measurement = robot_.measure();
+    const control::Outcome activated =
+        controller_.activate(measurement, sensing_.update(measurement, world.control_period_s));
+    if (!activated.ok) throw std::runtime_error("HybridRig: activation refused: " + activated.message);
+  }
+
+  /// One control cycle; returns the measurement the controller saw.
+  RobotMeasurement cycle() {
+    const RobotMeasurement measurement = robot_.measure();
+    const double dt = dt_s();
+    const Wrench& contact_wrench_s = sensing_.update(measurement, dt);
+    robot_.command(controller_.update(measurement.time_s, dt, measurement, contact_wrench_s));
+    robot_.step_cycle();
+    return measurement;
+  }
+
+  double dt_s() const { return robot_.config().control_period_s; }
+  double time_s() const { return robot_.measure().time_s; }
+  sim::SimulatedRobot& robot() { return robot_; }
+  model::RobotData& data() { return data_; }
+  control::HybridController& controller() { return controller_; }
+  const SensingChain& sensing() const { return sensing_; }
+
+ private:
+  sim::SimulatedRobot robot_;
+  model::RobotData data_;
+  SensingChain sensing_;
+  control::HybridController controller_;
+};
+
+control::HybridControllerConfig position_only_config() {
+  control::HybridControllerConfig config;
+  config.force_controlled = {false, false, false, false, false, false};
+  return config;
+}
+
+TEST(HybridSim, FreeSpaceRegulationFiveCentimetresTenDegrees) {
+  HybridRig rig(world_config(false), Vector3(0.0, 0.0, 0.10), position_only_config());
+  rig.cycle();
+  const Vector6 x_start = rig.controller().status().x_ws;
+  Vector6 goal = x_start;
+  goal.head<3>() += Vector3(0.03, 0.0, 0.04);  // 5 cm
+  goal(3) += 10.0 * kDeg;                      // yaw (psi) by 10 degrees
+  const double motion_s = 2.0;
+  const double t0 = rig.time_s();
+  rig.controller().set_pose_target(t0, goal, motion_s);
+  double max_tracking_m = 0.0;
+  bool saturated = false;
+  while (rig.time_s() < t0 + motion_s + 1.5) {
+    const RobotMeasurement measurement = rig.cycle();
+    const control::HybridStatus& s = rig.controller().status();
+    ASSERT_EQ(s.reason, control::ControlReason::ok);
+    max_tracking_m = std::max(max_tracking_m, (s.x_ws - s.x_ref_ws).head<3>().norm());
+    saturated = saturated || measurement.torque_saturated;
+  }
+  const Pose T_ws_ee = true_pose_ws(rig.robot(), rig.data(), "palm");
+  const double position_error_m = (T_ws_ee.translation() - goal.head<3>()).norm();
+  const double attitude_error_rad = rotation_angle_rad(T_ws_ee.linear(), model::zyz_to_rotation(goal.tail<3>()));
+  std::printf("free space: max tracking %.3f mm, final %.4f mm, %.4f deg\n", 1e3 * max_tracking_m,
+              1e3 * position_error_m, attitude_error_rad / kDeg);
+  EXPECT_FALSE(saturated);
+  EXPECT_LT(max_tracking_m, 0.002);
+  EXPECT_LT(position_error_m, 0.0005);
+  EXPECT_LT(attitude_error_rad, 0.2 * kDeg);
+}
+
+/// Push direction at link 4's CoM along the elbow's self-motion: the velocity of that point when the joints move
+/// along the kernel of the hand Jacobian J_E (the motion that leaves the hand still). This push mostly drives the
+/// internal motion, but not only: J_E B^-1 J_l4' f is not zero, so the hand has to be held by the controller.
+Vector3 self_motion_push_direction_b(const sim::SimulatedRobot& robot, model::RobotData& data, int link4_body) {
+  const model::RobotModel& model = robot.believed_model();
+  model::forward_kinematics(model, data, robot.ground_truth().q_rad);
+  Jacobian J_ee, J_l4;
+  model::frame_jacobian(model, data, model.frame_id("palm"), J_ee);
+  model::frame_jacobian(model, data, model.frame_id("link_4"), J_l4);
+  const mjData* d = robot.mj_data();
+  Vector3 p_origin_to_com_b;  // MuJoCo's world axes are the base axes
+  for (int i = 0; i < 3; ++i) p_origin_to_com_b[i] = d->xipos[3 * link4_body + i] - d->xpos[3 * link4_body + i];
+  const JointVector self_motion = Eigen::FullPivLU<Jacobian>(J_ee).kernel().col(0);
+  const Vector3 v_origin = J_l4.topRows<3>() * self_motion;
+  const Vector3 w = J_l4.bottomRows<3>() * self_motion;
+  return (v_origin + w.cross(p_origin_to_com_b)).normalized();
+}
+
+TEST(HybridSim, ElbowPushLeavesTheHandAndReturnsTheInternalMotion) {
+  HybridRig rig(world_config(false), Vector3(0.0, 0.0, 0.10), position_only_config());
+  sim::SimulatedRobot& robot = rig.robot();
+  const int link4_body = mj_name2id(robot.mj_model(), mjOBJ_BODY, "link_4");
+  ASSERT_GE(link4_body, 0);
+  for (int k = 0; k < 100; ++k) rig.cycle();
+  const Pose T_ws_ee_start = true_pose_ws(robot, rig.data(), "palm");
+  const double z_l4_des_m = rig.controller().status().z_l4_des_m;
+  const double phi_l5_des_rad = rig.controller().status().x_im[5];
+  const Vector3 push_b = 20.0 * self_motion_push_direction_b(robot, rig.data(), link4_body);  // N
+  const double t_push = rig.time_s(), push_s = 0.3, settle_s = 3.0;
+  double max_hand_m = 0.0, max_hand_rad = 0.0, max_l4_m = 0.0, max_l5_rad = 0.0;
+  mjData* d = robot.mj_data();
+  while (rig.time_s() < t_push + push_s + settle_s) {
+    const bool pushing = rig.time_s() < t_push + push_s;
+    for (int i = 0; i < 3; ++i) d->xfrc_applied[6 * link4_body + i] = pushing ? push_b[i] : 0.0;
+    rig.cycle();
+    const control::HybridStatus& s = rig.controller().status();
+    ASSERT_EQ(s.reason, control::ControlReason::ok);
+    const Pose T_ws_ee = true_pose_ws(robot, rig.data(), "palm");
+    max_hand_m = std::max(max_hand_m, (T_ws_ee.translation() - T_ws_ee_start.translation()).norm());
+    max_hand_rad = std::max(max_hand_rad, rotation_angle_rad(T_ws_ee.linear(), T_ws_ee_start.linear()));
+    max_l4_m = std::max(max_l4_m, std::abs(s.x_im[2] - z_l4_des_m));
+    max_l5_rad = std::max(max_l5_rad, std::abs(model::wrap_angle(s.x_im[5] - phi_l5_des_rad)));
+  }
+  const control::HybridStatus& s = rig.controller().status();
+  const double final_l4_m = std::abs(s.x_im[2] - z_l4_des_m);
+  const double final_l5_rad = std::abs(model::wrap_angle(s.x_im[5] - phi_l5_des_rad));
+  std::printf(
+      "elbow push %.1f N for %.1f s: hand max %.4f mm, %.3f deg; link-4 height max %.2f mm, after %.1f s %.4f mm; "
+      "link-5 phi "
+      "max %.3f deg, after %.4f deg\n",
+      push_b.norm(), push_s, 1e3 * max_hand_m, max_hand_rad / kDeg, 1e3 * max_l4_m, settle_s, 1e3 * final_l4_m,
+      max_l5_rad / kDeg, final_l5_rad / kDeg);
+  EXPECT_GT(max_l4_m, 0.003);  // the push really moved the elbow
+  EXPECT_LT(max_hand_m, 0.001);
+  EXPECT_LT(final_l4_m, 0.1 * max_l4_m);
+  EXPECT_LT(final_l5_rad, 0.1 * max_l5_rad + 1e-4);
+}
+
+struct PressResult {
+  double max_true_error_N = 0.0;      ///< steady state, ground-truth contact force vs set point
+  double max_measured_error_N = 0.0;  ///< steady state, compensated measurement vs set point
+  double rms_true_error_N = 0.0;
+  double min_pad_compression_m = 1.0;  ///< from the first contact on
+  double min_steady_pad_compression_m = 1.0;
+  int cycles_without_contact = 0;  ///< from the first contact on
+  bool saturated = false;
+};
+
+PressResult press_table(bool sensor_noise) {
+  HybridRig rig(world_config(sensor_noise), Vector3(0.0, 0.0, 0.01), control::HybridControllerConfig{});
+  const double force_N = 3.0, ramp_s = 1.0, settle_s = 3.0, hold_s = 3.0;
+  const double t0 = rig.time_s();
+  rig.controller().set_pressing_force(t0, force_N, ramp_s);
+  PressResult r;
+  bool touched = false;
+  double sum_sq = 0.0;
+  int samples = 0;
+  while (rig.time_s() < t0 + settle_s + hold_s) {
+    const RobotMeasurement measurement = rig.cycle();
+    r.saturated = r.saturated || measurement.torque_saturated;
+    const sim::GroundTruth truth = rig.robot().ground_truth();
+    touched = touched || truth.pad_compression_m > 0.0;
+    if (touched) {
+      r.min_pad_compression_m = std::min(r.min_pad_compression_m, truth.pad_compression_m);
+      if (truth.hand_contact_count == 0) ++r.cycles_without_contact;
+    }
+    if (measurement.time_s < t0 + settle_s) continue;
+    r.min_steady_pad_compression_m = std::min(r.min_steady_pad_compression_m, truth.pad_compression_m);
+    const double true_error_N = truth.contact_wrench_ws_at_palm[2] - force_N;
+    const double measured_N = rig.sensing().compensator().wrench_at_contact_ws(rig.robot().table_frame())[2];
+    r.max_true_error_N = std::max(r.max_true_error_N, std::abs(true_error_N));
+    r.max_measured_error_N = std::max(r.max_measured_error_N, std::abs(measured_N - force_N));
+    sum_sq += true_error_N * true_error_N;
+    ++samples;
+  }
+  r.rms_true_error_N = std::sqrt(sum_sq / samples);
+  return r;
+}
+
+TEST(HybridSim, PressesTheTableAtThreeNewtonsNoiseOff) {
+  const PressResult r = press_table(false);
+  std::printf(
+      "press 3 N, noise off: steady max |err| true %.4f N, measured %.4f N, RMS %.4f N; min pad compression "
+      "%.2f mm (steady %.3f mm)\n",
+      r.max_true_error_N, r.max_measured_error_N, r.rms_true_error_N, 1e3 * r.min_pad_compression_m,
+      1e3 * r.min_steady_pad_compression_m);
+  EXPECT_LT(r.max_true_error_N, 0.05);
+  EXPECT_LT(r.max_measured_error_N, 0.05);
+  EXPECT_GT(r.min_pad_compression_m, 0.0);
+  EXPECT_EQ(r.cycles_without_contact, 0);
+  EXPECT_FALSE(r.saturated);
+}
+
+TEST(HybridSim, PressesTheTableAtThreeNewtonsWithSensorNoise) {
+  const PressResult r = press_table(true);
+  std::printf(
+      "press 3 N, default noise, 8 Hz filter: steady RMS %.4f N, max %.4f N; min pad compression %.2f mm "
+      "(steady %.3f mm)\n",
+      r.rms_true_error_N, r.max_true_error_N, 1e3 * r.min_pad_compression_m, 1e3 * r.min_steady_pad_compression_m);
+  EXPECT_LT(r.rms_true_error_N, 0.15);
+  EXPECT_GT(r.min_pad_compression_m, 0.0);
+  EXPECT_EQ(r.cycles_without_contact, 0);
+  EXPECT_FALSE(r.saturated);
+}
+
+}  // namespace
+}  // namespace hfpc::control_sim
