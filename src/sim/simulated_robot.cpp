@@ -64,7 +64,8 @@ SimulatedRobot::SimulatedRobot(const WorldConfig& config)
       model_(load_believed_model(config)),
       model_data_(model_),
       table_(model::TableFrame::from_offset(config.table.p_ws_b_m)),
-      ft_(config.ft, config.physics_timestep_s, config.seed) {
+      ft_(config.ft, config.physics_timestep_s, config.seed),
+      faults_(config.faults, config.control_period_s) {
   m_ = load_mjcf_string(build_world_mjcf(config_));
   d_ = mj_makeData(m_);
   substeps_ = config_.substeps();
@@ -83,6 +84,15 @@ SimulatedRobot::SimulatedRobot(const WorldConfig& config)
   if (config_.object != ObjectKind::none) object_body_ = require_id(m_, mjOBJ_BODY, mjcf_names::object_body);
   if (config_.object == ObjectKind::button)
     button_qpos_ = m_->jnt_qposadr[require_id(m_, mjOBJ_JOINT, mjcf_names::button_joint)];
+  if (object_body_ >= 0 && config_.object != ObjectKind::button) {
+    slip_geoms_.push_back(require_id(m_, mjOBJ_GEOM, mjcf_names::table_geom));
+    for (int g = 0; g < m_->ngeom; ++g) {
+      if (m_->geom_bodyid[g] == object_body_) slip_geoms_.push_back(g);
+    }
+    // Contacts take the larger friction of the two geoms: the object-table pair gets the slip value only when
+    // both have it; the pad (friction >= slip) keeps its grip on the object and the table.
+    for (const int g : slip_geoms_) slip_geom_friction_.push_back(m_->geom_friction[3 * g]);
+  }
   JointVector q0 = JointVector::Zero();
   reset(q0);
 }
@@ -110,13 +120,22 @@ void SimulatedRobot::reset(const JointVector& q0) {
   mj_forward(m_, d_);
   cycle_ = 0;
   tau_add_Nm_.setZero();
+  tau_add_pending_Nm_.setZero();
+  set_slip_friction(false);
   tau_applied_Nm_.setZero();
   saturated_ = false;
   limit_hit_ = on_joint_limit();
   ft_.reset(true_ft_reading_s(), config_.seed);
+  faults_.reset(config_.seed, ft_.output());
 }
 
-void SimulatedRobot::command(const RobotCommand& cmd) { tau_add_Nm_ = cmd.tau_add_Nm; }
+void SimulatedRobot::command(const RobotCommand& cmd) { tau_add_pending_Nm_ = cmd.tau_add_Nm; }
+
+void SimulatedRobot::set_slip_friction(bool slipped) {
+  for (std::size_t k = 0; k < slip_geoms_.size(); ++k) {
+    m_->geom_friction[3 * slip_geoms_[k]] = slipped ? config_.faults.slip_friction : slip_geom_friction_[k];
+  }
+}
 
 void SimulatedRobot::physics_step() {
   JointVector q;
@@ -141,8 +160,14 @@ void SimulatedRobot::physics_step() {
 void SimulatedRobot::step_cycle() {
   saturated_ = false;
   limit_hit_ = false;
+  if (!faults_.skip_command()) tau_add_Nm_ = tau_add_pending_Nm_;
   for (int k = 0; k < substeps_; ++k) physics_step();
   ++cycle_;
+  if (faults_.slip_due(d_->time)) {
+    set_slip_friction(true);
+    faults_.mark_slipped();
+  }
+  faults_.next_measurement(d_->time, ft_.output());
 }
 
 RobotMeasurement SimulatedRobot::measure() const {
@@ -158,10 +183,14 @@ RobotMeasurement SimulatedRobot::measure() const {
   out.ft_raw_s = ft_.output();
   out.torque_saturated = saturated_;
   out.joint_limit_hit = limit_hit_;
+  faults_.apply(out);
   return out;
 }
 
-void SimulatedRobot::ft_bias() { ft_.bias(); }
+void SimulatedRobot::ft_bias() {
+  ft_.bias();
+  faults_.on_bias(d_->time, ft_.output());
+}
 
 Wrench SimulatedRobot::true_ft_reading_s() const {
   // MuJoCo: what the parent (arm side) exerts on the child (hand side), at the site, in site axes.

@@ -5,10 +5,12 @@
 // One control cycle = a fixed number of physics steps; the F/T sensor model runs at the physics rate.
 #include <array>
 #include <cstdint>
+#include <vector>
 
 #include "model/kinematics.hpp"
 #include "model/robot_io.hpp"
 #include "model/table_frame.hpp"
+#include "sim/fault_injection.hpp"
 #include "sim/ft_sensor_model.hpp"
 #include "sim/world_config.hpp"
 
@@ -47,9 +49,10 @@ class SimulatedRobot {
   /// Back to t = 0 at rest at q0 (objects at their initial poses, sensor reseeded, command zero, no offset).
   /// Throws std::invalid_argument when q0 is outside the joint limits or not finite.
   void reset(const JointVector& q0);
-  /// What the robot sends this cycle. Allocation-free.
+  /// What the robot sends this cycle, with the configured faults (WorldConfig::faults) applied. Allocation-free.
   RobotMeasurement measure() const;
-  /// The torque to add during the next cycle (held constant over it, like FRI). Allocation-free.
+  /// The torque to add during the next cycle (held constant over it, like FRI). With a skipped-cycle fault the
+  /// robot ignores it and keeps the previous one. Allocation-free.
   void command(const RobotCommand& cmd);
   /// Advance the physics by one control cycle. Allocation-free.
   void step_cycle();
@@ -58,6 +61,10 @@ class SimulatedRobot {
   const Wrench& ft_offset() const { return ft_.offset(); }
 
   GroundTruth ground_truth() const;
+  /// What the injected faults did (evaluation and logging only).
+  const FaultEvents& fault_events() const { return faults_.events(); }
+  /// The torque added during the last cycle (after a skipped cycle: the previous command).
+  const JointVector& applied_command_Nm() const { return tau_add_Nm_; }
   /// Only the true joint velocities (cheap part of the ground truth; evaluation and test damping only).
   JointVector true_joint_velocities_rad_s() const;
 
@@ -74,6 +81,7 @@ class SimulatedRobot {
 
  private:
   void physics_step();
+  void set_slip_friction(bool slipped);
   Wrench true_ft_reading_s() const;
   bool on_joint_limit() const;
 
@@ -84,6 +92,10 @@ class SimulatedRobot {
   mjModel_* m_ = nullptr;
   mjData_* d_ = nullptr;
   FtSensorModel ft_;
+  FaultInjector faults_;
+  /// Geoms whose sliding friction the slip fault changes (object and table top) and their configured values.
+  std::vector<int> slip_geoms_;
+  std::vector<double> slip_geom_friction_;
   int substeps_ = 1;
   std::array<int, kNumJoints> arm_qpos_{};
   std::array<int, kNumJoints> arm_dof_{};
@@ -93,6 +105,7 @@ class SimulatedRobot {
   int pad_qpos_ = -1, button_qpos_ = -1;
   std::uint64_t cycle_ = 0;
   JointVector tau_add_Nm_ = JointVector::Zero();
+  JointVector tau_add_pending_Nm_ = JointVector::Zero();
   JointVector tau_applied_Nm_ = JointVector::Zero();
   bool saturated_ = false;
   bool limit_hit_ = false;

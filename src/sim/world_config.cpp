@@ -135,6 +135,8 @@ void WorldConfig::validate() const {
       "mismatch.payload_mass_kg", "-1 (as the URDF) or > pad.mass_kg", mismatch.payload_mass_kg);
   finite3("mismatch.payload_com_s_m", mismatch.payload_com_s_m);
 
+  faults.validate(control_period_s);
+
   require(std::isfinite(contact_timeconst_s) && contact_timeconst_s >= 2.0 * physics_timestep_s, "contact_timeconst_s",
           ">= 2 physics steps", contact_timeconst_s);
   positive("contact_dampratio", contact_dampratio);

@@ -5,6 +5,7 @@
 #include <string>
 
 #include "model/types.hpp"
+#include "sim/fault_injection.hpp"
 
 namespace hfpc::sim {
 
@@ -122,6 +123,8 @@ struct WorldConfig {
   RulerConfig ruler;
   FtSensorConfig ft;
   MismatchConfig mismatch;
+  /// Injected faults (issue 7), all off by default.
+  FaultConfig faults;
   /// Contact softness of table and objects (MuJoCo solref time constant and damping ratio; solimp dmin dmax).
   double contact_timeconst_s = 0.004;
   double contact_dampratio = 1.0;

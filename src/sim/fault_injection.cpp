@@ -1,0 +1,146 @@
+#include "sim/fault_injection.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <sstream>
+#include <stdexcept>
+
+namespace hfpc::sim {
+namespace {
+
+void require(bool ok, const std::string& name, const std::string& allowed, double value) {
+  if (!ok) {
+    std::ostringstream msg;
+    msg << "sim::WorldConfig: faults." << name << " = " << value << " is invalid; allowed: " << allowed;
+    throw std::invalid_argument(msg.str());
+  }
+}
+
+/// Independent stream k of one seed (splitmix64 of seed and stream number).
+std::uint64_t stream_seed(std::uint64_t seed, std::uint64_t stream) {
+  std::uint64_t z = seed + 0x9E3779B97F4A7C15ull * (stream + 1);
+  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+  return z ^ (z >> 31);
+}
+
+}  // namespace
+
+FtDropoutMode ft_dropout_mode_from_string(const std::string& name) {
+  if (name == "stale") return FtDropoutMode::stale;
+  if (name == "nan") return FtDropoutMode::nan;
+  throw std::invalid_argument("sim::WorldConfig: faults.ft_dropout_mode = \"" + name +
+                              "\" is unknown; allowed: stale, nan");
+}
+
+const char* to_string(FtDropoutMode mode) { return mode == FtDropoutMode::stale ? "stale" : "nan"; }
+
+void FaultConfig::validate(double control_period_s) const {
+  require(std::isfinite(ft_dropout_start_s), "ft_dropout_start_s", "finite (< 0: off)", ft_dropout_start_s);
+  require(std::isfinite(ft_dropout_duration_s) && ft_dropout_duration_s > 0.0, "ft_dropout_duration_s",
+          "finite and > 0 s", ft_dropout_duration_s);
+  require(std::isfinite(ft_spike_rate_Hz) && ft_spike_rate_Hz >= 0.0 && ft_spike_rate_Hz * control_period_s <= 1.0,
+          "ft_spike_rate_Hz", "[0, 1 / control_period_s]", ft_spike_rate_Hz);
+  require(std::isfinite(ft_spike_force_N) && ft_spike_force_N >= 0.0, "ft_spike_force_N", "finite and >= 0 N",
+          ft_spike_force_N);
+  for (int i = 0; i < 3; ++i) {
+    require(std::isfinite(ft_drift_ramp_N[i]), "ft_drift_ramp_N[" + std::to_string(i) + "]", "finite",
+            ft_drift_ramp_N[i]);
+  }
+  require(std::isfinite(ft_drift_ramp_duration_s) && ft_drift_ramp_duration_s > 0.0, "ft_drift_ramp_duration_s",
+          "finite and > 0 s", ft_drift_ramp_duration_s);
+  require(std::isfinite(encoder_glitch_rate_Hz) && encoder_glitch_rate_Hz >= 0.0 &&
+              encoder_glitch_rate_Hz * control_period_s <= 1.0,
+          "encoder_glitch_rate_Hz", "[0, 1 / control_period_s]", encoder_glitch_rate_Hz);
+  require(std::isfinite(encoder_glitch_rad) && encoder_glitch_rad >= 0.0 && encoder_glitch_rad <= 1.0,
+          "encoder_glitch_rad", "[0, 1] rad", encoder_glitch_rad);
+  require(std::isfinite(skip_cycle_probability) && skip_cycle_probability >= 0.0 && skip_cycle_probability < 1.0,
+          "skip_cycle_probability", "[0, 1)", skip_cycle_probability);
+  require(std::isfinite(timestamp_jitter_s) && timestamp_jitter_s >= 0.0 && timestamp_jitter_s < control_period_s,
+          "timestamp_jitter_s", "[0, control_period_s)", timestamp_jitter_s);
+  require(std::isfinite(slip_time_s), "slip_time_s", "finite (< 0: off)", slip_time_s);
+  require(std::isfinite(slip_friction) && slip_friction >= 0.0, "slip_friction", "finite and >= 0", slip_friction);
+}
+
+FaultInjector::FaultInjector(const FaultConfig& config, double control_period_s)
+    : config_(config), control_period_s_(control_period_s) {}
+
+double FaultInjector::uniform(std::mt19937_64& rng) { return static_cast<double>(rng() >> 11) * 0x1.0p-53; }
+
+void FaultInjector::reset(std::uint64_t seed, const Wrench& ft_clean_s) {
+  spike_rng_.seed(stream_seed(seed, 0));
+  glitch_rng_.seed(stream_seed(seed, 1));
+  skip_rng_.seed(stream_seed(seed, 2));
+  jitter_rng_.seed(stream_seed(seed, 3));
+  events_ = {};
+  t_s_ = 0.0;
+  spike_s_.setZero();
+  glitch_rad_ = 0.0;
+  jitter_s_ = 0.0;
+  drift_at_bias_N_.setZero();
+  held_reading_s_ = ft_clean_s;
+  events_.ft_dropout = in_dropout(0.0);
+}
+
+bool FaultInjector::skip_command() {
+  events_.command_skipped = config_.skip_cycle_probability > 0.0 && uniform(skip_rng_) < config_.skip_cycle_probability;
+  if (events_.command_skipped) ++events_.skipped_count;
+  return events_.command_skipped;
+}
+
+void FaultInjector::next_measurement(double t_s, const Wrench& ft_clean_s) {
+  t_s_ = t_s;
+  spike_s_.setZero();
+  events_.ft_spike =
+      config_.ft_spike_rate_Hz > 0.0 && uniform(spike_rng_) < config_.ft_spike_rate_Hz * control_period_s_;
+  if (events_.ft_spike) {
+    const int axis = std::min(2, static_cast<int>(3.0 * uniform(spike_rng_)));
+    spike_s_[axis] = uniform(spike_rng_) < 0.5 ? -config_.ft_spike_force_N : config_.ft_spike_force_N;
+    ++events_.spike_count;
+  }
+  events_.encoder_glitch_joint = -1;
+  if (config_.encoder_glitch_rate_Hz > 0.0 &&
+      uniform(glitch_rng_) < config_.encoder_glitch_rate_Hz * control_period_s_) {
+    events_.encoder_glitch_joint = std::min(kNumJoints - 1, static_cast<int>(kNumJoints * uniform(glitch_rng_)));
+    glitch_rad_ = uniform(glitch_rng_) < 0.5 ? -config_.encoder_glitch_rad : config_.encoder_glitch_rad;
+    ++events_.glitch_count;
+  }
+  jitter_s_ = config_.timestamp_jitter_s > 0.0 ? config_.timestamp_jitter_s * (2.0 * uniform(jitter_rng_) - 1.0) : 0.0;
+  events_.ft_dropout = in_dropout(t_s);
+  if (!events_.ft_dropout) held_reading_s_ = faulty_reading(ft_clean_s);
+}
+
+void FaultInjector::on_bias(double t_s, const Wrench& ft_clean_s) {
+  drift_at_bias_N_ = drift_ramp_N(t_s);
+  if (!events_.ft_dropout) held_reading_s_ = faulty_reading(ft_clean_s);
+}
+
+bool FaultInjector::in_dropout(double t_s) const {
+  return config_.ft_dropout_start_s >= 0.0 && t_s >= config_.ft_dropout_start_s &&
+         t_s < config_.ft_dropout_start_s + config_.ft_dropout_duration_s;
+}
+
+Vector3 FaultInjector::drift_ramp_N(double t_s) const {
+  return config_.ft_drift_ramp_N * std::clamp(t_s / config_.ft_drift_ramp_duration_s, 0.0, 1.0);
+}
+
+Wrench FaultInjector::faulty_reading(const Wrench& ft_clean_s) const {
+  Wrench out = ft_clean_s + spike_s_;
+  out.head<3>() += drift_ramp_N(t_s_) - drift_at_bias_N_;
+  return out;
+}
+
+void FaultInjector::apply(RobotMeasurement& measurement) const {
+  measurement.time_s += jitter_s_;
+  if (events_.encoder_glitch_joint >= 0) measurement.q_msr_rad[events_.encoder_glitch_joint] += glitch_rad_;
+  if (!events_.ft_dropout) {
+    measurement.ft_raw_s = faulty_reading(measurement.ft_raw_s);
+  } else if (config_.ft_dropout_mode == FtDropoutMode::stale) {
+    measurement.ft_raw_s = held_reading_s_;
+  } else {
+    measurement.ft_raw_s.setConstant(std::numeric_limits<double>::quiet_NaN());
+  }
+}
+
+}  // namespace hfpc::sim
