@@ -85,8 +85,8 @@ void SupervisorConfig::validate() const {
           "finite and > 0 N", contact_force_floor_N);
   require(std::isfinite(torque_limit_fraction) && torque_limit_fraction > 0.0 && torque_limit_fraction <= 1.0,
           "torque_limit_fraction", "(0, 1]", torque_limit_fraction);
-  require(std::isfinite(torque_rate_limit_per_s), "torque_rate_limit_per_s", "finite (<= 0: off)",
-          torque_rate_limit_per_s);
+  require(std::isfinite(torque_rate_limit_Nm_per_s), "torque_rate_limit_Nm_per_s", "finite (<= 0: off)",
+          torque_rate_limit_Nm_per_s);
   require(
       std::isfinite(joint_position_margin_rad) && joint_position_margin_rad >= 0.0 && joint_position_margin_rad < 0.5,
       "joint_position_margin_rad", "[0, 0.5) rad", joint_position_margin_rad);
@@ -206,10 +206,10 @@ SupervisorVerdict Supervisor::evaluate(double dt_s, const RobotMeasurement& raw,
   if (config_.abort_on_robot_saturation && raw.torque_saturated) {
     return fault(FaultCode::robot_saturation, -1, 0.0, 0.0);
   }
-  if (have_previous_ && config_.torque_rate_limit_per_s > 0.0 && dt_s > 0.0) {
+  if (have_previous_ && config_.torque_rate_limit_Nm_per_s > 0.0 && dt_s > 0.0) {
     for (int i = 0; i < kNumJoints; ++i) {
       const double rate_Nm_s = (command.tau_add_Nm[i] - previous_tau_add_Nm_[i]) / dt_s;
-      const double rate_limit_Nm_s = config_.torque_rate_limit_per_s * lim.torque_max_Nm[i];
+      const double rate_limit_Nm_s = config_.torque_rate_limit_Nm_per_s;
       if (std::abs(rate_Nm_s) > rate_limit_Nm_s) return fault(FaultCode::torque_rate, i, rate_Nm_s, rate_limit_Nm_s);
     }
   }

@@ -59,9 +59,9 @@ struct SupervisorConfig {
   double torque_limit_fraction = 0.95;
   /// The robot's torque saturation flag trips.
   bool abort_on_robot_saturation = true;
-  /// |d tau_add / dt| above this many times the model's torque limit per second trips (25: the wrist's 38 Nm
-  /// limit allows 2.85 Nm per 3 ms cycle). <= 0: off.
-  double torque_rate_limit_per_s = 25.0;
+  /// |d tau_add_i / dt| above this trips; <= 0: off. Above the controllers' own rate limiter (1000 Nm/s,
+  /// control/output_limits.hpp), so it trips only when a torque jump gets past the limiter.
+  double torque_rate_limit_Nm_per_s = 1500.0;
   /// Joints must stay this far inside their position limits.
   double joint_position_margin_rad = 0.035;
   /// |qd estimate| above this fraction of the model's velocity limit trips.

@@ -1,0 +1,419 @@
+// Supervisor limits one by one (just inside passes, just outside trips), the signal checks (non-finite, stale,
+// watchdog), the F/T spike filter and the allocation-free check.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <random>
+#include <stdexcept>
+#include <string>
+
+#include "model/robot_model.hpp"
+#include "support/alloc_counter.hpp"
+#include "task/supervisor.hpp"
+
+namespace hfpc::task {
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+/// A nominal pressing cycle: joints mid-range at rest, a noisy F/T reading, 3 N pressed at a 3 N set point,
+/// the palm on the table inside the box. Each step() advances cycle and time stamp by one period.
+struct Bench {
+  explicit Bench(const SupervisorConfig& config = {}) {
+    supervisor.configure(model, config);
+    status.phase = Phase::task;
+    status.x_ws << 0.0, 0.0, 0.01, -1.57, 1.57, 0.0;
+    status.pressing_force_N = 3.0;
+    status.pressing_force_ref_N = 3.0;
+    status.contact_wrench_ee_ws[2] = 3.0;
+    measurement.q_msr_rad << 0.1, 0.5, 0.0, -1.2, 0.0, 0.8, 0.0;
+  }
+  SupervisorVerdict step() {
+    ++measurement.cycle;
+    measurement.time_s += dt_s;
+    if (noisy_ft) {
+      for (int i = 0; i < 6; ++i) measurement.ft_raw_s[i] = ft_base_s[i] + 0.02 * noise(rng);
+    }
+    return supervisor.check(measurement.time_s, dt_s, measurement, status, command);
+  }
+  /// step() n times; true when every verdict was ok.
+  bool run(int n) {
+    bool all_ok = true;
+    for (int k = 0; k < n; ++k) all_ok = step().ok() && all_ok;
+    return all_ok;
+  }
+
+  model::RobotModel model = model::RobotModel::from_urdf_file(std::string(HFPC_SOURCE_DIR) + "/models/lwr4plus.urdf");
+  Supervisor supervisor;
+  double dt_s = 0.003;
+  RobotMeasurement measurement;
+  TaskStatus status;
+  RobotCommand command;
+  bool noisy_ft = true;
+  Wrench ft_base_s = (Wrench() << 0.1, -0.2, 6.0, 0.01, 0.02, 0.0).finished();
+  std::mt19937_64 rng{42};
+  std::normal_distribution<double> noise{0.0, 1.0};
+};
+
+void expect_fault(const SupervisorVerdict& v, FaultCode code, int joint = -2) {
+  EXPECT_EQ(v.code, code) << "got '" << v.reason << "', expected '" << to_string(code) << "'";
+  EXPECT_STREQ(v.reason, to_string(code));
+  if (joint != -2) {
+    EXPECT_EQ(v.joint, joint);
+  }
+}
+
+TEST(Supervisor, NominalCyclesPass) {
+  Bench b;
+  EXPECT_TRUE(b.run(1000));
+  EXPECT_FALSE(b.supervisor.faulted());
+}
+
+TEST(Supervisor, ContactForceLimitIsTheLargerOfFactorTimesSetPointAndFloor) {
+  Bench b;
+  ASSERT_TRUE(b.run(2));
+  // Set point 3 N: max(3 x 3, 15) = 15 N.
+  b.status.pressing_force_N = b.status.contact_wrench_ee_ws[2] = 14.99;
+  EXPECT_TRUE(b.step().ok());
+  b.status.pressing_force_N = b.status.contact_wrench_ee_ws[2] = 15.01;
+  const SupervisorVerdict v = b.step();
+  expect_fault(v, FaultCode::contact_force);
+  EXPECT_DOUBLE_EQ(v.limit, 15.0);
+  // Set point 8 N: 24 N.
+  b.status.pressing_force_ref_N = 8.0;
+  b.status.pressing_force_N = b.status.contact_wrench_ee_ws[2] = 23.99;
+  EXPECT_TRUE(b.step().ok());
+  b.status.pressing_force_N = b.status.contact_wrench_ee_ws[2] = 24.01;
+  expect_fault(b.step(), FaultCode::contact_force);
+  // Force not controlled (NaN set point): the floor alone.
+  b.status.pressing_force_ref_N = kNaN;
+  b.status.pressing_force_N = b.status.contact_wrench_ee_ws[2] = 14.99;
+  EXPECT_TRUE(b.step().ok());
+  b.status.pressing_force_N = b.status.contact_wrench_ee_ws[2] = 15.01;
+  expect_fault(b.step(), FaultCode::contact_force);
+  // A lateral force counts too (the norm of the contact force).
+  b.status.pressing_force_N = b.status.contact_wrench_ee_ws[2] = 3.0;
+  b.status.contact_wrench_ee_ws[0] = 15.0;
+  expect_fault(b.step(), FaultCode::contact_force);
+  // A configured floor and factor.
+  SupervisorConfig config;
+  config.contact_force_factor = 2.0;
+  config.contact_force_floor_N = 5.0;
+  Bench c(config);
+  c.status.pressing_force_N = c.status.contact_wrench_ee_ws[2] = 5.99;
+  EXPECT_TRUE(c.step().ok());
+  c.status.pressing_force_N = c.status.contact_wrench_ee_ws[2] = 6.01;
+  expect_fault(c.step(), FaultCode::contact_force);
+}
+
+TEST(Supervisor, JointTorqueLimitPerJoint) {
+  Bench b;
+  ASSERT_TRUE(b.run(2));
+  const JointVector& limit = b.model.limits().torque_max_Nm;
+  for (int i = 0; i < kNumJoints; ++i) {
+    for (const double sign : {1.0, -1.0}) {
+      b.measurement.tau_msr_Nm[i] = sign * (0.95 * limit[i] - 1e-6);
+      EXPECT_TRUE(b.step().ok()) << "joint " << i;
+      b.measurement.tau_msr_Nm[i] = sign * (0.95 * limit[i] + 1e-6);
+      expect_fault(b.step(), FaultCode::joint_torque, i);
+      b.measurement.tau_msr_Nm[i] = 0.0;
+      EXPECT_TRUE(b.step().ok());
+    }
+  }
+}
+
+TEST(Supervisor, RobotSaturationFlagTripsUnlessDisabled) {
+  Bench b;
+  ASSERT_TRUE(b.run(2));
+  b.measurement.torque_saturated = true;
+  expect_fault(b.step(), FaultCode::robot_saturation);
+  SupervisorConfig config;
+  config.abort_on_robot_saturation = false;
+  Bench c(config);
+  c.measurement.torque_saturated = true;
+  EXPECT_TRUE(c.run(3));
+}
+
+TEST(Supervisor, TorqueRateLimitPerJoint) {
+  Bench b;
+  ASSERT_TRUE(b.run(2));
+  for (int i = 0; i < kNumJoints; ++i) {
+    const double max_step_Nm = 1500.0 * b.dt_s;
+    b.command.tau_add_Nm[i] += 0.999 * max_step_Nm;
+    EXPECT_TRUE(b.step().ok()) << "joint " << i;
+    b.command.tau_add_Nm[i] -= 1.001 * max_step_Nm;
+    const SupervisorVerdict v = b.step();
+    expect_fault(v, FaultCode::torque_rate, i);
+    EXPECT_NEAR(v.value, -1.001 * 1500.0, 1e-6);
+    EXPECT_TRUE(b.step().ok()) << "a constant command has zero rate";
+  }
+}
+
+TEST(Supervisor, JointPositionMarginPerJoint) {
+  Bench b;
+  ASSERT_TRUE(b.run(2));
+  const auto& lim = b.model.limits();
+  const double margin = b.supervisor.config().joint_position_margin_rad;
+  for (int i = 0; i < kNumJoints; ++i) {
+    const double q_nominal = b.measurement.q_msr_rad[i];
+    b.measurement.q_msr_rad[i] = lim.position_max_rad[i] - margin - 1e-6;
+    EXPECT_TRUE(b.step().ok()) << "joint " << i;
+    b.measurement.q_msr_rad[i] = lim.position_max_rad[i] - margin + 1e-6;
+    expect_fault(b.step(), FaultCode::joint_position, i);
+    b.measurement.q_msr_rad[i] = lim.position_min_rad[i] + margin + 1e-6;
+    EXPECT_TRUE(b.step().ok()) << "joint " << i;
+    b.measurement.q_msr_rad[i] = lim.position_min_rad[i] + margin - 1e-6;
+    expect_fault(b.step(), FaultCode::joint_position, i);
+    b.measurement.q_msr_rad[i] = q_nominal;
+  }
+}
+
+TEST(Supervisor, JointVelocityLimitPerJoint) {
+  Bench b;
+  ASSERT_TRUE(b.run(2));
+  const JointVector& limit = b.model.limits().velocity_max_rad_s;
+  for (int i = 0; i < kNumJoints; ++i) {
+    for (const double sign : {1.0, -1.0}) {
+      b.status.qd_estimate_rad_s[i] = sign * (0.9 * limit[i] - 1e-6);
+      EXPECT_TRUE(b.step().ok()) << "joint " << i;
+      b.status.qd_estimate_rad_s[i] = sign * (0.9 * limit[i] + 1e-6);
+      expect_fault(b.step(), FaultCode::joint_velocity, i);
+      b.status.qd_estimate_rad_s[i] = 0.0;
+    }
+  }
+  // FACTS.md section 2: joint a4 (index 4) may turn at 204 deg/s.
+  EXPECT_NEAR(limit[4], 204.0 * M_PI / 180.0, 1e-9);
+}
+
+TEST(Supervisor, WorkspaceBoxPerAxisAfterTheApproach) {
+  Bench b;
+  ASSERT_TRUE(b.run(2));
+  const SupervisorConfig& c = b.supervisor.config();
+  for (int a = 0; a < 3; ++a) {
+    const double nominal = b.status.x_ws[a];
+    b.status.x_ws[a] = c.workspace_max_ws_m[a] - 1e-6;
+    EXPECT_TRUE(b.step().ok()) << "axis " << a;
+    b.status.x_ws[a] = c.workspace_max_ws_m[a] + 1e-6;
+    expect_fault(b.step(), FaultCode::workspace, a);
+    b.status.x_ws[a] = c.workspace_min_ws_m[a] + 1e-6;
+    EXPECT_TRUE(b.step().ok()) << "axis " << a;
+    b.status.x_ws[a] = c.workspace_min_ws_m[a] - 1e-6;
+    expect_fault(b.step(), FaultCode::workspace, a);
+    // The approach starts wherever the robot is.
+    b.status.phase = Phase::approach;
+    EXPECT_TRUE(b.step().ok());
+    b.status.phase = Phase::task;
+    b.status.x_ws[a] = nominal;
+  }
+  SupervisorConfig always;
+  always.workspace_after_approach_only = false;
+  Bench d(always);
+  d.status.phase = Phase::approach;
+  d.status.x_ws[2] = 2.0;
+  expect_fault(d.step(), FaultCode::workspace, 2);
+}
+
+TEST(Supervisor, ControllerReasonsTrip) {
+  const std::pair<control::ControlReason, FaultCode> cases[] = {
+      {control::ControlReason::zyz_singularity, FaultCode::zyz_singularity},
+      {control::ControlReason::lambda_singular, FaultCode::lambda_singular},
+      {control::ControlReason::non_finite, FaultCode::controller_non_finite},
+  };
+  for (const auto& [reason, code] : cases) {
+    Bench b;
+    ASSERT_TRUE(b.run(2));
+    b.status.control_reason = reason;
+    expect_fault(b.step(), code);
+    b.status.control_reason = control::ControlReason::ok;
+    EXPECT_TRUE(b.step().ok());
+  }
+}
+
+TEST(Supervisor, NonFiniteSignalsTrip) {
+  {
+    Bench b;
+    b.measurement.q_msr_rad[3] = kNaN;
+    expect_fault(b.step(), FaultCode::non_finite_joint, 3);
+  }
+  {
+    Bench b;
+    b.measurement.tau_msr_Nm[6] = std::numeric_limits<double>::infinity();
+    expect_fault(b.step(), FaultCode::non_finite_joint, 6);
+  }
+  {
+    Bench b;
+    b.noisy_ft = false;
+    b.measurement.ft_raw_s[4] = kNaN;
+    expect_fault(b.step(), FaultCode::non_finite_ft);
+  }
+  {
+    Bench b;
+    b.command.tau_add_Nm[1] = kNaN;
+    expect_fault(b.step(), FaultCode::non_finite_command, 1);
+  }
+  {
+    Bench b;
+    ASSERT_TRUE(b.run(2));
+    b.measurement.time_s = kNaN;
+    expect_fault(b.supervisor.check(0.0, 0.003, b.measurement, b.status, b.command), FaultCode::non_finite_joint);
+  }
+}
+
+TEST(Supervisor, StaleFtAfterTheConfiguredRepeatsAndOffForANoiseFreeSensor) {
+  for (const int cycles : {5, 3, 12}) {
+    SupervisorConfig config;
+    config.ft_stale_cycles = cycles;
+    Bench b(config);
+    ASSERT_TRUE(b.run(10));
+    b.noisy_ft = false;  // the last reading now repeats bit for bit
+    ASSERT_TRUE(b.run(cycles - 2)) << cycles << " cycles";
+    expect_fault(b.step(), FaultCode::stale_ft);
+    b.noisy_ft = true;
+    EXPECT_TRUE(b.step().ok());
+  }
+  SupervisorConfig off;
+  off.ft_stale_cycles = 0;
+  Bench b(off);
+  b.noisy_ft = false;
+  EXPECT_TRUE(b.run(100));
+}
+
+TEST(Supervisor, StaleJointDataWhenCycleOrTimeStampDoesNotAdvance) {
+  Bench b;
+  ASSERT_TRUE(b.run(3));
+  // The same datagram again.
+  expect_fault(b.supervisor.check(b.measurement.time_s, b.dt_s, b.measurement, b.status, b.command),
+               FaultCode::stale_joint);
+  ASSERT_TRUE(b.run(1));
+  // Cycle advances, time stamp does not.
+  b.measurement.time_s -= b.dt_s;
+  expect_fault(b.step(), FaultCode::stale_joint);
+}
+
+TEST(Supervisor, WatchdogOnLateOrMissedCycles) {
+  Bench b;
+  ASSERT_TRUE(b.run(3));
+  b.measurement.time_s += 0.49 * b.dt_s;  // gap 1.49 dt
+  EXPECT_TRUE(b.step().ok());
+  b.measurement.time_s += 0.51 * b.dt_s;  // gap 1.51 dt
+  const SupervisorVerdict late = b.step();
+  expect_fault(late, FaultCode::watchdog);
+  EXPECT_NEAR(late.value, 1.51 * b.dt_s, 1e-12);
+  EXPECT_NEAR(late.limit, 1.5 * b.dt_s, 1e-15);
+  ASSERT_TRUE(b.run(1));
+  // A missed datagram: the cycle counter jumps by two (time stamp regular).
+  ++b.measurement.cycle;
+  expect_fault(b.step(), FaultCode::watchdog);
+}
+
+TEST(Supervisor, FirstFaultIsLatchedWithItsTime) {
+  Bench b;
+  ASSERT_TRUE(b.run(5));
+  EXPECT_TRUE(std::isnan(b.supervisor.first_fault_time_s()));
+  b.status.qd_estimate_rad_s[2] = 10.0;
+  const double t_fault_s = b.measurement.time_s + b.dt_s;
+  expect_fault(b.step(), FaultCode::joint_velocity, 2);
+  b.status.qd_estimate_rad_s[2] = 0.0;
+  b.status.x_ws[2] = 5.0;
+  expect_fault(b.step(), FaultCode::workspace);
+  EXPECT_TRUE(b.supervisor.faulted());
+  EXPECT_EQ(b.supervisor.first_fault().code, FaultCode::joint_velocity);
+  EXPECT_DOUBLE_EQ(b.supervisor.first_fault_time_s(), t_fault_s);
+  b.supervisor.reset();
+  EXPECT_FALSE(b.supervisor.faulted());
+}
+
+TEST(Supervisor, SpikeFilterReplacesSingleOutliersAndAcceptsAStepAfterTwoSamples) {
+  Bench b;
+  Supervisor& s = b.supervisor;
+  Wrench w = b.ft_base_s;
+  EXPECT_EQ(s.filter_ft(w), w);
+  // Small changes pass unchanged.
+  Wrench w2 = w;
+  w2[2] += 0.4;
+  EXPECT_EQ(s.filter_ft(w2), w2);
+  // A single +50 N sample is replaced by the previous one; the next normal sample passes.
+  Wrench spike = w2;
+  spike[0] += 50.0;
+  EXPECT_EQ(s.filter_ft(spike), w2);
+  Wrench w3 = w2;
+  w3[1] -= 0.1;
+  EXPECT_EQ(s.filter_ft(w3), w3);
+  EXPECT_EQ(s.rejected_ft_samples(), 1u);
+  // A torque spike alone is an outlier too.
+  Wrench torque_spike = w3;
+  torque_spike[5] += 1.0;
+  EXPECT_EQ(s.filter_ft(torque_spike), w3);
+  EXPECT_EQ(s.filter_ft(w3), w3);
+  // A persistent 8 N step: held for one sample, accepted on the second.
+  Wrench step1 = w3;
+  step1[2] += 8.0;
+  Wrench step2 = step1;
+  step2[2] += 0.05;
+  EXPECT_EQ(s.filter_ft(step1), w3);
+  EXPECT_EQ(s.filter_ft(step2), step2);
+  // Two different outliers in a row (e.g. +50 then -50) are both rejected.
+  Wrench up = step2, down = step2;
+  up[2] += 50.0;
+  down[2] -= 50.0;
+  EXPECT_EQ(s.filter_ft(up), step2);
+  EXPECT_EQ(s.filter_ft(down), step2);
+  // NaN is never accepted.
+  Wrench nan_sample = step2;
+  nan_sample[3] = kNaN;
+  EXPECT_EQ(s.filter_ft(nan_sample), step2);
+  EXPECT_EQ(s.filter_ft(nan_sample), step2);
+  EXPECT_EQ(s.rejected_ft_samples(), 7u);
+}
+
+TEST(Supervisor, RawSpikeDoesNotTripTheCheck) {
+  Bench b;
+  ASSERT_TRUE(b.run(5));
+  b.noisy_ft = false;
+  b.measurement.ft_raw_s[2] += 50.0;
+  EXPECT_TRUE(b.step().ok());
+}
+
+TEST(Supervisor, BadConfigNamesTheField) {
+  const model::RobotModel model =
+      model::RobotModel::from_urdf_file(std::string(HFPC_SOURCE_DIR) + "/models/lwr4plus.urdf");
+  const auto message = [&](const SupervisorConfig& config) {
+    try {
+      Supervisor s;
+      s.configure(model, config);
+    } catch (const std::invalid_argument& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  SupervisorConfig c;
+  c.contact_force_factor = 0.5;
+  EXPECT_NE(message(c).find("contact_force_factor"), std::string::npos) << message(c);
+  c = {};
+  c.workspace_max_ws_m[1] = c.workspace_min_ws_m[1];
+  EXPECT_NE(message(c).find("workspace_max_ws_m[1]"), std::string::npos) << message(c);
+  c = {};
+  c.ft_stale_cycles = 1;
+  EXPECT_NE(message(c).find("ft_stale_cycles"), std::string::npos) << message(c);
+  c = {};
+  c.watchdog_factor = kNaN;
+  EXPECT_NE(message(c).find("watchdog_factor"), std::string::npos) << message(c);
+}
+
+TEST(Supervisor, CheckAndFilterAllocateNothing) {
+  Bench b;
+  ASSERT_TRUE(b.run(2));
+  test::AllocationScope scope;
+  int faults = 0;
+  for (int k = 0; k < 1000; ++k) {
+    b.supervisor.filter_ft(b.measurement.ft_raw_s);
+    b.status.pressing_force_N = (k % 100 == 0) ? 20.0 : 3.0;  // include the fault path
+    faults += b.step().ok() ? 0 : 1;
+  }
+  EXPECT_EQ(scope.count(), 0u);
+  EXPECT_EQ(faults, 10);
+}
+
+}  // namespace
+}  // namespace hfpc::task
