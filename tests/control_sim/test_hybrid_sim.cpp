@@ -8,6 +8,7 @@
 
 #include "control/hybrid_controller.hpp"
 #include "control_sim_rig.hpp"
+#include "support/alloc_counter.hpp"
 
 namespace hfpc::control_sim {
 namespace {
@@ -33,8 +34,11 @@ class HybridRig {
   RobotMeasurement cycle() {
     const RobotMeasurement measurement = robot_.measure();
     const double dt = dt_s();
+    const hfpc::test::AllocationScope allocations;
     const Wrench& contact_wrench_s = sensing_.update(measurement, dt);
-    robot_.command(controller_.update(measurement.time_s, dt, measurement, contact_wrench_s));
+    const RobotCommand& command = controller_.update(measurement.time_s, dt, measurement, contact_wrench_s);
+    control_allocations_ += allocations.count();
+    robot_.command(command);
     robot_.step_cycle();
     return measurement;
   }
@@ -45,12 +49,15 @@ class HybridRig {
   model::RobotData& data() { return data_; }
   control::HybridController& controller() { return controller_; }
   const SensingChain& sensing() const { return sensing_; }
+  /// Heap allocations made by the sensing chain and the controller inside cycle() (must stay 0).
+  std::size_t control_allocations() const { return control_allocations_; }
 
  private:
   sim::SimulatedRobot robot_;
   model::RobotData data_;
   SensingChain sensing_;
   control::HybridController controller_;
+  std::size_t control_allocations_ = 0;
 };
 
 control::HybridControllerConfig position_only_config() {
@@ -84,6 +91,7 @@ TEST(HybridSim, FreeSpaceRegulationFiveCentimetresTenDegrees) {
   std::printf("free space: max tracking %.3f mm, final %.4f mm, %.4f deg\n", 1e3 * max_tracking_m,
               1e3 * position_error_m, attitude_error_rad / kDeg);
   EXPECT_FALSE(saturated);
+  EXPECT_EQ(rig.control_allocations(), 0u);
   EXPECT_LT(max_tracking_m, 0.002);
   EXPECT_LT(position_error_m, 0.0005);
   EXPECT_LT(attitude_error_rad, 0.2 * kDeg);
@@ -155,10 +163,11 @@ struct PressResult {
   double min_steady_pad_compression_m = 1.0;
   int cycles_without_contact = 0;  ///< from the first contact on
   bool saturated = false;
+  std::size_t control_allocations = 0;
 };
 
-PressResult press_table(bool sensor_noise) {
-  HybridRig rig(world_config(sensor_noise), Vector3(0.0, 0.0, 0.01), control::HybridControllerConfig{});
+PressResult press_table(const sim::WorldConfig& world) {
+  HybridRig rig(world, Vector3(0.0, 0.0, 0.01), control::HybridControllerConfig{});
   const double force_N = 3.0, ramp_s = 1.0, settle_s = 3.0, hold_s = 3.0;
   const double t0 = rig.time_s();
   rig.controller().set_pressing_force(t0, force_N, ramp_s);
@@ -185,11 +194,12 @@ PressResult press_table(bool sensor_noise) {
     ++samples;
   }
   r.rms_true_error_N = std::sqrt(sum_sq / samples);
+  r.control_allocations = rig.control_allocations();
   return r;
 }
 
 TEST(HybridSim, PressesTheTableAtThreeNewtonsNoiseOff) {
-  const PressResult r = press_table(false);
+  const PressResult r = press_table(world_config(false));
   std::printf(
       "press 3 N, noise off: steady max |err| true %.4f N, measured %.4f N, RMS %.4f N; min pad compression "
       "%.2f mm (steady %.3f mm)\n",
@@ -200,15 +210,32 @@ TEST(HybridSim, PressesTheTableAtThreeNewtonsNoiseOff) {
   EXPECT_GT(r.min_pad_compression_m, 0.0);
   EXPECT_EQ(r.cycles_without_contact, 0);
   EXPECT_FALSE(r.saturated);
+  EXPECT_EQ(r.control_allocations, 0u);
 }
 
 TEST(HybridSim, PressesTheTableAtThreeNewtonsWithSensorNoise) {
-  const PressResult r = press_table(true);
+  const PressResult r = press_table(world_config(true));
   std::printf(
       "press 3 N, default noise, 8 Hz filter: steady RMS %.4f N, max %.4f N; min pad compression %.2f mm "
       "(steady %.3f mm)\n",
       r.rms_true_error_N, r.max_true_error_N, 1e3 * r.min_pad_compression_m, 1e3 * r.min_steady_pad_compression_m);
   EXPECT_LT(r.rms_true_error_N, 0.15);
+  EXPECT_GT(r.min_pad_compression_m, 0.0);
+  EXPECT_EQ(r.cycles_without_contact, 0);
+  EXPECT_FALSE(r.saturated);
+  EXPECT_EQ(r.control_allocations, 0u);
+}
+
+// Arm links 10 % heavier than the URDF: the robot's gravity compensation (URDF values) leaves a torque the
+// controller does not model. The force law of eq. 8 has no integral term, so this shows as a steady force bias;
+// it must stay bounded, without loss of contact.
+TEST(HybridSim, HeavierLinksGiveABoundedSteadyForceBias) {
+  sim::WorldConfig world = world_config(false);
+  world.mismatch.link_mass_scale = 1.1;
+  const PressResult r = press_table(world);
+  std::printf("press 3 N, links +10 %% mass: steady max |err| true %.4f N, measured %.4f N, RMS %.4f N\n",
+              r.max_true_error_N, r.max_measured_error_N, r.rms_true_error_N);
+  EXPECT_LT(r.max_true_error_N, 0.25);
   EXPECT_GT(r.min_pad_compression_m, 0.0);
   EXPECT_EQ(r.cycles_without_contact, 0);
   EXPECT_FALSE(r.saturated);
