@@ -74,6 +74,8 @@ void FaultInjector::reset(std::uint64_t seed, const Wrench& ft_clean_s) {
   skip_rng_.seed(stream_seed(seed, 2));
   jitter_rng_.seed(stream_seed(seed, 3));
   events_ = {};
+  active_ = true;
+  t_origin_s_ = 0.0;
   t_s_ = 0.0;
   spike_s_.setZero();
   glitch_rad_ = 0.0;
@@ -84,14 +86,22 @@ void FaultInjector::reset(std::uint64_t seed, const Wrench& ft_clean_s) {
 }
 
 bool FaultInjector::skip_command() {
-  events_.command_skipped = config_.skip_cycle_probability > 0.0 && uniform(skip_rng_) < config_.skip_cycle_probability;
+  events_.command_skipped =
+      active_ && config_.skip_cycle_probability > 0.0 && uniform(skip_rng_) < config_.skip_cycle_probability;
   if (events_.command_skipped) ++events_.skipped_count;
   return events_.command_skipped;
 }
 
 void FaultInjector::next_measurement(double t_s, const Wrench& ft_clean_s) {
-  t_s_ = t_s;
+  t_s_ = t_s - t_origin_s_;
   spike_s_.setZero();
+  if (!active_) {
+    events_.ft_spike = events_.ft_dropout = false;
+    events_.encoder_glitch_joint = -1;
+    jitter_s_ = 0.0;
+    held_reading_s_ = ft_clean_s;
+    return;
+  }
   events_.ft_spike =
       config_.ft_spike_rate_Hz > 0.0 && uniform(spike_rng_) < config_.ft_spike_rate_Hz * control_period_s_;
   if (events_.ft_spike) {
@@ -107,12 +117,12 @@ void FaultInjector::next_measurement(double t_s, const Wrench& ft_clean_s) {
     ++events_.glitch_count;
   }
   jitter_s_ = config_.timestamp_jitter_s > 0.0 ? config_.timestamp_jitter_s * (2.0 * uniform(jitter_rng_) - 1.0) : 0.0;
-  events_.ft_dropout = in_dropout(t_s);
+  events_.ft_dropout = in_dropout(t_s_);
   if (!events_.ft_dropout) held_reading_s_ = faulty_reading(ft_clean_s);
 }
 
 void FaultInjector::on_bias(double t_s, const Wrench& ft_clean_s) {
-  drift_at_bias_N_ = drift_ramp_N(t_s);
+  drift_at_bias_N_ = active_ ? drift_ramp_N(t_s - t_origin_s_) : Vector3::Zero();
   if (!events_.ft_dropout) held_reading_s_ = faulty_reading(ft_clean_s);
 }
 
@@ -132,6 +142,7 @@ Wrench FaultInjector::faulty_reading(const Wrench& ft_clean_s) const {
 }
 
 void FaultInjector::apply(RobotMeasurement& measurement) const {
+  if (!active_) return;
   measurement.time_s += jitter_s_;
   if (events_.encoder_glitch_joint >= 0) measurement.q_msr_rad[events_.encoder_glitch_joint] += glitch_rad_;
   if (!events_.ft_dropout) {

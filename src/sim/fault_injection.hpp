@@ -77,6 +77,15 @@ class FaultInjector {
 
   /// Back to t = 0: reseed every stream, no events, drift ramp from zero; ft_clean_s is the reading at t = 0.
   void reset(std::uint64_t seed, const Wrench& ft_clean_s);
+  /// Suspend every fault (no draws, nothing applied) until start_at(), e.g. during a calibration run.
+  void suspend() { active_ = false; }
+  /// Activate the faults with their clock at t_origin_s: the timed faults (dropout, drift ramp, slip) count
+  /// from there. reset() restores the default: active, origin 0.
+  void start_at(double t_origin_s) {
+    active_ = true;
+    t_origin_s_ = t_origin_s;
+  }
+  bool active() const { return active_; }
   /// Whether the robot ignores the command for the cycle about to run (one draw per cycle).
   bool skip_command();
   /// Draw the events of the measurement at t_s (after the cycle's physics); ft_clean_s is the sensor output.
@@ -87,7 +96,7 @@ class FaultInjector {
   void apply(RobotMeasurement& measurement) const;
   /// True once, at the first measurement time >= slip_time_s.
   bool slip_due(double t_s) const {
-    return config_.slip_time_s >= 0.0 && !events_.slipped && t_s >= config_.slip_time_s;
+    return active_ && config_.slip_time_s >= 0.0 && !events_.slipped && t_s - t_origin_s_ >= config_.slip_time_s;
   }
   void mark_slipped() { events_.slipped = true; }
   const FaultEvents& events() const { return events_; }
@@ -104,6 +113,9 @@ class FaultInjector {
   double control_period_s_;
   std::mt19937_64 spike_rng_, glitch_rng_, skip_rng_, jitter_rng_;
   FaultEvents events_;
+  bool active_ = true;
+  double t_origin_s_ = 0.0;
+  /// Time of the present measurement on the fault clock.
   double t_s_ = 0.0;
   Wrench spike_s_ = Wrench::Zero();
   double glitch_rad_ = 0.0;

@@ -61,6 +61,11 @@ class SimulatedRobot {
   const Wrench& ft_offset() const { return ft_.offset(); }
 
   GroundTruth ground_truth() const;
+  /// Suspend the injected faults (e.g. during a calibration run on this robot) until start_faults_at().
+  void suspend_faults() { faults_.suspend(); }
+  /// (Re)activate them with their clock at t_origin_s (robot time): the timed faults (dropout start, drift ramp,
+  /// slip time) count from there. reset() restores the default: active from t = 0.
+  void start_faults_at(double t_origin_s) { faults_.start_at(t_origin_s); }
   /// What the injected faults did (evaluation and logging only).
   const FaultEvents& fault_events() const { return faults_.events(); }
   /// The torque added during the last cycle (after a skipped cycle: the previous command).

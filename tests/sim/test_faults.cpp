@@ -241,6 +241,29 @@ TEST(SimFaults, SameSeedSameFaultsOtherSeedOtherFaults) {
   EXPECT_EQ(robot_a.fault_events().spike_count, spikes);
 }
 
+TEST(SimFaults, SuspendedFaultsDoNothingAndTheClockStartsAtTheOrigin) {
+  FaultConfig faults;
+  faults.ft_dropout_start_s = 0.1;
+  faults.ft_spike_rate_Hz = 50.0;
+  faults.skip_cycle_probability = 0.3;
+  Twins t(with_faults(faults));
+  t.faulty.suspend_faults();
+  for (int k = 0; k < 100; ++k) {  // 0.3 s: the dropout time passes while suspended
+    t.step();
+    ASSERT_EQ(t.faulty.measure().ft_raw_s, t.clean.measure().ft_raw_s) << "cycle " << k;
+  }
+  EXPECT_EQ(t.faulty.fault_events().spike_count + t.faulty.fault_events().skipped_count, 0u);
+  const double origin_s = t.faulty.measure().time_s;
+  t.faulty.start_faults_at(origin_s);
+  double first_dropout_s = -1.0;
+  for (int k = 0; k < 100 && first_dropout_s < 0.0; ++k) {
+    t.step();
+    if (t.faulty.fault_events().ft_dropout) first_dropout_s = t.faulty.measure().time_s;
+  }
+  EXPECT_NEAR(first_dropout_s, origin_s + 0.1, 0.0031);
+  EXPECT_GT(t.faulty.fault_events().spike_count, 0u);
+}
+
 /// The ruler resting on the table, pushed sideways by a constant 0.1 N at its centre: static friction holds it
 /// (limit mu m g = 0.6 x 0.03 x 9.81 = 0.18 N) until the slip drops mu to 0.1 (limit 0.03 N).
 TEST(SimFaults, ObjectSlipsWhenItsFrictionDrops) {
