@@ -211,7 +211,9 @@ void emit_header(Xml& xml, const WorldConfig& config) {
        "<option timestep=\""
     << config.physics_timestep_s << "\" gravity=\"";
   xml.vec(g);
-  o << "\" integrator=\"Euler\" cone=\"pyramidal\"/>\n"
+  // Elliptic friction cones with impratio 10: with pyramidal cones the soft friction constraints let a dragged
+  // ruler creep 3 cm behind the palm over 15 cm; elliptic cones with a high impratio hold it (docs/sim.md).
+  o << "\" integrator=\"Euler\" cone=\"elliptic\" impratio=\"10\"/>\n"
        "<size njmax=\"600\" nconmax=\"150\"/>\n"
        "<visual><global offwidth=\"1280\" offheight=\"960\"/><quality shadowsize=\"2048\"/></visual>\n"
        "<default><geom solref=\""
