@@ -13,10 +13,15 @@ calibration:
   settle_s: 0.6                   # wait before sampling each pose (s)
 
 world:
-  physics_timestep_s: 0.001       # MuJoCo step (s)
+  physics_timestep_s: 0.0005      # MuJoCo step (s): 0.5 ms keeps the light objects' contacts quiet (README)
   control_period_s: 0.003         # FRI cycle (s), the report's 3 ms
   encoder_resolution_rad: 1.0e-6  # joint position quantum (rad)
   seed: 1                         # sensor noise seed
+  contact:                        # MuJoCo soft-contact parameters of every geom (sim/world_config.hpp)
+    timeconst_s: 0.002            # solref time constant (s), >= 2 physics steps
+    dampratio: 1.0                # solref damping ratio
+    solimp_dmin: 0.95             # solimp impedance at zero penetration
+    solimp_dmax: 0.99             # solimp impedance at full penetration
   table:
     height_offset_m: 0.0          # true table height minus believed height (m)
     edge_x_ws_m: -0.25            # the straight far edge, x in {ws} (m)
@@ -24,6 +29,7 @@ world:
   hand:
     pad_stiffness_N_m: 1500.0     # soft palm pad stiffness (N/m), FACTS.md section 4
     pad_damping_N_s_m: 6.0        # pad damping (N s/m)
+    pad_mass_kg: 0.002            # pad mass, part of the hand's (kg): a thin rubber layer
     friction: 1.0                 # palm rubber friction
   object:
     type: ruler                   # none | button | banana | ruler
@@ -49,7 +55,7 @@ world:
 task:
   kind: drag                      # press | drag
   contact_point_ws_m: [0.03, 0.0, 0.003]  # where the palm touches: on the ruler, 6 cm from its centre (m)
-  hand_heading_rad: -2.1416       # ZYZ psi of the palm-down attitude (psi, pi/2, 0) (rad)
+  hand_heading_rad: 2.1416        # ZYZ psi of the palm-down attitude (psi, pi/2, 0) (rad)
   hover_height_m: 0.03            # pre-contact pose above the contact point (m)
   approach_duration_s: 3.0        # joint-space quintic to the pre-contact pose (s)
   approach_settle_s: 0.5          # wait after it (s)

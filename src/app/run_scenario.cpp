@@ -18,6 +18,7 @@
 #include "io/json_summary.hpp"
 #include "io/statistics.hpp"
 #include "model/zyz.hpp"
+#include "sensing/calibration.hpp"
 #include "sim/offscreen_renderer.hpp"
 #include "sim/simulated_robot.hpp"
 
@@ -238,7 +239,24 @@ int run_scenario(const RunOptions& options) {
   sensing::PayloadParameters payload;
   double calibration_time_s = 0.0;
   if (calibration_record) {
+    // The file's mass and centre of mass; its offsets belong to the bias of that calibration run, so tare them
+    // again here: still, free hand, offsets = mean reading - the payload's own weight terms.
     payload = to_payload(*calibration_record, model);
+    payload.force_offset_N.setZero();
+    payload.torque_offset_Nm.setZero();
+    Wrench mean_reading = Wrench::Zero();
+    constexpr int kTareSamples = 100;
+    for (int i = 0; i < kTareSamples; ++i) {
+      robot.command(RobotCommand{});
+      robot.step_cycle();
+      mean_reading += robot.measure().ft_raw_s / kTareSamples;
+    }
+    model::RobotData tare_data(model);
+    const Vector3 g_s =
+        sensing::gravity_in_frame(model, tare_data, model.frame_id("ft_sensor"), robot.measure().q_msr_rad);
+    const Wrench offsets = mean_reading - sensing::predict_static_reading(payload, g_s);
+    payload.force_offset_N = offsets.head<3>();
+    payload.torque_offset_Nm = offsets.tail<3>();
   } else {
     if (!options.quiet)
       std::cerr << "hfpc: calibrating the F/T payload (" << scenario.calibration.poses_rad.size() << " poses)\n";

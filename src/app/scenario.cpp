@@ -24,6 +24,12 @@ void read_world(const io::ConfigReader& w, sim::WorldConfig& world) {
   world.encoder_resolution_rad = w.get_double("encoder_resolution_rad", 0.0, 1e-3, "rad");
   world.seed = static_cast<std::uint64_t>(w.get_int("seed", 0, std::numeric_limits<int>::max()));
 
+  const io::ConfigReader contact = w.section("contact");
+  world.contact_timeconst_s = contact.get_double("timeconst_s", 1e-4, 0.1, "s");
+  world.contact_dampratio = contact.get_double("dampratio", 0.1, 10.0, "");
+  world.contact_solimp_dmin = contact.get_double("solimp_dmin", 0.0, 0.9999, "");
+  world.contact_solimp_dmax = contact.get_double("solimp_dmax", 0.0, 0.9999, "");
+
   const io::ConfigReader table = w.section("table");
   world.table.height_offset_m = table.get_double("height_offset_m", -0.05, 0.05, "m");
   world.table.edge_x_ws_m = table.get_double("edge_x_ws_m", -1.0, 0.0, "m");
@@ -32,6 +38,7 @@ void read_world(const io::ConfigReader& w, sim::WorldConfig& world) {
   const io::ConfigReader pad = w.section("hand");
   world.pad.stiffness_N_m = pad.get_double("pad_stiffness_N_m", 50.0, 1e5, "N/m");
   world.pad.damping_N_s_m = pad.get_double("pad_damping_N_s_m", 0.0, 1000.0, "N s/m");
+  world.pad.mass_kg = pad.get_double("pad_mass_kg", 0.001, 0.3, "kg");
   world.pad.friction = pad.get_double("friction", 0.0, 3.0, "");
 
   const io::ConfigReader object = w.section("object");

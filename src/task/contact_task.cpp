@@ -301,7 +301,11 @@ void ContactTask::fill_status(const RobotMeasurement& measurement) {
   }
   status_.contact_wrench_ee_ws = compensator_->wrench_at_contact_ws(table_);
   status_.pressing_force_N = status_.contact_wrench_ee_ws(2);
-  status_.pressing_force_ref_N = current_force_ref_N_;
+  // The reference the force law tracks (the cubic ramp), where z is force-controlled; the target otherwise.
+  status_.pressing_force_ref_N =
+      hybrid_.active() && config_.mode == ControlMode::hybrid && !std::isnan(current_force_ref_N_)
+          ? -hybrid_.status().force_ref_ws(2)
+          : current_force_ref_N_;
   status_.qd_estimate_rad_s = rates_.velocity();
   status_.in_window = segment_open_;
 }
