@@ -102,16 +102,19 @@ void FaultInjector::next_measurement(double t_s, const Wrench& ft_clean_s) {
     held_reading_s_ = ft_clean_s;
     return;
   }
-  events_.ft_spike =
-      config_.ft_spike_rate_Hz > 0.0 && uniform(spike_rng_) < config_.ft_spike_rate_Hz * control_period_s_;
+  // Single-sample spikes: never two in a row (two would be indistinguishable from a step at two samples).
+  const bool previous_spike = events_.ft_spike;
+  events_.ft_spike = config_.ft_spike_rate_Hz > 0.0 &&
+                     uniform(spike_rng_) < config_.ft_spike_rate_Hz * control_period_s_ && !previous_spike;
   if (events_.ft_spike) {
     const int axis = std::min(2, static_cast<int>(3.0 * uniform(spike_rng_)));
     spike_s_[axis] = uniform(spike_rng_) < 0.5 ? -config_.ft_spike_force_N : config_.ft_spike_force_N;
     ++events_.spike_count;
   }
+  const bool previous_glitch = events_.encoder_glitch_joint >= 0;
   events_.encoder_glitch_joint = -1;
   if (config_.encoder_glitch_rate_Hz > 0.0 &&
-      uniform(glitch_rng_) < config_.encoder_glitch_rate_Hz * control_period_s_) {
+      uniform(glitch_rng_) < config_.encoder_glitch_rate_Hz * control_period_s_ && !previous_glitch) {
     events_.encoder_glitch_joint = std::min(kNumJoints - 1, static_cast<int>(kNumJoints * uniform(glitch_rng_)));
     glitch_rad_ = uniform(glitch_rng_) < 0.5 ? -config_.encoder_glitch_rad : config_.encoder_glitch_rad;
     ++events_.glitch_count;

@@ -29,7 +29,8 @@ struct FaultConfig {
   FtDropoutMode ft_dropout_mode = FtDropoutMode::stale;
 
   /// Single-sample spikes: each cycle's reading carries one with probability rate x control period; the spike
-  /// is +-ft_spike_force_N (random sign) on one random force axis of {s}, for that one reading only.
+  /// is +-ft_spike_force_N (random sign) on one random force axis of {s}, for that one reading only; never two
+  /// readings in a row.
   double ft_spike_rate_Hz = 0.0;
   double ft_spike_force_N = 50.0;
 
@@ -39,7 +40,7 @@ struct FaultConfig {
   double ft_drift_ramp_duration_s = 20.0;
 
   /// Encoder glitches: each cycle with probability rate x control period, one random joint reads
-  /// +-encoder_glitch_rad (random sign) off for that one measurement.
+  /// +-encoder_glitch_rad (random sign) off for that one measurement; never two measurements in a row.
   double encoder_glitch_rate_Hz = 0.0;
   double encoder_glitch_rad = 0.01;
 

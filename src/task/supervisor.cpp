@@ -104,6 +104,7 @@ void SupervisorConfig::validate() const {
           watchdog_factor);
   require(std::isfinite(ft_spike_force_N) && ft_spike_force_N > 0.0, "ft_spike_force_N", "finite and > 0 N",
           ft_spike_force_N);
+  require(std::isfinite(q_glitch_rad) && q_glitch_rad > 0.0, "q_glitch_rad", "finite and > 0 rad", q_glitch_rad);
   require(std::isfinite(ft_spike_torque_Nm) && ft_spike_torque_Nm > 0.0, "ft_spike_torque_Nm", "finite and > 0 Nm",
           ft_spike_torque_Nm);
 }
@@ -121,6 +122,9 @@ void Supervisor::reset() {
   ft_started_ = false;
   ft_pending_outlier_ = false;
   rejected_ft_samples_ = 0;
+  q_history_ = 0;
+  q_previous_rejected_ = false;
+  rejected_q_samples_ = 0;
   first_fault_ = SupervisorVerdict{};
   first_fault_time_s_ = std::numeric_limits<double>::quiet_NaN();
 }
@@ -266,6 +270,41 @@ const Wrench& Supervisor::filter_ft(const Wrench& raw_s) {
     ++rejected_ft_samples_;
   }
   return ft_accepted_;
+}
+
+const JointVector& Supervisor::filter_q(const JointVector& q_msr_rad) {
+  if (q_history_ == 0) {
+    if (!all_finite(q_msr_rad)) {
+      ++rejected_q_samples_;
+      return q_last_rad_;
+    }
+    q_last_rad_ = q_before_last_rad_ = q_msr_rad;
+    q_history_ = 1;
+    return q_last_rad_;
+  }
+  // The first two finite samples are taken as they come (no velocity yet to predict with).
+  const JointVector predicted_rad = 2.0 * q_last_rad_ - q_before_last_rad_;
+  const bool finite = all_finite(q_msr_rad);
+  const bool glitch =
+      !finite || (q_history_ >= 2 && (q_msr_rad - predicted_rad).cwiseAbs().maxCoeff() > config_.q_glitch_rad);
+  q_before_last_rad_ = q_last_rad_;
+  if (glitch && (!q_previous_rejected_ || !finite)) {
+    // Only single samples are replaced: a second deviating sample in a row is real motion (or a real offset).
+    q_previous_rejected_ = true;
+    ++rejected_q_samples_;
+    q_last_rad_ = predicted_rad;
+  } else if (glitch) {
+    // Accepted after a replaced sample: restart the prediction from measured samples only (a velocity taken
+    // from the predicted sample would make the next prediction wrong by the deviation).
+    q_previous_rejected_ = false;
+    q_last_rad_ = q_before_last_rad_ = q_msr_rad;
+    q_history_ = 1;
+  } else {
+    q_previous_rejected_ = false;
+    q_last_rad_ = q_msr_rad;
+    q_history_ = 2;
+  }
+  return q_last_rad_;
 }
 
 }  // namespace hfpc::task

@@ -4,9 +4,11 @@
 // rate, joint position margins, joint velocities, a workspace box of the palm in {ws}, the ZYZ singularity and a
 // near-singular Lambda as the controller reports them) and the health of the signals (non-finite or stale joint
 // and F/T data, missed or late cycles). It only judges: the caller reacts to a fault (ContactTask::
-// request_safe_stop). filter_ft() rejects single-sample F/T outliers before the task sees the reading.
+// request_safe_stop). filter_ft() and filter_q() reject single-sample F/T outliers and encoder glitches before
+// the task sees the reading.
 //
 // Per cycle:  raw = robot.measure();  m = raw;  m.ft_raw_s = supervisor.filter_ft(raw.ft_raw_s);
+//             m.q_msr_rad = supervisor.filter_q(raw.q_msr_rad);
 //             cmd = task.update(t, dt, m);  verdict = supervisor.check(t, dt, raw, task.status(), cmd);
 // check() sees the raw reading (so NaN and stale F/T data are reported), the task only the filtered one.
 #include <cstdint>
@@ -80,6 +82,10 @@ struct SupervisorConfig {
   /// outlier and replaced by the last accepted sample; a second sample in a row near the outlier is accepted.
   double ft_spike_force_N = 5.0;
   double ft_spike_torque_Nm = 0.5;
+  /// filter_q: a joint reading farther than this from its linear prediction 2 q[k-1] - q[k-2] is a glitch and
+  /// replaced by the prediction, unless the previous sample was replaced already (then it is accepted). 5e-4 rad
+  /// is an acceleration error of 55 rad/s^2 at 3 ms.
+  double q_glitch_rad = 5e-4;
 
   /// Throws std::invalid_argument naming the field and its range.
   void validate() const;
@@ -98,6 +104,10 @@ class Supervisor {
   const Wrench& filter_ft(const Wrench& raw_s);
   /// Number of samples filter_ft replaced.
   std::uint64_t rejected_ft_samples() const { return rejected_ft_samples_; }
+  /// Single-cycle encoder glitch rejection of q_msr (see SupervisorConfig::q_glitch_rad); a non-finite reading is
+  /// replaced by the prediction too. Allocation-free.
+  const JointVector& filter_q(const JointVector& q_msr_rad);
+  std::uint64_t rejected_q_samples() const { return rejected_q_samples_; }
 
   bool faulted() const { return !first_fault_.ok(); }
   const SupervisorVerdict& first_fault() const { return first_fault_; }
@@ -124,6 +134,11 @@ class Supervisor {
   Wrench ft_accepted_ = Wrench::Zero();
   Wrench ft_outlier_ = Wrench::Zero();
   std::uint64_t rejected_ft_samples_ = 0;
+
+  int q_history_ = 0;  ///< accepted samples so far, up to 2
+  bool q_previous_rejected_ = false;
+  JointVector q_last_rad_ = JointVector::Zero(), q_before_last_rad_ = JointVector::Zero();
+  std::uint64_t rejected_q_samples_ = 0;
 
   SupervisorVerdict first_fault_;
   double first_fault_time_s_ = 0.0;

@@ -50,10 +50,14 @@ TEST(SimFaults, SpikesAreSingleSamplesOfPlusMinus50NOnOneForceAxis) {
   faults.ft_spike_rate_Hz = 10.0;
   Twins t(with_faults(faults));
   int spikes = 0, positive = 0;
+  bool previous_spike = false;
   for (int k = 0; k < kCycles; ++k) {
     t.step();
     const Wrench diff = t.faulty.measure().ft_raw_s - t.clean.measure().ft_raw_s;
-    if (t.faulty.fault_events().ft_spike) {
+    const bool spike = t.faulty.fault_events().ft_spike;
+    EXPECT_FALSE(spike && previous_spike) << "cycle " << k << ": never two in a row";
+    previous_spike = spike;
+    if (spike) {
       ++spikes;
       int axis = -1;
       for (int i = 0; i < 3; ++i) {
@@ -73,6 +77,22 @@ TEST(SimFaults, SpikesAreSingleSamplesOfPlusMinus50NOnOneForceAxis) {
   EXPECT_LE(spikes, 24);
   EXPECT_GT(positive, 0);
   EXPECT_LT(positive, spikes);
+}
+
+TEST(SimFaults, SpikesNeverComeTwoInARowEvenAtAHighRate) {
+  FaultConfig faults;
+  faults.ft_spike_rate_Hz = 200.0;  // a spike drawn in 60 % of the cycles
+  SimulatedRobot robot(with_faults(faults));
+  bool previous_spike = false;
+  for (int k = 0; k < kCycles; ++k) {
+    robot.step_cycle();
+    const bool spike = robot.fault_events().ft_spike;
+    ASSERT_FALSE(spike && previous_spike) << "cycle " << k;
+    previous_spike = spike;
+  }
+  // Alternation caps the count at half the cycles; 60 % draws with the veto give about 3/8 of them.
+  EXPECT_GT(robot.fault_events().spike_count, kCycles / 4u);
+  EXPECT_LE(robot.fault_events().spike_count, kCycles / 2u);
 }
 
 TEST(SimFaults, StaleDropoutRepeatsTheLastReadingForItsWindow) {

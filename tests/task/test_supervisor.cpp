@@ -367,6 +367,67 @@ TEST(Supervisor, SpikeFilterReplacesSingleOutliersAndAcceptsAStepAfterTwoSamples
   EXPECT_EQ(s.rejected_ft_samples(), 7u);
 }
 
+TEST(Supervisor, EncoderGlitchReplacedByTheLinearPredictionOnlyForOneSample) {
+  Bench b;
+  Supervisor& s = b.supervisor;
+  JointVector q0;
+  q0 << 0.1, 0.5, 0.0, -1.2, 0.0, 0.8, 0.0;
+  const JointVector qd_rad_per_cycle = JointVector::LinSpaced(-2e-3, 2e-3);
+  const auto at = [&](int k) { return JointVector(q0 + k * qd_rad_per_cycle); };
+  // Steady motion passes unchanged.
+  for (int k = 0; k < 10; ++k) ASSERT_EQ(s.filter_q(at(k)), at(k)) << k;
+  // One glitched joint for one cycle: replaced by 2 q[k-1] - q[k-2], the motion goes on.
+  JointVector glitched = at(10);
+  glitched[2] += 0.01;
+  EXPECT_NEAR((s.filter_q(glitched) - at(10)).cwiseAbs().maxCoeff(), 0.0, 1e-12);
+  EXPECT_EQ(s.filter_q(at(11)), at(11));
+  // A change of 0.9 x the threshold from the prediction passes (a persistent one: the motion continues).
+  JointVector shift = JointVector::Zero();
+  shift[5] = 0.9 * b.supervisor.config().q_glitch_rad;
+  const auto shifted = [&](int k) { return JointVector(at(k) + shift); };
+  EXPECT_EQ(s.filter_q(shifted(12)), shifted(12));
+  EXPECT_EQ(s.filter_q(shifted(13)), shifted(13));
+  EXPECT_EQ(s.filter_q(shifted(14)), shifted(14));
+  EXPECT_EQ(s.rejected_q_samples(), 1u);
+  // A persistent offset: replaced once, accepted on the second sample.
+  JointVector offset1 = shifted(15), offset2 = shifted(16);
+  offset1[0] += 0.02;
+  offset2[0] += 0.02;
+  EXPECT_NE(s.filter_q(offset1), offset1);
+  EXPECT_EQ(s.filter_q(offset2), offset2);
+  // ... and the prediction restarts from measured samples: the motion after it passes, no rejection cascade.
+  for (int k = 17; k < 30; ++k) {
+    JointVector q = shifted(k);
+    q[0] += 0.02;
+    ASSERT_EQ(s.filter_q(q), q) << k;
+  }
+  // NaN: replaced by the prediction, every time.
+  JointVector nan_q = shifted(30);
+  nan_q[0] += 0.02;
+  nan_q[4] = kNaN;
+  EXPECT_TRUE(s.filter_q(nan_q).allFinite());
+  EXPECT_TRUE(s.filter_q(nan_q).allFinite());
+  EXPECT_EQ(s.rejected_q_samples(), 4u);
+}
+
+TEST(Supervisor, TwoGlitchesInARowDoNotStartARejectionCascade) {
+  Bench b;
+  Supervisor& s = b.supervisor;
+  const auto at = [](int k) { return JointVector(JointVector::Constant(0.1) + k * JointVector::Constant(1e-3)); };
+  for (int k = 0; k < 5; ++k) s.filter_q(at(k));
+  for (int k = 5; k < 7; ++k) {
+    JointVector glitched = at(k);
+    glitched[3] += 0.01;
+    s.filter_q(glitched);
+  }
+  int last_wrong = -1;
+  for (int k = 7; k < 40; ++k) {
+    if ((s.filter_q(at(k)) - at(k)).cwiseAbs().maxCoeff() > 1e-12) last_wrong = k;
+  }
+  EXPECT_LE(last_wrong, 10) << "the output follows the measurement again within a few cycles";
+  EXPECT_LE(s.rejected_q_samples(), 3u);
+}
+
 TEST(Supervisor, RawSpikeDoesNotTripTheCheck) {
   Bench b;
   ASSERT_TRUE(b.run(5));
@@ -408,6 +469,7 @@ TEST(Supervisor, CheckAndFilterAllocateNothing) {
   int faults = 0;
   for (int k = 0; k < 1000; ++k) {
     b.supervisor.filter_ft(b.measurement.ft_raw_s);
+    b.supervisor.filter_q(b.measurement.q_msr_rad);
     b.status.pressing_force_N = (k % 100 == 0) ? 20.0 : 3.0;  // include the fault path
     faults += b.step().ok() ? 0 : 1;
   }
