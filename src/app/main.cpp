@@ -7,6 +7,7 @@
 #include "app/calibrate.hpp"
 #include "app/model_check.hpp"
 #include "app/run_scenario.hpp"
+#include "app/sweep.hpp"
 #include "io/config.hpp"
 #include "model/robot_model.hpp"
 
@@ -75,6 +76,9 @@ int main(int argc, char** argv) {
   CLI::App* model_cmd = app.add_subcommand("model-check", "Print the robot's frames, masses and mass matrix");
   model_cmd->add_option("--urdf", urdf_path, "Robot description")->capture_default_str()->check(CLI::ExistingFile);
 
+  hfpc::app::SweepOptions sweep;
+  CLI::App* sweep_cmd = hfpc::app::add_sweep_command(app, sweep);
+
   CLI11_PARSE(app, argc, argv);
   std::signal(SIGINT, on_sigint);
   try {
@@ -86,6 +90,7 @@ int main(int argc, char** argv) {
       return hfpc::app::run_scenario(run);
     }
     if (cal_cmd->parsed()) return hfpc::app::run_calibrate(cal);
+    if (sweep_cmd->parsed()) return hfpc::app::run_sweep(sweep);
     if (model_cmd->parsed()) return hfpc::app::run_model_check(urdf_path, std::cout);
   } catch (const hfpc::io::ConfigError& e) {
     std::cerr << "hfpc: " << e.what() << "\n";
