@@ -127,6 +127,7 @@ std::vector<JointVector> read_pose_yaml(const std::filesystem::path& path) {
   } catch (const YAML::Exception& e) {
     throw WrenchCsvError(path.string() + ": not valid YAML: " + e.what());
   }
+  if (!root.IsMap()) throw WrenchCsvError(path.string() + ": expected a YAML map with the key 'poses'");
   double scale = 1.0;
   if (root["unit"]) {
     const std::string unit = root["unit"].as<std::string>("");
