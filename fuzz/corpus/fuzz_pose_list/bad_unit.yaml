@@ -1,0 +1,2 @@
+0unit: grad
+poses: []
