@@ -115,8 +115,9 @@ TEST(SweepCommand, BadVaryExitsWithTwoBeforeAnyRun) {
 
 TEST(SweepCommand, SmallSweepWritesOneRowPerRunAndTheSummary) {
   const fs::path out = scratch_dir("small");
-  const int code = run_hfpc("sweep scenarios/drag_ruler.yaml --n 3 --jobs 2 --seed 5 --quiet --out " + out.string() +
-                            kFastSets + " --vary world.table.friction=0.2:0.6 --vary world.object.mass_kg=0.015:0.045");
+  const int code =
+      run_hfpc("sweep scenarios/drag_ruler.yaml --n 3 --jobs 2 --seed 5 --quiet --out " + out.string() + kFastSets +
+               " --vary world.table.friction=0.2:0.6 --vary world.table.height_offset_m=-0.005:0.005");
   ASSERT_EQ(code, 0);
 
   std::ifstream csv(out / "sweep.csv");
@@ -129,7 +130,7 @@ TEST(SweepCommand, SmallSweepWritesOneRowPerRunAndTheSummary) {
     return static_cast<std::size_t>(it - header.begin());
   };
   const std::size_t friction = column("world.table.friction");
-  const std::size_t mass = column("world.object.mass_kg");
+  const std::size_t height = column("world.table.height_offset_m");
   const std::size_t peak = column("peak_N");
   for (const char* name : {"run", "seed", "success", "aborted", "force_error_max_abs_N", "unsafe", "exit_code"})
     column(name);
@@ -145,13 +146,16 @@ TEST(SweepCommand, SmallSweepWritesOneRowPerRunAndTheSummary) {
     EXPECT_GE(f, 0.2);
     EXPECT_LE(f, 0.6);
     frictions.insert(row[friction]);
-    EXPECT_GE(std::stod(row[mass]), 0.015);
-    EXPECT_LE(std::stod(row[mass]), 0.045);
+    const double height_m = std::stod(row[height]);
+    EXPECT_GE(height_m, -0.005);
+    EXPECT_LE(height_m, 0.005);
     EXPECT_EQ(row[column("exit_code")], "0");
-    // The drawn value reached the run: its summary.json is the one the row was made from.
+    // The drawn value reached the run, and the row was made from its summary.json.
     const fs::path run_dir = out / ("run_000" + std::to_string(i));
     ASSERT_TRUE(fs::exists(run_dir / "summary.json")) << run_dir;
     const nlohmann::json s = nlohmann::json::parse(std::ifstream(run_dir / "summary.json"));
+    EXPECT_DOUBLE_EQ(s["table_height_offset_m"].get<double>(), height_m);
+    EXPECT_EQ(s["seed"].get<int>(), 5 + static_cast<int>(i));
     EXPECT_NEAR(std::stod(row[peak]), s["force"]["peak_N"].get<double>(),
                 1e-5 * (1.0 + s["force"]["peak_N"].get<double>()));
   }
