@@ -37,10 +37,12 @@ struct CycleRecord {
   double force_ref_N;
   double force_meas_N;
   double force_true_N;
+  double force_true_norm_N;  ///< magnitude of the true contact force
   double xy_error_mm;
   double orientation_error_deg;
   double step_us;
   bool in_window;
+  task::Phase phase;
 };
 
 const char* kPhaseLog = "phase";
@@ -106,8 +108,10 @@ Metrics compute_metrics(const std::vector<CycleRecord>& records, const std::vect
   Metrics m;
   io::RunningStats err, true_err, xy, orient;
   double peak = 0.0;
+  double contact_peak = 0.0;
   for (const CycleRecord& r : records) {
-    peak = std::max(peak, r.force_true_N);
+    peak = std::max(peak, r.force_true_norm_N);
+    if (r.phase == task::Phase::contact) contact_peak = std::max(contact_peak, r.force_true_norm_N);
     if (!r.in_window) continue;
     err.add(r.force_ref_N - r.force_meas_N);
     true_err.add(r.force_ref_N - r.force_true_N);
@@ -145,6 +149,7 @@ Metrics compute_metrics(const std::vector<CycleRecord>& records, const std::vect
              {"true_error_max_N", io::number_or_null(te.max)},
              {"true_error_rms_N", io::number_or_null(te.rms)},
              {"peak_N", peak},
+             {"contact_peak_N", contact_peak},
              {"segments", segs}};
   m.tracking = {{"position_rms_mm", io::number_or_null(p.rms)},
                 {"position_max_mm", io::number_or_null(p.max)},
@@ -321,8 +326,8 @@ int run_scenario(const RunOptions& options) {
         model::zyz_to_rotation(st.x_ref_ws.tail<3>()).transpose() * model::zyz_to_rotation(st.x_ws.tail<3>());
     const double orientation_error_deg = Eigen::AngleAxisd(R_err).angle() * 180.0 / std::numbers::pi;
     const double force_ref = st.pressing_force_ref_N;
-    records.push_back({t, force_ref, st.pressing_force_N, true_ws(2), 1000.0 * e_xyz.head<2>().norm(),
-                       orientation_error_deg, step, st.in_window});
+    records.push_back({t, force_ref, st.pressing_force_N, true_ws(2), true_ws.head<3>().norm(),
+                       1000.0 * e_xyz.head<2>().norm(), orientation_error_deg, step, st.in_window, st.phase});
     step_us.push_back(step);
     max_button_travel_m = std::max(max_button_travel_m, truth.button_travel_m);
 

@@ -1,0 +1,120 @@
+// The report's three experiments end to end (issue 6): each scenario runs in the simulator, F/T calibration
+// included, and its summary.json must meet the targets (the report's real-robot figures in brackets):
+//  drags: force error within +-0.25 N [-0.6..-0.25; +-0.6], RMS <= 0.10 N, true error within +-0.35 N, x/y tracking
+//  RMS <= 1 mm, max <= 3 mm, orientation <= 1 deg, ruler overhang >= 5 cm, banana moved >= 11 cm;
+//  button: every segment within +-0.2 N [-0.35..0.5], RMS <= 0.08 N, contact spike below 2.5 N.
+// Real-time factors are reported in summary.json and the README, never asserted (shared, noisy machines).
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "app/run_scenario.hpp"
+
+namespace hfpc::app {
+namespace {
+
+std::filesystem::path fresh_dir(const std::string& name) {
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / ("hfpc_test_" + name);
+  std::filesystem::remove_all(dir);
+  return dir;
+}
+
+nlohmann::json run(const std::string& scenario, const std::vector<std::string>& overrides = {},
+                   task::ControlMode mode = task::ControlMode::hybrid) {
+  RunOptions options;
+  options.scenario_file = std::string(HFPC_SOURCE_DIR) + "/scenarios/" + scenario + ".yaml";
+  options.out_dir = fresh_dir(scenario + (mode == task::ControlMode::position ? "_position" : ""));
+  options.overrides = overrides;
+  options.controller = mode;
+  options.quiet = true;
+  options.figures = false;
+  EXPECT_EQ(run_scenario(options), 0);
+  std::ifstream in(*options.out_dir / "summary.json");
+  EXPECT_TRUE(in.good()) << "no summary.json in " << options.out_dir->string();
+  return nlohmann::json::parse(in);
+}
+
+void expect_drag_targets(const nlohmann::json& s) {
+  const nlohmann::json& f = s["force"];
+  EXPECT_TRUE(s["success"].get<bool>());
+  EXPECT_FALSE(s["aborted"].get<bool>());
+  EXPECT_GE(f["error_min_N"].get<double>(), -0.25);
+  EXPECT_LE(f["error_max_N"].get<double>(), 0.25);
+  EXPECT_LE(f["error_rms_N"].get<double>(), 0.10);
+  EXPECT_GE(f["true_error_min_N"].get<double>(), -0.35);
+  EXPECT_LE(f["true_error_max_N"].get<double>(), 0.35);
+  const nlohmann::json& t = s["tracking"];
+  EXPECT_LE(t["position_rms_mm"].get<double>(), 1.0);
+  EXPECT_LE(t["position_max_mm"].get<double>(), 3.0);
+  EXPECT_LE(t["orientation_max_deg"].get<double>(), 1.0);
+  // The window is the 5 s drag.
+  EXPECT_NEAR(f["window_s"][1].get<double>() - f["window_s"][0].get<double>(), 5.0, 0.01);
+}
+
+TEST(Scenarios, DragRulerMeetsTheTargetsAndTheRulerSticksOut) {
+  const nlohmann::json s = run("drag_ruler");
+  expect_drag_targets(s);
+  EXPECT_GE(s["object"]["overhang_m"].get<double>(), 0.05);
+}
+
+TEST(Scenarios, DragBananaMeetsTheTargetsAndTheBananaMoves) {
+  const nlohmann::json s = run("drag_banana");
+  expect_drag_targets(s);
+  EXPECT_GE(s["object"]["displacement_m"].get<double>(), 0.11);
+  EXPECT_TRUE(s["object"]["overhang_m"].is_null());
+}
+
+TEST(Scenarios, PressButtonHoldsEverySetPoint) {
+  const nlohmann::json s = run("press_button");
+  EXPECT_TRUE(s["success"].get<bool>());
+  const nlohmann::json& segments = s["force"]["segments"];
+  ASSERT_EQ(segments.size(), 4u);
+  const double expected[] = {2.5, 1.5, 3.5, 1.0};
+  for (std::size_t i = 0; i < segments.size(); ++i) {
+    EXPECT_DOUBLE_EQ(segments[i]["setpoint_N"].get<double>(), expected[i]);
+    EXPECT_GE(segments[i]["error_min_N"].get<double>(), -0.2) << "segment " << i;
+    EXPECT_LE(segments[i]["error_max_N"].get<double>(), 0.2) << "segment " << i;
+    EXPECT_LE(segments[i]["error_rms_N"].get<double>(), 0.08) << "segment " << i;
+    EXPECT_GT(segments[i]["window_s"][1].get<double>(), segments[i]["window_s"][0].get<double>() + 1.0);
+  }
+  EXPECT_LT(s["force"]["contact_peak_N"].get<double>(), 2.5);
+  EXPECT_GT(s["object"]["button_travel_max_m"].get<double>(), 0.001);
+}
+
+TEST(Scenarios, PositionControlPressesFarTooHardOnAHigherTable) {
+  // The report's argument: 5 mm of table-height error turns into uncontrolled force under position control,
+  // while the hybrid controller keeps the set point.
+  const std::vector<std::string> higher = {"world.table.height_offset_m=0.005", "calibration.poses=12"};
+  const nlohmann::json position = run("drag_ruler", higher, task::ControlMode::position);
+  const nlohmann::json hybrid = run("drag_ruler", higher, task::ControlMode::hybrid);
+  EXPECT_GT(position["force"]["peak_N"].get<double>(), 2.0 * 3.0);
+  EXPECT_LT(hybrid["force"]["peak_N"].get<double>(), 1.5 * 3.0);
+  EXPECT_LE(std::abs(hybrid["force"]["true_error_max_N"].get<double>()), 0.35);
+}
+
+int run_binary(const std::string& args) {
+  const int status = std::system((std::string(HFPC_BINARY) + " " + args + " > /dev/null 2>&1").c_str());
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+TEST(ScenarioInput, BadInputExitsWith2AndWritesNothing) {
+  const std::filesystem::path out = fresh_dir("bad_input");
+  const std::string scenario = std::string(HFPC_SOURCE_DIR) + "/scenarios/drag_ruler.yaml";
+  const std::string common = " --quiet --out " + out.string();
+  EXPECT_EQ(run_binary("run /nonexistent.yaml" + common), 2);
+  EXPECT_EQ(run_binary("run " + scenario + " --set world.tabel.height_offset_m=0" + common), 2);
+  EXPECT_EQ(run_binary("run " + scenario + " --set world.table.height_offset_m=abc" + common), 2);
+  EXPECT_EQ(run_binary("run " + scenario + " --set world.object.mass_kg=-1" + common), 2);
+  EXPECT_EQ(run_binary("run " + scenario + " --set world.control_period_s=0" + common), 2);
+  EXPECT_EQ(run_binary("run " + scenario + " --set task.drag.displacement_ws_m=[-0.4,0]" + common), 2);
+  const std::string press = std::string(HFPC_SOURCE_DIR) + "/scenarios/press_button.yaml";
+  EXPECT_EQ(run_binary("run " + press + " --set task.contact_point_ws_m=[-1.0,1.0,1.0]" + common), 2);
+  EXPECT_FALSE(std::filesystem::exists(out)) << "a rejected run wrote " << out.string();
+}
+
+}  // namespace
+}  // namespace hfpc::app
