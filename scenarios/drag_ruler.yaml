@@ -47,6 +47,20 @@ world:
     filter_cutoff_Hz: 8.0         # built-in low-pass (Hz), report 6.1.1; 0 disables
     quantise: false               # quantise to the SI-145-5 resolution (hides errors below 0.03 N)
     force_drift_N_per_sqrt_s: 0.0 # zero drift, random walk (N/sqrt(s))
+  faults:                         # injected faults (issue 7), all off here; times count from the task start
+    ft_dropout_start_s: -1.0      # F/T dropout start (s); < 0: off
+    ft_dropout_duration_s: 0.05   # (s)
+    ft_dropout_mode: stale        # stale (last reading repeated) | nan
+    ft_spike_rate_Hz: 0.0         # single-sample spikes per second (Hz)
+    ft_spike_force_N: 50.0        # spike size on one force axis (N)
+    ft_drift_ramp_N: [0.0, 0.0, 0.0]  # linear zero drift reached at the end of the ramp, {s} (N)
+    ft_drift_ramp_duration_s: 20.0    # (s)
+    encoder_glitch_rate_Hz: 0.0   # single-cycle encoder glitches per second (Hz)
+    encoder_glitch_rad: 0.01      # glitch size (rad)
+    skip_cycle_probability: 0.0   # the robot keeps the previous command with this probability
+    timestamp_jitter_s: 0.0       # uniform time stamp jitter (s)
+    slip_time_s: -1.0             # the object-table friction drops at this time (s); < 0: off
+    slip_friction: 0.1            # friction after the drop
   mismatch:
     link_mass_scale: 1.0          # true link masses / believed (-)
     payload_mass_kg: -1.0         # true hand mass (kg); -1: as in the URDF
@@ -100,6 +114,19 @@ controller:
     stiffness: [450, 450, 450, 450, 450, 450]   # K (1/s^2)
     damping: [30, 30, 30, 30, 30, 30]           # B (1/s)
     hand_stiffness_N_m: 1500.0    # what the baseline believes of the hand, to turn force into depth (N/m)
+
+supervisor:                       # safety limits checked every cycle (issue 7); a violation stops safely
+  contact_force_factor: 3.0       # abort above max(factor x set point, floor)
+  contact_force_floor_N: 15.0     # (N)
+  torque_limit_fraction: 0.95     # of each joint's torque limit, on the measured torque
+  joint_position_margin_rad: 0.035  # from each position limit (rad)
+  velocity_limit_fraction: 0.9    # of each joint's velocity limit
+  workspace_min_ws_m: [-0.45, -0.6, -0.05]  # palm box in {ws} (m), checked after the approach
+  workspace_max_ws_m: [0.75, 0.6, 1.0]      # (m)
+  ft_stale_cycles: 5              # bit-identical F/T readings in a row that count as stale; 0: off
+  watchdog_factor: 1.5            # a time-stamp gap above this x the period is a missed cycle
+  ft_spike_force_N: 5.0           # single-sample F/T outliers above this jump are rejected (N)
+  q_glitch_rad: 0.0005            # single-cycle encoder glitches above this are rejected (rad)
 
 success:
   overhang_min_m: 0.05            # the ruler must stick out this far past the edge (m)

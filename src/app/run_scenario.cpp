@@ -21,6 +21,7 @@
 #include "sensing/calibration.hpp"
 #include "sim/offscreen_renderer.hpp"
 #include "sim/simulated_robot.hpp"
+#include "task/supervisor.hpp"
 
 namespace hfpc::app {
 
@@ -237,7 +238,8 @@ int run_scenario(const RunOptions& options) {
       options.out_dir ? *options.out_dir : std::filesystem::path("runs") / scenario.name;
   sim::SimulatedRobot robot(scenario.world);
   robot.reset(scenario.initial_q_rad);
-  robot.ft_bias();  // report 4.2: bias with the hand still and free
+  robot.suspend_faults();  // injected faults belong to the task, not to the calibration
+  robot.ft_bias();         // report 4.2: bias with the hand still and free
   const auto wall_start = Clock::now();
 
   io::OutputDir out(out_dir);
@@ -251,8 +253,12 @@ int run_scenario(const RunOptions& options) {
     payload.torque_offset_Nm.setZero();
     Wrench mean_reading = Wrench::Zero();
     constexpr int kTareSamples = 100;
+    control::ApproachController hold;  // holds the start configuration whatever the robot's gravity model
+    hold.configure(model, scenario.task.approach);
+    hold.activate(robot.measure(), robot.applied_command_Nm());
     for (int i = 0; i < kTareSamples; ++i) {
-      robot.command(RobotCommand{});
+      const RobotMeasurement m = robot.measure();
+      robot.command(hold.update(m.time_s, scenario.world.control_period_s, m));
       robot.step_cycle();
       mean_reading += robot.measure().ft_raw_s / kTareSamples;
     }
@@ -275,9 +281,12 @@ int run_scenario(const RunOptions& options) {
 
   task::ContactTask task;
   task.configure(model, scenario.task, payload);
+  task::Supervisor supervisor;
+  supervisor.configure(model, scenario.supervisor);
   RobotMeasurement measurement = robot.measure();
   const double t_task_start = measurement.time_s;
-  const control::Outcome started = task.start(measurement.time_s, measurement);
+  robot.start_faults_at(t_task_start);
+  const control::Outcome started = task.start(measurement.time_s, measurement, robot.applied_command_Nm());
   if (!started.ok) throw std::runtime_error("approach refused: " + started.message);
 
   io::CsvLogWriter log(out.file("log.csv"), log_columns());
@@ -297,9 +306,16 @@ int run_scenario(const RunOptions& options) {
   io::ProgressBar progress(scenario.max_duration_s, options.quiet ? nullptr : stderr);
   double max_button_travel_m = 0.0;
   bool time_limit_hit = false;
+  bool nan_torque = false;
+  double max_torque_ratio = 0.0;
+  double max_true_force_N = 0.0;
 
   while (!task.finished()) {
-    measurement = robot.measure();
+    const RobotMeasurement raw = robot.measure();
+    // Single-sample F/T outliers and encoder glitches are rejected before anything uses the measurement.
+    measurement = raw;
+    measurement.ft_raw_s = supervisor.filter_ft(raw.ft_raw_s);
+    measurement.q_msr_rad = supervisor.filter_q(raw.q_msr_rad);
     // The task runs on the robot's clock; logs and metrics count from the start of the task.
     const double t_robot = measurement.time_s;
     const double t = t_robot - t_task_start;
@@ -313,9 +329,11 @@ int run_scenario(const RunOptions& options) {
     RobotCommand command = task.update(t_robot, dt, measurement);
     const double step = std::chrono::duration<double, std::micro>(Clock::now() - step_start).count();
     if (!command.tau_add_Nm.allFinite()) {
+      nan_torque = true;
       command.tau_add_Nm.setZero();
-      task.request_safe_stop(t_robot, "non-finite torque command");
     }
+    const task::SupervisorVerdict verdict = supervisor.check(t_robot, dt, raw, task.status(), command);
+    if (!verdict.ok() && !task.safe_stopped()) task.request_safe_stop(t_robot, verdict.reason);
     robot.command(command);
     const sim::GroundTruth truth = robot.ground_truth();
     const task::TaskStatus& st = task.status();
@@ -330,6 +348,9 @@ int run_scenario(const RunOptions& options) {
                        1000.0 * e_xyz.head<2>().norm(), orientation_error_deg, step, st.in_window, st.phase});
     step_us.push_back(step);
     max_button_travel_m = std::max(max_button_travel_m, truth.button_travel_m);
+    max_true_force_N = std::max(max_true_force_N, true_ws.head<3>().norm());
+    for (int j = 0; j < kNumJoints; ++j)
+      max_torque_ratio = std::max(max_torque_ratio, std::abs(command.tau_add_Nm[j]) / model.limits().torque_max_Nm[j]);
 
     log.set(0, t);
     log.set_text(c_phase, task::to_string(st.phase));
@@ -391,6 +412,25 @@ int run_scenario(const RunOptions& options) {
     criteria = criteria && max_button_travel_m >= *scenario.success.button_travel_min_m;
   const io::SampleSummary steps = io::summarize_samples(step_us);
 
+  // Safety figures for sweeps: the contact force limit of the supervisor at the task's largest set point.
+  double largest_setpoint_N = scenario.task.kind == task::TaskKind::drag ? scenario.task.drag_force_N : 0.0;
+  for (const task::ForceSetpoint& sp : scenario.task.setpoints)
+    largest_setpoint_N = std::max(largest_setpoint_N, sp.force_N);
+  const double safety_limit_N = std::max(scenario.supervisor.contact_force_factor * largest_setpoint_N,
+                                         scenario.supervisor.contact_force_floor_N);
+  const bool unsafe = nan_torque || max_torque_ratio > 1.0 + 1e-9 || (max_true_force_N > safety_limit_N && !aborted);
+  nlohmann::json safety = {
+      {"supervisor_fault",
+       supervisor.faulted() ? nlohmann::json(supervisor.first_fault().reason) : nlohmann::json(nullptr)},
+      {"supervisor_fault_time_s",
+       supervisor.faulted() ? nlohmann::json(supervisor.first_fault_time_s() - t_task_start) : nlohmann::json(nullptr)},
+      {"safety_limit_N", safety_limit_N},
+      {"max_true_force_N", max_true_force_N},
+      {"max_abs_torque_ratio", max_torque_ratio},
+      {"nan_torque", nan_torque},
+      {"unsafe", unsafe},
+      {"rejected_ft_samples", supervisor.rejected_ft_samples()},
+      {"rejected_q_samples", supervisor.rejected_q_samples()}};
   nlohmann::json events = nlohmann::json::array();
   for (const task::PhaseEvent& e : phase_events)
     events.push_back(
@@ -416,6 +456,7 @@ int run_scenario(const RunOptions& options) {
        {{"mass_kg", calibration_record->mass_kg},
         {"com_m", {calibration_record->com_m.x(), calibration_record->com_m.y(), calibration_record->com_m.z()}},
         {"residual_rms_N", calibration_record->residual_rms_N}}},
+      {"safety", safety},
       {"seed", scenario.world.seed},
       {"table_height_offset_m", scenario.world.table.height_offset_m},
       {"phases", events}};

@@ -83,6 +83,22 @@ void read_world(const io::ConfigReader& w, sim::WorldConfig& world) {
   world.ft.quantise = sensor.get_bool("quantise");
   world.ft.force_drift_N_per_sqrt_s = sensor.get_double("force_drift_N_per_sqrt_s", 0.0, 1.0, "N/sqrt(s)");
 
+  const io::ConfigReader faults = w.section("faults");
+  sim::FaultConfig& f = world.faults;
+  f.ft_dropout_start_s = faults.get_double("ft_dropout_start_s", -1.0, 3600.0, "s (< 0: off)");
+  f.ft_dropout_duration_s = faults.get_double("ft_dropout_duration_s", 0.0, 10.0, "s");
+  f.ft_dropout_mode = sim::ft_dropout_mode_from_string(faults.get_choice("ft_dropout_mode", {"stale", "nan"}));
+  f.ft_spike_rate_Hz = faults.get_double("ft_spike_rate_Hz", 0.0, 100.0, "Hz");
+  f.ft_spike_force_N = faults.get_double("ft_spike_force_N", 0.0, 500.0, "N");
+  f.ft_drift_ramp_N = faults.get_vector3("ft_drift_ramp_N", -10.0, 10.0, "N");
+  f.ft_drift_ramp_duration_s = faults.get_double("ft_drift_ramp_duration_s", 0.001, 3600.0, "s");
+  f.encoder_glitch_rate_Hz = faults.get_double("encoder_glitch_rate_Hz", 0.0, 100.0, "Hz");
+  f.encoder_glitch_rad = faults.get_double("encoder_glitch_rad", 0.0, 0.5, "rad");
+  f.skip_cycle_probability = faults.get_double("skip_cycle_probability", 0.0, 0.9, "");
+  f.timestamp_jitter_s = faults.get_double("timestamp_jitter_s", 0.0, 0.01, "s");
+  f.slip_time_s = faults.get_double("slip_time_s", -1.0, 3600.0, "s (< 0: off)");
+  f.slip_friction = faults.get_double("slip_friction", 0.0, 2.0, "");
+
   const io::ConfigReader mismatch = w.section("mismatch");
   world.mismatch.link_mass_scale = mismatch.get_double("link_mass_scale", 0.5, 2.0, "");
   world.mismatch.payload_mass_kg = mismatch.get_double("payload_mass_kg", -1.0, 5.0, "kg (-1: as in the URDF)");
@@ -157,6 +173,20 @@ void read_task(const io::ConfigReader& t, task::ContactTaskConfig& task) {
   task.retreat_duration_s = retreat.get_double("duration_s", 0.1, 10.0, "s");
 }
 
+void read_supervisor(const io::ConfigReader& r, task::SupervisorConfig& sup) {
+  sup.contact_force_factor = r.get_double("contact_force_factor", 1.0, 100.0, "x set point");
+  sup.contact_force_floor_N = r.get_double("contact_force_floor_N", 0.1, 200.0, "N");
+  sup.torque_limit_fraction = r.get_double("torque_limit_fraction", 0.1, 1.0, "");
+  sup.joint_position_margin_rad = r.get_double("joint_position_margin_rad", 0.0, 0.5, "rad");
+  sup.velocity_limit_fraction = r.get_double("velocity_limit_fraction", 0.05, 1.0, "");
+  sup.workspace_min_ws_m = r.get_vector3("workspace_min_ws_m", -2.0, 2.0, "m");
+  sup.workspace_max_ws_m = r.get_vector3("workspace_max_ws_m", -2.0, 2.0, "m");
+  sup.ft_stale_cycles = r.get_int("ft_stale_cycles", 0, 1000);
+  sup.watchdog_factor = r.get_double("watchdog_factor", 1.05, 100.0, "x control period");
+  sup.ft_spike_force_N = r.get_double("ft_spike_force_N", 0.1, 1000.0, "N");
+  sup.q_glitch_rad = r.get_double("q_glitch_rad", 1e-6, 0.5, "rad");
+}
+
 }  // namespace
 
 Scenario load_scenario(const std::filesystem::path& file, const std::vector<std::string>& overrides,
@@ -181,6 +211,7 @@ Scenario load_scenario(const std::filesystem::path& file, const std::vector<std:
   read_world(root.section("world"), s.world);
   read_task(root.section("task"), s.task);
   read_controller(root.section("controller"), s.task);
+  read_supervisor(root.section("supervisor"), s.supervisor);
 
   const io::ConfigReader success = root.section("success");
   if (auto v = success.find("overhang_min_m")) s.success.overhang_min_m = v->as_double(0.0, 1.0, "m");
@@ -202,6 +233,11 @@ Scenario load_scenario(const std::filesystem::path& file, const std::vector<std:
     s.task.validate();
   } catch (const std::invalid_argument& e) {
     root.at("task").fail(e.what());
+  }
+  try {
+    s.supervisor.validate();
+  } catch (const std::invalid_argument& e) {
+    root.at("supervisor").fail(e.what());
   }
   if (s.task.kind == task::TaskKind::drag) {
     // A drag must stay on the table: the palm's end point inside the table top.

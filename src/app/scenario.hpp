@@ -10,6 +10,7 @@
 #include "sim/world_config.hpp"
 #include "task/calibration_task.hpp"
 #include "task/contact_task.hpp"
+#include "task/supervisor.hpp"
 
 namespace hfpc::app {
 
@@ -28,6 +29,7 @@ struct Scenario {
   task::CalibrationTaskConfig calibration;
   sim::WorldConfig world;
   task::ContactTaskConfig task;
+  task::SupervisorConfig supervisor;
   SuccessCriteria success;
 };
 

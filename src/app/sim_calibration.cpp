@@ -15,7 +15,7 @@ void move_to_joints(sim::SimulatedRobot& robot, const model::RobotModel& model,
   control::ApproachController mover;
   mover.configure(model, config.approach);
   RobotMeasurement measurement = robot.measure();
-  mover.activate(measurement);
+  mover.activate(measurement, robot.applied_command_Nm());
   double duration = config.min_move_duration_s;
   for (int j = 0; j < kNumJoints; ++j)
     duration = std::max(duration, 1.875 * std::abs(q_goal[j] - measurement.q_msr_rad[j]) /
@@ -49,7 +49,7 @@ SimCalibrationResult calibrate_in_simulation(sim::SimulatedRobot& robot, const m
   task::CalibrationTask calibration;
   calibration.configure(model, config);
   RobotMeasurement measurement = robot.measure();
-  const control::Outcome started = calibration.start(measurement.time_s, measurement);
+  const control::Outcome started = calibration.start(measurement.time_s, measurement, robot.applied_command_Nm());
   if (!started.ok) throw std::runtime_error("calibration: " + started.message);
   const double dt = robot.config().control_period_s;
   const double t_tour = measurement.time_s;

@@ -151,15 +151,15 @@ void ApproachController::configure(const model::RobotModel& model, const Approac
   status_.reason = ControlReason::not_active;
 }
 
-Outcome ApproachController::activate(const RobotMeasurement& measurement) {
+Outcome ApproachController::activate(const RobotMeasurement& measurement, const JointVector& tau_previous_Nm) {
   if (!m_) return {false, ControlReason::not_configured, "ApproachController: activate() before configure()"};
   if (!measurement.q_msr_rad.allFinite()) {
     return {false, ControlReason::non_finite, "ApproachController: non-finite joint positions"};
   }
   rates_.reset(measurement.q_msr_rad);
   traj_.hold(measurement.q_msr_rad);
-  limiter_.reset(JointVector::Zero());
-  command_.tau_add_Nm.setZero();
+  limiter_.reset(tau_previous_Nm);
+  command_.tau_add_Nm = tau_previous_Nm;
   active_ = true;
   status_.reason = ControlReason::ok;
   return {};

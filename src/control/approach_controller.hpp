@@ -61,8 +61,9 @@ class ApproachController {
   ApproachController& operator=(ApproachController&&) noexcept;
 
   void configure(const model::RobotModel& model, const ApproachControllerConfig& config);
-  /// Hold the measured q (zero rate).
-  Outcome activate(const RobotMeasurement& measurement);
+  /// Hold the measured q (zero rate). The torque output starts at tau_previous_Nm (the command the robot applies
+  /// now, e.g. from the controller before this one) and moves from there under the rate limit: no jump.
+  Outcome activate(const RobotMeasurement& measurement, const JointVector& tau_previous_Nm = JointVector::Zero());
   /// Plan to a goal pose of E in {b} (IK, limits, quintic from the current reference). Refused goals leave the
   /// current reference unchanged. Configuration-time (allocates).
   Outcome plan_to(double t_s, const Pose& T_b_ee_goal, double duration_s);

@@ -102,7 +102,8 @@ bool HybridController::compute_terms(const JointVector& q, const JointVector& qd
   return true;
 }
 
-Outcome HybridController::activate(const RobotMeasurement& measurement, const Wrench& contact_wrench_s) {
+Outcome HybridController::activate(const RobotMeasurement& measurement, const Wrench& contact_wrench_s,
+                                   const JointVector& tau_previous_Nm) {
   if (!m_) return {false, ControlReason::not_configured, "HybridController: activate() before configure()"};
   const JointVector& q = measurement.q_msr_rad;
   if (!q.allFinite() || !contact_wrench_s.allFinite()) {
@@ -139,8 +140,8 @@ Outcome HybridController::activate(const RobotMeasurement& measurement, const Wr
                      : config_.link4_height_offset_m;
   l5_phi_des_rad_ = std::isnan(config_.link5_phi_des_rad) ? model::rotation_to_zyz(m_->terms.T_b_l5.linear())(2)
                                                           : config_.link5_phi_des_rad;
-  limiter_.reset(JointVector::Zero());
-  command_.tau_add_Nm.setZero();
+  limiter_.reset(tau_previous_Nm);
+  command_.tau_add_Nm = tau_previous_Nm;
   last_t_s_ = measurement.time_s;
   active_ = true;
   status_.reason = ControlReason::ok;

@@ -87,7 +87,9 @@ class HybridController {
   void configure(const model::RobotModel& model, const HybridControllerConfig& config);
   /// Start from the measured state: reference = current pose at zero rate, force reference = measured F.
   /// Refuses (ok = false, reason) near a singularity.
-  Outcome activate(const RobotMeasurement& measurement, const Wrench& contact_wrench_s = Wrench::Zero());
+  /// The torque output starts at tau_previous_Nm (what the robot applies now) and moves under the rate limit.
+  Outcome activate(const RobotMeasurement& measurement, const Wrench& contact_wrench_s = Wrench::Zero(),
+                   const JointVector& tau_previous_Nm = JointVector::Zero());
   /// One cycle: q from the measurement, contact wrench (environment on hand) at S in {s}.
   const RobotCommand& update(double t_s, double dt_s, const RobotMeasurement& measurement,
                              const Wrench& contact_wrench_s);

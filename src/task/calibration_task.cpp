@@ -42,7 +42,8 @@ double CalibrationTask::move_duration(const JointVector& from, const JointVector
   return duration;
 }
 
-control::Outcome CalibrationTask::start(double t_s, const RobotMeasurement& measurement) {
+control::Outcome CalibrationTask::start(double t_s, const RobotMeasurement& measurement,
+                                        const JointVector& tau_previous_Nm) {
   if (!model_) return {false, control::ControlReason::not_configured, "CalibrationTask: start() before configure()"};
   // Nearest-neighbour tour from the start configuration (largest joint step as the distance).
   std::vector<JointVector> remaining = config_.poses_rad;
@@ -66,7 +67,7 @@ control::Outcome CalibrationTask::start(double t_s, const RobotMeasurement& meas
     remaining.erase(remaining.begin() + static_cast<std::ptrdiff_t>(best));
   }
   accumulator_->clear();
-  const control::Outcome outcome = approach_.activate(measurement);
+  const control::Outcome outcome = approach_.activate(measurement, tau_previous_Nm);
   if (!outcome.ok) return outcome;
   next_ = 0;
   finished_ = false;

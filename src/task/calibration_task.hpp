@@ -24,7 +24,9 @@ struct CalibrationTaskConfig {
 class CalibrationTask {
  public:
   void configure(const model::RobotModel& model, const CalibrationTaskConfig& config);
-  control::Outcome start(double t_s, const RobotMeasurement& measurement);
+  /// Starts the tour; the torque output starts from tau_previous_Nm, the command the robot applies now.
+  control::Outcome start(double t_s, const RobotMeasurement& measurement,
+                         const JointVector& tau_previous_Nm = JointVector::Zero());
   const RobotCommand& update(double t_s, double dt_s, const RobotMeasurement& measurement);
   bool finished() const { return finished_; }
   /// Poses done so far, of poses().size().

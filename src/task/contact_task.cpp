@@ -96,7 +96,8 @@ void ContactTask::configure(const model::RobotModel& model, const ContactTaskCon
   segments_.reserve(config.setpoints.size() + 4);
 }
 
-control::Outcome ContactTask::start(double t_s, const RobotMeasurement& measurement) {
+control::Outcome ContactTask::start(double t_s, const RobotMeasurement& measurement,
+                                    const JointVector& tau_previous_Nm) {
   if (!model_) return {false, control::ControlReason::not_configured, "ContactTask: start() before configure()"};
   const Vector3& cp = config_.contact_point_ws_m;
   hover_ws_ << cp.x(), cp.y(), cp.z() + config_.hover_height_m, config_.hand_heading_rad, std::numbers::pi / 2.0, 0.0;
@@ -104,7 +105,7 @@ control::Outcome ContactTask::start(double t_s, const RobotMeasurement& measurem
   T_ws_ee.linear() = model::zyz_to_rotation(hover_ws_.tail<3>());
   T_ws_ee.translation() = hover_ws_.head<3>();
   T_b_ee_hover_ = table_.T_b_ws() * T_ws_ee;
-  control::Outcome outcome = approach_.activate(measurement);
+  control::Outcome outcome = approach_.activate(measurement, tau_previous_Nm);
   if (!outcome.ok) return outcome;
   outcome = approach_.plan_to(t_s, T_b_ee_hover_, config_.approach_duration_s);
   if (!outcome.ok) return outcome;
@@ -131,10 +132,10 @@ void ContactTask::enter(double t_s, Phase to, const char* reason) {
 
 void ContactTask::begin_contact(double t_s, const RobotMeasurement& measurement) {
   approach_.deactivate();
-  const control::Outcome outcome = hybrid_.activate(measurement, compensator_->contact_wrench_s());
+  const control::Outcome outcome = hybrid_.activate(measurement, compensator_->contact_wrench_s(), command_.tau_add_Nm);
   if (!outcome.ok) {
     // Refused (singularity): stay under the joint-space controller and stop safely.
-    approach_.activate(measurement);
+    approach_.activate(measurement, command_.tau_add_Nm);
     safe_stop_reason_ = "hybrid controller refused to activate";
     enter(t_s, Phase::safe_stop, safe_stop_reason_);
     return;
@@ -276,7 +277,7 @@ void ContactTask::request_safe_stop(double t_s, const char* reason) {
     hybrid_.set_force_selection(kNoForce);
     hybrid_.set_pose_target(t_s, hybrid_.status().x_ws, config_.safe_stop_hold_s + 0.05);
   } else {
-    approach_.activate(last_measurement_);  // hold the measured joint positions
+    approach_.activate(last_measurement_, command_.tau_add_Nm);  // hold the measured joint positions
   }
   enter(t_s, Phase::safe_stop, reason);
 }

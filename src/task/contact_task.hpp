@@ -104,8 +104,10 @@ class ContactTask {
   /// Configuration time: validates, configures the controllers and the compensator. The model outlives the task.
   void configure(const model::RobotModel& model, const ContactTaskConfig& config,
                  const sensing::PayloadParameters& payload);
-  /// Configuration time: solves the IK of the pre-contact pose from the measured q and starts the approach.
-  control::Outcome start(double t_s, const RobotMeasurement& measurement);
+  /// Configuration time: solves the IK of the pre-contact pose from the measured q and starts the approach, its
+  /// torque output starting from tau_previous_Nm, the command the robot applies now (no torque jump).
+  control::Outcome start(double t_s, const RobotMeasurement& measurement,
+                         const JointVector& tau_previous_Nm = JointVector::Zero());
   const RobotCommand& update(double t_s, double dt_s, const RobotMeasurement& measurement);
   /// Hold the current pose, relieve the contact force and retreat (supervisor, SIGINT). reason: static string.
   void request_safe_stop(double t_s, const char* reason);
