@@ -155,18 +155,22 @@ void ContactTask::begin_contact(double t_s, const RobotMeasurement& measurement)
   }
 }
 
+void ContactTask::press(double t_s, double force_N, double ramp_s) {
+  current_force_ref_N_ = force_N;
+  if (config_.mode == ControlMode::hybrid) {
+    hybrid_.set_pressing_force(t_s, force_N, ramp_s);
+  } else {
+    // Baseline: the depth that would give this force on the believed surface and hand.
+    Vector6 goal = hybrid_.status().x_ref_ws;
+    goal(2) = config_.contact_point_ws_m.z() - force_N / config_.baseline_hand_stiffness_N_m;
+    hybrid_.set_pose_target(t_s, goal, std::max(ramp_s, 0.1));
+  }
+}
+
 void ContactTask::start_setpoint(double t_s, std::size_t index) {
-  const ForceSetpoint& sp = config_.setpoints[index];
   setpoint_index_ = index;
   stage_start_s_ = t_s;
-  current_force_ref_N_ = sp.force_N;
-  if (config_.mode == ControlMode::hybrid) {
-    hybrid_.set_pressing_force(t_s, sp.force_N, sp.ramp_s);
-  } else {
-    Vector6 goal = hybrid_.status().x_ref_ws;
-    goal(2) = config_.contact_point_ws_m.z() - sp.force_N / config_.baseline_hand_stiffness_N_m;
-    hybrid_.set_pose_target(t_s, goal, std::max(sp.ramp_s, 0.1));
-  }
+  press(t_s, config_.setpoints[index].force_N, config_.setpoints[index].ramp_s);
 }
 
 void ContactTask::close_segment(double t_s) {
@@ -180,14 +184,7 @@ void ContactTask::begin_task(double t_s) {
     start_setpoint(t_s, 0);
     return;
   }
-  current_force_ref_N_ = config_.drag_force_N;
-  if (config_.mode == ControlMode::hybrid) {
-    hybrid_.set_pressing_force(t_s, config_.drag_force_N, config_.drag_force_ramp_s);
-  } else {
-    Vector6 goal = hybrid_.status().x_ref_ws;
-    goal(2) = config_.contact_point_ws_m.z() - config_.drag_force_N / config_.baseline_hand_stiffness_N_m;
-    hybrid_.set_pose_target(t_s, goal, std::max(config_.drag_force_ramp_s, 0.1));
-  }
+  press(t_s, config_.drag_force_N, config_.drag_force_ramp_s);
   stage_ = drag_ramp;
 }
 
@@ -246,14 +243,7 @@ void ContactTask::update_task(double t_s) {
 
 void ContactTask::begin_release(double t_s) {
   enter(t_s, Phase::release, "task complete");
-  current_force_ref_N_ = config_.release_force_N;
-  if (config_.mode == ControlMode::hybrid) {
-    hybrid_.set_pressing_force(t_s, config_.release_force_N, config_.release_ramp_s);
-  } else {
-    Vector6 goal = hybrid_.status().x_ref_ws;
-    goal(2) = config_.contact_point_ws_m.z();
-    hybrid_.set_pose_target(t_s, goal, std::max(config_.release_ramp_s, 0.1));
-  }
+  press(t_s, config_.release_force_N, config_.release_ramp_s);
 }
 
 void ContactTask::begin_retreat(double t_s) {

@@ -133,6 +133,8 @@ class ContactTask {
   void update_task(double t_s);
   void begin_release(double t_s);
   void begin_retreat(double t_s);
+  /// Re-plan to pressing `force_N` over ramp_s: the force reference (hybrid) or the pressing depth (position).
+  void press(double t_s, double force_N, double ramp_s);
   void start_setpoint(double t_s, std::size_t index);
   void close_segment(double t_s);
   void fill_status(const RobotMeasurement& measurement);
