@@ -3,3 +3,7 @@ add_dependencies(test_app_sweep hfpc)
 target_compile_definitions(test_app_sweep PRIVATE HFPC_BINARY="$<TARGET_FILE:hfpc>")
 
 hfpc_add_test(test_fuzz_regressions SOURCES test_fuzz_regressions.cpp LIBS hfpc_io)
+
+hfpc_add_test(test_calibrate_command SOURCES test_calibrate_command.cpp LIBS hfpc_sensing nlohmann_json::nlohmann_json)
+add_dependencies(test_calibrate_command hfpc)
+target_compile_definitions(test_calibrate_command PRIVATE HFPC_BINARY="$<TARGET_FILE:hfpc>")
