@@ -8,8 +8,6 @@
 namespace hfpc::app {
 namespace {
 
-constexpr double kInf = std::numeric_limits<double>::infinity();
-
 sim::TablePose read_table_pose(const io::ConfigReader& r) {
   sim::TablePose pose;
   pose.x_ws_m = r.get_double("x_ws_m", -1.0, 1.0, "m");
@@ -249,7 +247,6 @@ Scenario load_scenario(const std::filesystem::path& file, const std::vector<std:
           .fail("the drag ends off the table (palm x_ws = " + std::to_string(end_x) + " m, edge at " +
                 std::to_string(s.world.table.edge_x_ws_m) + " m)");
   }
-  (void)kInf;
   return s;
 }
 
