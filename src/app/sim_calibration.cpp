@@ -16,10 +16,7 @@ void move_to_joints(sim::SimulatedRobot& robot, const model::RobotModel& model,
   mover.configure(model, config.approach);
   RobotMeasurement measurement = robot.measure();
   mover.activate(measurement, robot.applied_command_Nm());
-  double duration = config.min_move_duration_s;
-  for (int j = 0; j < kNumJoints; ++j)
-    duration = std::max(duration, 1.875 * std::abs(q_goal[j] - measurement.q_msr_rad[j]) /
-                                      (config.joint_speed_fraction * model.limits().velocity_max_rad_s[j]));
+  const double duration = task::joint_move_duration(model, config, measurement.q_msr_rad, q_goal);
   const control::Outcome planned = mover.plan_to_joints(measurement.time_s, q_goal, duration);
   if (!planned.ok) throw std::runtime_error("calibration: joint move refused: " + planned.message);
   const double dt = robot.config().control_period_s;

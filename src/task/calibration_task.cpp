@@ -32,11 +32,12 @@ void CalibrationTask::configure(const model::RobotModel& model, const Calibratio
   accumulator_ = std::make_unique<sensing::CalibrationAccumulator>(model, config.sensor_frame);
 }
 
-double CalibrationTask::move_duration(const JointVector& from, const JointVector& to) const {
+double joint_move_duration(const model::RobotModel& model, const CalibrationTaskConfig& config, const JointVector& from,
+                           const JointVector& to) {
   // A quintic's peak speed is 1.875 |dq| / T.
-  double duration = config_.min_move_duration_s;
+  double duration = config.min_move_duration_s;
   for (int j = 0; j < kNumJoints; ++j) {
-    const double speed = config_.joint_speed_fraction * model_->limits().velocity_max_rad_s[j];
+    const double speed = config.joint_speed_fraction * model.limits().velocity_max_rad_s[j];
     duration = std::max(duration, 1.875 * std::abs(to[j] - from[j]) / speed);
   }
   return duration;
@@ -54,7 +55,7 @@ control::Outcome CalibrationTask::start(double t_s, const RobotMeasurement& meas
     std::size_t best = 0;
     double best_distance = std::numeric_limits<double>::infinity();
     for (std::size_t i = 0; i < remaining.size(); ++i) {
-      const double d = move_duration(at, remaining[i]);
+      const double d = joint_move_duration(*model_, config_, at, remaining[i]);
       if (d < best_distance) {
         best_distance = d;
         best = i;
@@ -77,7 +78,7 @@ control::Outcome CalibrationTask::start(double t_s, const RobotMeasurement& meas
 
 void CalibrationTask::plan_next(double t_s) {
   const JointVector& goal = order_[next_];
-  const double duration = move_duration(approach_.status().q_ref_rad, goal);
+  const double duration = joint_move_duration(*model_, config_, approach_.status().q_ref_rad, goal);
   approach_.plan_to_joints(t_s, goal, duration);
   stage_ = Stage::moving;
   stage_end_s_ = t_s + duration + config_.settle_s;

@@ -21,6 +21,11 @@ struct CalibrationTaskConfig {
   void validate(const model::RobotModel& model) const;
 };
 
+/// Duration of a joint-space quintic from `from` to `to` whose peak speed (1.875 |dq| / T) stays within
+/// config.joint_speed_fraction of every joint's velocity limit, and at least config.min_move_duration_s.
+double joint_move_duration(const model::RobotModel& model, const CalibrationTaskConfig& config, const JointVector& from,
+                           const JointVector& to);
+
 class CalibrationTask {
  public:
   void configure(const model::RobotModel& model, const CalibrationTaskConfig& config);
@@ -40,7 +45,6 @@ class CalibrationTask {
   double planned_duration_s() const { return planned_duration_s_; }
 
  private:
-  double move_duration(const JointVector& from, const JointVector& to) const;
   void plan_next(double t_s);
 
   const model::RobotModel* model_ = nullptr;
