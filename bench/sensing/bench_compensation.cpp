@@ -14,12 +14,8 @@ const hfpc::model::RobotModel& lwr_model() {
 }
 
 hfpc::sensing::PayloadParameters hand() {
-  hfpc::sensing::PayloadParameters p;
-  const hfpc::model::BodyInertia inertia = lwr_model().inertia_past_frame(lwr_model().frame_id("ft_sensor"));
-  p.mass_kg = inertia.mass_kg;
-  p.com_m = inertia.com_m;
-  p.inertia_com_kgm2 = inertia.inertia_com_kgm2;
-  return p;
+  return hfpc::sensing::PayloadParameters::from_inertia(
+      lwr_model().inertia_past_frame(lwr_model().frame_id("ft_sensor")));
 }
 
 void BM_Compensate(benchmark::State& state) {

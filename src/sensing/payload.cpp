@@ -10,6 +10,14 @@ PayloadTheta PayloadParameters::theta() const {
   return theta;
 }
 
+PayloadParameters PayloadParameters::from_inertia(const model::BodyInertia& inertia_s) {
+  PayloadParameters p;
+  p.mass_kg = inertia_s.mass_kg;
+  p.com_m = inertia_s.com_m;
+  p.inertia_com_kgm2 = inertia_s.inertia_com_kgm2;
+  return p;
+}
+
 PayloadParameters PayloadParameters::from_theta(const PayloadTheta& theta) {
   if (!(theta(0) > 0.0)) {
     throw std::invalid_argument("payload parameters: identified mass " + std::to_string(theta(0)) +

@@ -4,6 +4,7 @@
 // Sign convention (model/robot_io.hpp): the raw reading is the wrench the hand exerts on the sensor at S in {s},
 // plus a constant offset. With no contact and no motion: f_m = m g_s + f_off, tau_m = c x (m g_s) + tau_off.
 // The report's offsets are the special case f_off = -m g0, tau_off = g0~ m c (software bias at gravity g0).
+#include "model/robot_model.hpp"
 #include "model/types.hpp"
 
 namespace hfpc::sensing {
@@ -26,6 +27,8 @@ struct PayloadParameters {
   PayloadTheta theta() const;
   /// From theta; throws std::invalid_argument if theta_1 (the mass) is not positive.
   static PayloadParameters from_theta(const PayloadTheta& theta);
+  /// A payload described by a rigid-body inertia in {s} (e.g. model.inertia_past_frame(S)), without offsets.
+  static PayloadParameters from_inertia(const model::BodyInertia& inertia_s);
 };
 
 /// Report section 4.3: H(g) = [g 0 I 0; 0 -g~ 0 I].

@@ -43,12 +43,7 @@ inline sim::WorldConfig world_config(bool sensor_noise) {
 
 /// The payload past S as the URDF describes it. No offset: after reset() the simulated sensor has none.
 inline sensing::PayloadParameters urdf_payload(const model::RobotModel& model) {
-  const model::BodyInertia hand = model.inertia_past_frame(model.frame_id("ft_sensor"));
-  sensing::PayloadParameters payload;
-  payload.mass_kg = hand.mass_kg;
-  payload.com_m = hand.com_m;
-  payload.inertia_com_kgm2 = hand.inertia_com_kgm2;
-  return payload;
+  return sensing::PayloadParameters::from_inertia(model.inertia_past_frame(model.frame_id("ft_sensor")));
 }
 
 /// Palm-down q with E at p_ee_ws, kWorkingYaw_rad, from the working seed; throws if the IK does not converge.

@@ -22,16 +22,13 @@ inline Wrench sensor_noise_sigma() {
 
 /// The hand of the URDF as seen from S, with offsets: a software bias taken at gravity g0_s plus a plate term.
 inline sensing::PayloadParameters urdf_hand_truth(const model::RobotModel& model) {
-  const model::BodyInertia hand = model.inertia_past_frame(model.frame_id("ft_sensor"));
-  sensing::PayloadParameters truth;
-  truth.mass_kg = hand.mass_kg;
-  truth.com_m = hand.com_m;
-  truth.inertia_com_kgm2 = hand.inertia_com_kgm2;
+  sensing::PayloadParameters truth =
+      sensing::PayloadParameters::from_inertia(model.inertia_past_frame(model.frame_id("ft_sensor")));
   const Vector3 g0_s(1.2, -8.8, 4.0);
   const Vector3 plate_force_N(0.4, -0.3, 0.7);
   const Vector3 plate_torque_Nm(0.02, -0.015, 0.01);
-  truth.force_offset_N = -hand.mass_kg * g0_s + plate_force_N;
-  truth.torque_offset_Nm = g0_s.cross(hand.mass_kg * hand.com_m) + plate_torque_Nm;
+  truth.force_offset_N = -truth.mass_kg * g0_s + plate_force_N;
+  truth.torque_offset_Nm = g0_s.cross(truth.mass_kg * truth.com_m) + plate_torque_Nm;
   return truth;
 }
 

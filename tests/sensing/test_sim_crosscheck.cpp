@@ -22,12 +22,7 @@ sim::WorldConfig free_space_world() {
 }
 
 PayloadParameters urdf_hand(const model::RobotModel& model) {
-  const model::BodyInertia hand = model.inertia_past_frame(model.frame_id("ft_sensor"));
-  PayloadParameters p;
-  p.mass_kg = hand.mass_kg;
-  p.com_m = hand.com_m;
-  p.inertia_com_kgm2 = hand.inertia_com_kgm2;
-  return p;
+  return PayloadParameters::from_inertia(model.inertia_past_frame(model.frame_id("ft_sensor")));
 }
 
 TEST(SensingVsSimulator, CalibrationOnTheSimulatedRobotRecoversTheHand) {
