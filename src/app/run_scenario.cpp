@@ -221,13 +221,8 @@ int run_scenario(const RunOptions& options) {
 
   // The pre-contact pose must be reachable from the start: refuse before anything is written.
   {
-    const Vector3& cp = scenario.task.contact_point_ws_m;
-    Vector3 zyz(scenario.task.hand_heading_rad, std::numbers::pi / 2.0, 0.0);
-    Pose T_ws = Pose::Identity();
-    T_ws.linear() = model::zyz_to_rotation(zyz);
-    T_ws.translation() = cp + Vector3(0.0, 0.0, scenario.task.hover_height_m);
-    const Pose T_b = model::TableFrame::from_offset(scenario.world.table.p_ws_b_m).T_b_ws() * T_ws;
-    const control::IkSolution ik = control::solve_ik(model, T_b, scenario.initial_q_rad, scenario.task.approach);
+    const control::IkSolution ik = control::solve_ik(model, task::pre_contact_pose_b(scenario.task),
+                                                     scenario.initial_q_rad, scenario.task.approach);
     if (!ik.outcome.ok)
       throw io::ConfigError(
           scenario.file.string() +
@@ -275,8 +270,7 @@ int run_scenario(const RunOptions& options) {
     calibration_time_s = cal.sim_time_s;
     calibration_record = to_record(cal.identification, "simulation seed " + std::to_string(scenario.world.seed));
     io::write_calibration_files(out_dir, *calibration_record);
-    payload = cal.identification.params;
-    payload.inertia_com_kgm2 = model.inertia_past_frame(model.frame_id("ft_sensor")).inertia_com_kgm2;
+    payload = to_payload(*calibration_record, model);
   }
 
   task::ContactTask task;
@@ -300,8 +294,6 @@ int run_scenario(const RunOptions& options) {
   std::vector<CycleRecord> records;
   const double dt = scenario.world.control_period_s;
   records.reserve(static_cast<std::size_t>(scenario.max_duration_s / dt) + 16);
-  std::vector<double> step_us;
-  step_us.reserve(records.capacity());
   const Pose T_ws_object_start = robot.ground_truth().T_ws_object;
   io::ProgressBar progress(scenario.max_duration_s, options.quiet ? nullptr : stderr);
   double max_button_travel_m = 0.0;
@@ -346,7 +338,6 @@ int run_scenario(const RunOptions& options) {
     const double force_ref = st.pressing_force_ref_N;
     records.push_back({t, force_ref, st.pressing_force_N, true_ws(2), true_ws.head<3>().norm(),
                        1000.0 * e_xyz.head<2>().norm(), orientation_error_deg, step, st.in_window, st.phase});
-    step_us.push_back(step);
     max_button_travel_m = std::max(max_button_travel_m, truth.button_travel_m);
     max_true_force_N = std::max(max_true_force_N, true_ws.head<3>().norm());
     for (int j = 0; j < kNumJoints; ++j)
@@ -410,6 +401,9 @@ int run_scenario(const RunOptions& options) {
     criteria = criteria && displacement_m >= *scenario.success.displacement_min_m;
   if (scenario.success.button_travel_min_m)
     criteria = criteria && max_button_travel_m >= *scenario.success.button_travel_min_m;
+  std::vector<double> step_us;
+  step_us.reserve(records.size());
+  for (const CycleRecord& r : records) step_us.push_back(r.step_us);
   const io::SampleSummary steps = io::summarize_samples(step_us);
 
   // Safety figures for sweeps: the contact force limit of the supervisor at the task's largest set point.

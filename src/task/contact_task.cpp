@@ -25,6 +25,21 @@ enum DragStage { drag_ramp = 0, drag_settle = 1, drag_move = 2, drag_hold = 3 };
 
 }  // namespace
 
+Vector6 pre_contact_pose_ws(const ContactTaskConfig& config) {
+  const Vector3& cp = config.contact_point_ws_m;
+  Vector6 x;
+  x << cp.x(), cp.y(), cp.z() + config.hover_height_m, config.hand_heading_rad, std::numbers::pi / 2.0, 0.0;
+  return x;
+}
+
+Pose pre_contact_pose_b(const ContactTaskConfig& config) {
+  const Vector6 x_ws = pre_contact_pose_ws(config);
+  Pose T_ws_ee = Pose::Identity();
+  T_ws_ee.linear() = model::zyz_to_rotation(x_ws.tail<3>());
+  T_ws_ee.translation() = x_ws.head<3>();
+  return model::TableFrame::from_offset(config.hybrid.p_ws_b_m).T_b_ws() * T_ws_ee;
+}
+
 void ContactTaskConfig::validate() const {
   require(contact_point_ws_m.allFinite(), "contact_point_ws_m", "finite");
   require(std::isfinite(hand_heading_rad), "hand_heading_rad", "finite");
@@ -99,15 +114,10 @@ void ContactTask::configure(const model::RobotModel& model, const ContactTaskCon
 control::Outcome ContactTask::start(double t_s, const RobotMeasurement& measurement,
                                     const JointVector& tau_previous_Nm) {
   if (!model_) return {false, control::ControlReason::not_configured, "ContactTask: start() before configure()"};
-  const Vector3& cp = config_.contact_point_ws_m;
-  hover_ws_ << cp.x(), cp.y(), cp.z() + config_.hover_height_m, config_.hand_heading_rad, std::numbers::pi / 2.0, 0.0;
-  Pose T_ws_ee = Pose::Identity();
-  T_ws_ee.linear() = model::zyz_to_rotation(hover_ws_.tail<3>());
-  T_ws_ee.translation() = hover_ws_.head<3>();
-  T_b_ee_hover_ = table_.T_b_ws() * T_ws_ee;
+  hover_ws_ = pre_contact_pose_ws(config_);
   control::Outcome outcome = approach_.activate(measurement, tau_previous_Nm);
   if (!outcome.ok) return outcome;
-  outcome = approach_.plan_to(t_s, T_b_ee_hover_, config_.approach_duration_s);
+  outcome = approach_.plan_to(t_s, pre_contact_pose_b(config_), config_.approach_duration_s);
   if (!outcome.ok) return outcome;
   approach_end_s_ = t_s + config_.approach_duration_s;
   last_measurement_ = measurement;
@@ -272,21 +282,24 @@ void ContactTask::request_safe_stop(double t_s, const char* reason) {
   enter(t_s, Phase::safe_stop, reason);
 }
 
-void ContactTask::fill_status(const RobotMeasurement& measurement) {
-  model::forward_kinematics(*model_, *data_, measurement.q_msr_rad);
+Vector6 ContactTask::palm_state_ws(const JointVector& q) {
+  model::forward_kinematics(*model_, *data_, q);
   const Pose T_ws_ee = table_.pose_in_ws(model::frame_pose(*model_, *data_, palm_id_));
+  Vector6 x;
+  x.head<3>() = T_ws_ee.translation();
+  x.tail<3>() = model::rotation_to_zyz(T_ws_ee.linear());
+  return x;
+}
+
+void ContactTask::fill_status(const RobotMeasurement& measurement) {
   status_.phase = phase_;
-  status_.x_ws.head<3>() = T_ws_ee.translation();
-  status_.x_ws.tail<3>() = model::rotation_to_zyz(T_ws_ee.linear());
+  status_.x_ws = palm_state_ws(measurement.q_msr_rad);
   if (hybrid_.active()) {
     status_.x_ref_ws = hybrid_.status().x_ref_ws;
     status_.torque_saturated = hybrid_.status().torque_saturated;
     status_.control_reason = hybrid_.status().reason;
   } else {
-    model::forward_kinematics(*model_, *data_, approach_.status().q_ref_rad);
-    const Pose T_ws_ref = table_.pose_in_ws(model::frame_pose(*model_, *data_, palm_id_));
-    status_.x_ref_ws.head<3>() = T_ws_ref.translation();
-    status_.x_ref_ws.tail<3>() = model::rotation_to_zyz(T_ws_ref.linear());
+    status_.x_ref_ws = palm_state_ws(approach_.status().q_ref_rad);
     status_.torque_saturated = approach_.status().torque_saturated;
     status_.control_reason = approach_.status().reason;
   }

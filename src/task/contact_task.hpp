@@ -78,6 +78,11 @@ struct ContactTaskConfig {
   void validate() const;
 };
 
+/// The pre-contact pose of E: hover_height_m above the contact point, palm down (ZYZ (heading, pi/2, 0)), as
+/// [r; ZYZ] in {ws}, and as a pose in {b} (table frame at config.hybrid.p_ws_b_m).
+Vector6 pre_contact_pose_ws(const ContactTaskConfig& config);
+Pose pre_contact_pose_b(const ContactTaskConfig& config);
+
 /// A metric window: one force set point held (press) or the drag motion.
 struct ForceSegment {
   double setpoint_N = 0.0;
@@ -138,6 +143,8 @@ class ContactTask {
   void start_setpoint(double t_s, std::size_t index);
   void close_segment(double t_s);
   void fill_status(const RobotMeasurement& measurement);
+  /// Palm E at joint configuration q as [r; ZYZ] in {ws}.
+  Vector6 palm_state_ws(const JointVector& q);
 
   const model::RobotModel* model_ = nullptr;
   ContactTaskConfig config_;
@@ -149,7 +156,6 @@ class ContactTask {
   control::ApproachController approach_;
   control::HybridController hybrid_;
   Vector6 hover_ws_ = Vector6::Zero();
-  Pose T_b_ee_hover_ = Pose::Identity();
 
   Phase phase_ = Phase::approach;
   double phase_start_s_ = 0.0;
