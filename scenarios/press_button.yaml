@@ -15,8 +15,22 @@ calibration:
 world:
   physics_timestep_s: 0.0005      # MuJoCo step (s): 0.5 ms keeps the light objects' contacts quiet (README)
   control_period_s: 0.003         # FRI cycle (s), the report's 3 ms
-  encoder_resolution_rad: 1.0e-6  # joint position quantum (rad)
   seed: 1                         # sensor noise seed
+  plant:                          # the arm behind FRI as a real LWR4+ (docs/sim.md: sources of every value)
+    profile: realistic            # realistic | ideal (every effect below and the F/T timing off: a perfect twin)
+    inertials: identified         # identified (models/lwr4plus_identified.urdf) | urdf (the controller's own)
+    joint_coulomb_Nm: [0.5, 0.5, 0.4, 0.4, 0.3, 0.2, 0.2]  # residual Coulomb friction after the KRC's (Nm)
+    joint_viscous_Nms_per_rad: [0.3, 0.3, 0.3, 0.3, 0.3, 0.3, 0.3]  # residual viscous friction (Nm s/rad)
+    stiction_factor: 1.2          # break-away torque at rest / Coulomb
+    stiction_velocity_rad_s: 0.01 # below this joint speed the friction blends to break-away (rad/s)
+    krc_payload_error_kg: 0.065   # the hand is this much heavier than the KRC's load data (kg)
+    command_delay_cycles: 1       # the command answering measurement k acts from cycle k + this
+    torque_time_constant_s: 0.001 # joint-torque loop, first-order lag (s)
+    timestamp_jitter_s: 0.0001    # uniform time stamp jitter (s)
+    lost_datagram_probability: 0.001  # the robot keeps the last command
+    joint_position_resolution_rad: 1.0e-5  # q_msr quantum (rad)
+    joint_torque_noise_sigma_Nm: 0.05  # measured joint torque noise (Nm)
+    joint_torque_offset_Nm: 0.1   # measured joint torque offset, alternating sign by joint (Nm)
   contact:                        # MuJoCo soft-contact parameters of every geom (sim/world_config.hpp)
     timeconst_s: 0.002            # solref time constant (s), >= 2 physics steps
     dampratio: 1.0                # solref damping ratio
@@ -45,7 +59,9 @@ world:
     torque_noise_sigma_Nm: [0.0005, 0.0005, 0.0003]   # raw-sample noise, Tx Ty Tz (Nm)
     filter_cutoff_Hz: 8.0         # built-in low-pass (Hz), report 6.1.1; 0 disables
     quantise: false               # quantise to the SI-145-5 resolution (hides errors below 0.03 N)
-    force_drift_N_per_sqrt_s: 0.0 # zero drift, random walk (N/sqrt(s))
+    force_drift_N_per_sqrt_s: 0.007  # zero drift, random walk (N/sqrt(s)); Mini45: 0.17 N in 10 min
+    sample_rate_Hz: 500.0         # Net F/T stream as received, held between samples (Hz)
+    latency_s: 0.001              # transport latency of each sample (s)
   faults:                         # injected faults (issue 7), all off here; times count from the task start
     ft_dropout_start_s: -1.0      # F/T dropout start (s); < 0: off
     ft_dropout_duration_s: 0.05   # (s)

@@ -158,6 +158,32 @@ Metrics compute_metrics(const std::vector<CycleRecord>& records, const std::vect
   return m;
 }
 
+/// The plant as simulated (profile applied): what summary.json echoes under "plant".
+nlohmann::json plant_json(const sim::WorldConfig& effective) {
+  const sim::PlantConfig& p = effective.plant;
+  const auto joints = [](const JointVector& v) { return std::vector<double>(v.data(), v.data() + kNumJoints); };
+  return {{"profile", sim::to_string(p.profile)},
+          {"inertials_urdf",
+           p.inertials_urdf_path.empty() ? nlohmann::json("controller's URDF") : nlohmann::json(p.inertials_urdf_path)},
+          {"joint_coulomb_Nm", joints(p.joint_coulomb_Nm)},
+          {"joint_viscous_Nms_per_rad", joints(p.joint_viscous_Nms_per_rad)},
+          {"stiction_factor", p.stiction_factor},
+          {"stiction_velocity_rad_s", p.stiction_velocity_rad_s},
+          {"krc_payload_error_kg", p.krc_payload_error_kg},
+          {"command_delay_cycles", p.command_delay_cycles},
+          {"torque_time_constant_s", p.torque_time_constant_s},
+          {"timestamp_jitter_s", p.timestamp_jitter_s},
+          {"lost_datagram_probability", p.lost_datagram_probability},
+          {"joint_position_resolution_rad", p.joint_position_resolution_rad},
+          {"joint_torque_noise_sigma_Nm", p.joint_torque_noise_sigma_Nm},
+          {"joint_torque_offset_Nm", p.joint_torque_offset_Nm},
+          {"ft_sample_rate_Hz",
+           effective.ft.sample_rate_Hz > 0.0 ? effective.ft.sample_rate_Hz : 1.0 / effective.physics_timestep_s},
+          {"ft_latency_s", effective.ft.latency_s},
+          {"ft_force_drift_N_per_sqrt_s", effective.ft.force_drift_N_per_sqrt_s},
+          {"pad_stiffness_N_m", effective.pad.stiffness_N_m}};
+}
+
 void render_figures(const std::filesystem::path& dir, const Scenario& scenario,
                     const std::vector<task::PhaseEvent>& events, double t_end, bool quiet) {
   std::vector<io::ShadedInterval> shaded;
@@ -451,6 +477,7 @@ int run_scenario(const RunOptions& options) {
         {"com_m", {calibration_record->com_m.x(), calibration_record->com_m.y(), calibration_record->com_m.z()}},
         {"residual_rms_N", calibration_record->residual_rms_N}}},
       {"safety", safety},
+      {"plant", plant_json(robot.config())},
       {"seed", scenario.world.seed},
       {"table_height_offset_m", scenario.world.table.height_offset_m},
       {"phases", events}};

@@ -19,7 +19,6 @@ sim::TablePose read_table_pose(const io::ConfigReader& r) {
 void read_world(const io::ConfigReader& w, sim::WorldConfig& world) {
   world.physics_timestep_s = w.get_double("physics_timestep_s", 1e-4, 0.005, "s");
   world.control_period_s = w.get_double("control_period_s", 0.001, 0.1, "s");
-  world.encoder_resolution_rad = w.get_double("encoder_resolution_rad", 0.0, 1e-3, "rad");
   world.seed = static_cast<std::uint64_t>(w.get_int("seed", 0, std::numeric_limits<int>::max()));
 
   const io::ConfigReader contact = w.section("contact");
@@ -80,6 +79,28 @@ void read_world(const io::ConfigReader& w, sim::WorldConfig& world) {
   world.ft.filter_cutoff_Hz = sensor.get_double("filter_cutoff_Hz", 0.0, 500.0, "Hz");
   world.ft.quantise = sensor.get_bool("quantise");
   world.ft.force_drift_N_per_sqrt_s = sensor.get_double("force_drift_N_per_sqrt_s", 0.0, 1.0, "N/sqrt(s)");
+  world.ft.sample_rate_Hz = sensor.get_double("sample_rate_Hz", 10.0, 20000.0, "Hz");
+  world.ft.latency_s = sensor.get_double("latency_s", 0.0, 0.01, "s");
+
+  const io::ConfigReader plant = w.section("plant");
+  sim::PlantConfig& p = world.plant;
+  p.profile = sim::plant_profile_from_string(plant.get_choice("profile", {"realistic", "ideal"}));
+  p.inertials_urdf_path =
+      plant.get_choice("inertials", {"identified", "urdf"}) == "identified" ? "lwr4plus_identified.urdf" : "";
+  p.joint_coulomb_Nm =
+      plant.get_joint_vector("joint_coulomb_Nm", JointVector::Zero(), JointVector::Constant(20.0), "Nm");
+  p.joint_viscous_Nms_per_rad =
+      plant.get_joint_vector("joint_viscous_Nms_per_rad", JointVector::Zero(), JointVector::Constant(20.0), "Nm s/rad");
+  p.stiction_factor = plant.get_double("stiction_factor", 1.0, 3.0, "x Coulomb");
+  p.stiction_velocity_rad_s = plant.get_double("stiction_velocity_rad_s", 1e-4, 1.0, "rad/s");
+  p.krc_payload_error_kg = plant.get_double("krc_payload_error_kg", -0.5, 0.5, "kg");
+  p.command_delay_cycles = plant.get_int("command_delay_cycles", 0, sim::PlantConfig::kMaxCommandDelayCycles);
+  p.torque_time_constant_s = plant.get_double("torque_time_constant_s", 0.0, 0.05, "s");
+  p.timestamp_jitter_s = plant.get_double("timestamp_jitter_s", 0.0, 0.001, "s");
+  p.lost_datagram_probability = plant.get_double("lost_datagram_probability", 0.0, 0.5, "");
+  p.joint_position_resolution_rad = plant.get_double("joint_position_resolution_rad", 0.0, 1e-3, "rad");
+  p.joint_torque_noise_sigma_Nm = plant.get_double("joint_torque_noise_sigma_Nm", 0.0, 5.0, "Nm");
+  p.joint_torque_offset_Nm = plant.get_double("joint_torque_offset_Nm", -5.0, 5.0, "Nm");
 
   const io::ConfigReader faults = w.section("faults");
   sim::FaultConfig& f = world.faults;

@@ -47,6 +47,8 @@ FtSensorModel::FtSensorModel(const FtSensorConfig& config, double sample_period_
   for (auto& f : filters_) f = ButterworthLowPass2(config.filter_cutoff_Hz, 1.0 / sample_period_s);
   sigma_.head<3>() = config.force_noise_sigma_N;
   sigma_.tail<3>() = config.torque_noise_sigma_Nm;
+  latency_steps_ = static_cast<int>(std::lround(config.latency_s / sample_period_s));
+  delivery_period_s_ = config.sample_rate_Hz > 0.0 ? 1.0 / config.sample_rate_Hz : 0.0;
 }
 
 void FtSensorModel::reset(const Wrench& true_reading_s, std::uint64_t seed) {
@@ -56,6 +58,11 @@ void FtSensorModel::reset(const Wrench& true_reading_s, std::uint64_t seed) {
   filtered_ = true_reading_s;
   drift_.setZero();
   offset_s_.setZero();
+  history_.fill(true_reading_s);
+  history_head_ = 0;
+  time_s_ = 0.0;
+  next_delivery_s_ = delivery_period_s_;
+  delivered_ = true_reading_s;
 }
 
 void FtSensorModel::sample(const Wrench& true_reading_s) {
@@ -70,10 +77,18 @@ void FtSensorModel::sample(const Wrench& true_reading_s) {
       drift_[i] += rate * sqrt_dt * unit_normal_(rng_);
     }
   }
+  history_head_ = (history_head_ + 1) % kHistory;
+  history_[static_cast<std::size_t>(history_head_)] = filtered_ + drift_;
+  time_s_ += sample_period_s_;
+  // A sample taken now arrives latency_steps_ later: what arrives now was taken that many steps ago.
+  if (delivery_period_s_ <= 0.0 || time_s_ >= next_delivery_s_ - 1e-6 * sample_period_s_) {
+    delivered_ = history_[static_cast<std::size_t>((history_head_ - latency_steps_ + kHistory) % kHistory)];
+    if (delivery_period_s_ > 0.0) next_delivery_s_ += delivery_period_s_;
+  }
 }
 
 Wrench FtSensorModel::output() const {
-  Wrench out = filtered_ + drift_ + offset_s_;
+  Wrench out = delivered_ + offset_s_;
   if (config_.quantise) {
     for (int i = 0; i < 3; ++i) {
       out[i] = config_.force_resolution_N[i] * std::round(out[i] / config_.force_resolution_N[i]);
@@ -83,7 +98,7 @@ Wrench FtSensorModel::output() const {
   return out;
 }
 
-void FtSensorModel::bias() { offset_s_ = -(filtered_ + drift_); }
+void FtSensorModel::bias() { offset_s_ = -delivered_; }
 
 Wrench FtSensorModel::filtered_noise_sigma() const { return sigma_ * std::sqrt(filters_[0].noise_gain()); }
 

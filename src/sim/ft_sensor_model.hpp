@@ -1,8 +1,9 @@
 #pragma once
 // ATI Mini45 SI-145-5 model (FACTS.md section 7): Gaussian noise on every raw sample at the physics rate, the
 // built-in 8 Hz low-pass as a 2nd-order Butterworth biquad at that rate, an optional random-walk zero drift, the
-// software offset of the bias command (report section 4.2) and optional output quantisation. Seeded; no heap use
-// after construction.
+// software offset of the bias command (report section 4.2) and optional output quantisation. The stream the
+// controller receives (a Net F/T box over UDP) samples that output at FtSensorConfig::sample_rate_Hz and holds it,
+// each sample arriving latency_s late. Seeded; no heap use after construction.
 #include <array>
 #include <cstdint>
 #include <random>
@@ -37,7 +38,8 @@ class FtSensorModel {
   void reset(const Wrench& true_reading_s, std::uint64_t seed);
   /// One raw sample at the physics rate: the true wrench the hand exerts on the sensor, at S in {s}.
   void sample(const Wrench& true_reading_s);
-  /// The sensor output: filtered + drift + software offset, quantised if configured.
+  /// The sensor output as delivered: the latest sample of (filtered + drift) that has arrived, plus the software
+  /// offset, quantised if configured.
   Wrench output() const;
   /// The bias command: choose the software offset so that the present output is zero (report 4.2).
   void bias();
@@ -55,6 +57,15 @@ class FtSensorModel {
   Wrench filtered_ = Wrench::Zero();
   Wrench drift_ = Wrench::Zero();
   Wrench offset_s_ = Wrench::Zero();
+  /// (filtered + drift) of the last kHistory physics steps, newest at history_head_.
+  static constexpr int kHistory = FtSensorConfig::kMaxLatencySteps + 1;
+  std::array<Wrench, kHistory> history_{};
+  int history_head_ = 0;
+  int latency_steps_ = 0;
+  double delivery_period_s_ = 0.0;  ///< 0: every physics step
+  double time_s_ = 0.0;
+  double next_delivery_s_ = 0.0;
+  Wrench delivered_ = Wrench::Zero();
 };
 
 }  // namespace hfpc::sim

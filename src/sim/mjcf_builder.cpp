@@ -18,6 +18,8 @@ struct Hinge {
   Vector3 axis = Vector3::UnitZ();
   double lower_rad = 0.0;
   double upper_rad = 0.0;
+  double viscous_Nms_per_rad = 0.0;
+  double breakaway_Nm = 0.0;
 };
 
 struct SiteSpec {
@@ -104,6 +106,17 @@ void scale_hinged(BodySpec& body, double scale) {
   for (auto& c : body.children) scale_hinged(*c, scale);
 }
 
+/// The plant's residual friction on the hinges in chain order (the arm's joints a1..a6, e1 as in the URDF).
+void set_joint_friction(BodySpec& body, const PlantConfig& plant, int& next_joint, const std::string& source) {
+  if (body.has_hinge) {
+    if (next_joint >= kNumJoints) throw std::runtime_error(source + ": has more than 7 hinge joints");
+    body.hinge.viscous_Nms_per_rad = plant.joint_viscous_Nms_per_rad[next_joint];
+    body.hinge.breakaway_Nm = plant.stiction_factor * plant.joint_coulomb_Nm[next_joint];
+    ++next_joint;
+  }
+  for (auto& c : body.children) set_joint_friction(*c, plant, next_joint, source);
+}
+
 class Xml {
  public:
   Xml() { out_.precision(17); }
@@ -175,8 +188,11 @@ void emit_body(Xml& xml, const BodySpec& body, const WorldConfig& config, bool i
   if (body.has_hinge) {
     o << "<joint name=\"" << body.hinge.name << "\" type=\"hinge\" axis=\"";
     xml.vec(body.hinge.axis);
-    o << "\" limited=\"true\" range=\"" << body.hinge.lower_rad << ' ' << body.hinge.upper_rad
-      << "\" damping=\"0\" armature=\"0\" frictionloss=\"0\"/>\n";
+    // Residual joint friction (docs/sim.md): viscous as MuJoCo joint damping (implicit in the Euler integrator),
+    // Coulomb with stiction as a frictionloss constraint whose level SimulatedRobot sets every physics step.
+    o << "\" limited=\"true\" range=\"" << body.hinge.lower_rad << ' ' << body.hinge.upper_rad << "\" damping=\""
+      << body.hinge.viscous_Nms_per_rad << "\" armature=\"0\" frictionloss=\"" << body.hinge.breakaway_Nm
+      << "\" solreffriction=\"" << 2.0 * config.physics_timestep_s << " 1\"/>\n";
   }
   if (body.inertia.mass_kg > 0.0) xml.inertial(body.inertia);
   const bool is_hand = body.name == mjcf_names::hand_body;
@@ -351,11 +367,21 @@ std::string build_world_mjcf(const WorldConfig& config) {
   if (!palm) throw std::runtime_error(source + ": has no link '" + std::string(kPalmLink) + "' past the sensor");
 
   scale_hinged(root, config.mismatch.link_mass_scale);
+  int joint = 0;
+  set_joint_friction(root, config.plant, joint, source);
   if (config.mismatch.payload_mass_kg >= 0.0) {
     const double ratio = config.mismatch.payload_mass_kg / hand->inertia.mass_kg;
     hand->inertia.mass_kg = config.mismatch.payload_mass_kg;
     hand->inertia.com_m = config.mismatch.payload_com_s_m;
     hand->inertia.inertia_com_kgm2 *= ratio;
+  }
+  // The true hand is heavier than the KRC's load data (the URDF's hand) by the plant's payload error.
+  if (config.plant.krc_payload_error_kg != 0.0) {
+    const double true_mass_kg = hand->inertia.mass_kg + config.plant.krc_payload_error_kg;
+    if (!(true_mass_kg > config.pad.mass_kg))
+      throw std::invalid_argument("sim: plant.krc_payload_error_kg leaves the hand no heavier than its pad");
+    hand->inertia.inertia_com_kgm2 *= true_mass_kg / hand->inertia.mass_kg;
+    hand->inertia.mass_kg = true_mass_kg;
   }
   // Hand + pad together are the configured payload: take the pad out of the hand body.
   hand->inertia = subtract(hand->inertia, model::transform(pad_inertia_in_pad(config.pad), palm->T_body_site));

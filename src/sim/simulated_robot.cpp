@@ -21,6 +21,30 @@ model::RobotModel load_believed_model(const WorldConfig& config) {
   return model::RobotModel::from_urdf_file(config.urdf_path);
 }
 
+/// The plant's URDF: its inertials (and the KRC's model); the controller's URDF when none is configured.
+std::string plant_urdf_path(const WorldConfig& effective) {
+  const std::filesystem::path inertials = effective.plant.inertials_urdf_path;
+  if (inertials.empty()) return effective.urdf_path;
+  if (inertials.is_absolute()) return inertials.string();
+  return (std::filesystem::path(effective.urdf_path).parent_path() / inertials).string();
+}
+
+/// The plant's URDF must describe the same arm as the controller's: same joints, origins, axes and limits.
+void require_same_kinematics(const model::RobotModel& believed, const model::RobotModel& plant) {
+  for (int i = 0; i < kNumJoints; ++i) {
+    const bool same =
+        believed.joint_names()[static_cast<std::size_t>(i)] == plant.joint_names()[static_cast<std::size_t>(i)] &&
+        believed.joint_origin(i).isApprox(plant.joint_origin(i), 1e-12) &&
+        believed.joint_axis(i).isApprox(plant.joint_axis(i), 1e-12) &&
+        believed.limits().position_min_rad[i] == plant.limits().position_min_rad[i] &&
+        believed.limits().position_max_rad[i] == plant.limits().position_max_rad[i];
+    if (!same)
+      throw std::runtime_error("sim: the plant's URDF " + plant.source() + " differs from the controller's " +
+                               believed.source() + " at joint " + std::to_string(i + 1) +
+                               " (name, origin, axis or limits): only inertials may differ");
+  }
+}
+
 int require_id(const mjModel* m, int type, const char* name) {
   const int id = mj_name2id(m, type, name);
   if (id < 0) throw std::runtime_error(std::string("sim: generated MJCF lacks '") + name + "'");
@@ -60,13 +84,20 @@ mjModel* load_mjcf_string(const std::string& xml) {
 }
 
 SimulatedRobot::SimulatedRobot(const WorldConfig& config)
-    : config_(config),
+    : config_(config.effective()),
       model_(load_believed_model(config)),
-      model_data_(model_),
+      krc_model_(model::RobotModel::from_urdf_file(plant_urdf_path(config_))),
+      krc_data_(krc_model_),
       table_(model::TableFrame::from_offset(config.table.p_ws_b_m)),
-      ft_(config.ft, config.physics_timestep_s, config.seed),
+      ft_(config_.ft, config.physics_timestep_s, config.seed),
       faults_(config.faults, config.control_period_s) {
-  m_ = load_mjcf_string(build_world_mjcf(config_));
+  require_same_kinematics(model_, krc_model_);
+  WorldConfig plant_world = config_;
+  plant_world.urdf_path = plant_urdf_path(config_);
+  m_ = load_mjcf_string(build_world_mjcf(plant_world));
+  has_friction_ = (config_.plant.joint_coulomb_Nm.array() > 0.0).any();
+  const double T = config_.plant.torque_time_constant_s;
+  torque_lag_factor_ = T > 0.0 ? 1.0 - std::exp(-config_.physics_timestep_s / T) : 1.0;
   d_ = mj_makeData(m_);
   substeps_ = config_.substeps();
   for (int i = 0; i < kNumJoints; ++i) {
@@ -114,15 +145,27 @@ void SimulatedRobot::reset(const JointVector& q0) {
   mj_resetData(m_, d_);
   for (int i = 0; i < kNumJoints; ++i) d_->qpos[arm_qpos_[static_cast<std::size_t>(i)]] = q0[i];
   // Gravity compensation already on, so the first sensor reading is the static one.
-  model::forward_kinematics(model_, model_data_, q0);
-  const JointVector& gravity_Nm = model::compute_gravity(model_, model_data_);
+  model::forward_kinematics(krc_model_, krc_data_, q0);
+  const JointVector& gravity_Nm = model::compute_gravity(krc_model_, krc_data_);
   for (int i = 0; i < kNumJoints; ++i) d_->qfrc_applied[arm_dof_[static_cast<std::size_t>(i)]] = gravity_Nm[i];
+  update_friction();
   mj_forward(m_, d_);
   cycle_ = 0;
   tau_add_Nm_.setZero();
   tau_add_pending_Nm_.setZero();
+  for (JointVector& c : arrived_commands_) c.setZero();
+  command_head_ = 0;
+  last_arrived_Nm_.setZero();
   set_slip_friction(false);
-  tau_applied_Nm_.setZero();
+  // The joint-torque loop starts settled on the gravity compensation.
+  tau_applied_Nm_ = config_.plant.torque_time_constant_s > 0.0 ? gravity_Nm : JointVector::Zero();
+  // The plant's own random stream (jitter, lost datagrams, torque sensor noise), apart from sensor and faults.
+  plant_rng_.seed(config_.seed ^ 0x5f3759df9e3779b9ULL);
+  plant_normal_.reset();
+  time_stamp_jitter_s_ = 0.0;
+  tau_msr_noise_Nm_.setZero();
+  for (int i = 0; i < kNumJoints; ++i)
+    tau_msr_offset_Nm_[i] = (i % 2 == 0 ? 1.0 : -1.0) * config_.plant.joint_torque_offset_Nm;
   saturated_ = false;
   limit_hit_ = on_joint_limit();
   ft_.reset(true_ft_reading_s(), config_.seed);
@@ -137,20 +180,36 @@ void SimulatedRobot::set_slip_friction(bool slipped) {
   }
 }
 
+double SimulatedRobot::uniform() { return static_cast<double>(plant_rng_() >> 11) * 0x1.0p-53; }
+
+void SimulatedRobot::update_friction() {
+  if (!has_friction_) return;
+  // Coulomb friction with stiction: break-away stiction_factor x Coulomb at rest, Coulomb above v_s.
+  const PlantConfig& p = config_.plant;
+  for (int i = 0; i < kNumJoints; ++i) {
+    const int dof = arm_dof_[static_cast<std::size_t>(i)];
+    const double v = d_->qvel[dof] / p.stiction_velocity_rad_s;
+    m_->dof_frictionloss[dof] = p.joint_coulomb_Nm[i] * (1.0 + (p.stiction_factor - 1.0) * std::exp(-v * v));
+  }
+}
+
 void SimulatedRobot::physics_step() {
   JointVector q;
   for (int i = 0; i < kNumJoints; ++i) q[i] = d_->qpos[arm_qpos_[static_cast<std::size_t>(i)]];
-  // The KRC's gravity compensation of the arm and its configured load (the URDF: what it believes).
-  model::forward_kinematics(model_, model_data_, q);
-  const JointVector& gravity_Nm = model::compute_gravity(model_, model_data_);
+  // The KRC's gravity compensation of the arm and its configured load data (its own model, not the truth).
+  model::forward_kinematics(krc_model_, krc_data_, q);
+  const JointVector& gravity_Nm = model::compute_gravity(krc_model_, krc_data_);
   const JointVector& limit_Nm = model_.limits().torque_max_Nm;
   for (int i = 0; i < kNumJoints; ++i) {
     const double wanted = tau_add_Nm_[i] + gravity_Nm[i];
     const double clipped = std::clamp(wanted, -limit_Nm[i], limit_Nm[i]);
     saturated_ = saturated_ || clipped != wanted || !std::isfinite(wanted);
-    tau_applied_Nm_[i] = std::isfinite(clipped) ? clipped : 0.0;
+    const double commanded = std::isfinite(clipped) ? clipped : 0.0;
+    // The joint-torque loop as a first-order lag (factor 1 without one).
+    tau_applied_Nm_[i] += torque_lag_factor_ * (commanded - tau_applied_Nm_[i]);
     d_->qfrc_applied[arm_dof_[static_cast<std::size_t>(i)]] = tau_applied_Nm_[i];
   }
+  update_friction();
   mj_step(m_, d_);
   // mj_step evaluated the sensors at the start of the step; one raw sample per physics step.
   ft_.sample(true_ft_reading_s());
@@ -160,9 +219,23 @@ void SimulatedRobot::physics_step() {
 void SimulatedRobot::step_cycle() {
   saturated_ = false;
   limit_hit_ = false;
-  if (!faults_.skip_command()) tau_add_Nm_ = tau_add_pending_Nm_;
+  const PlantConfig& plant = config_.plant;
+  // FRI transport: a lost datagram leaves the robot with the last command that arrived; what arrives now acts
+  // command_delay_cycles later.
+  const bool lost = plant.lost_datagram_probability > 0.0 && uniform() < plant.lost_datagram_probability;
+  if (!lost) last_arrived_Nm_ = tau_add_pending_Nm_;
+  constexpr int kSlots = PlantConfig::kMaxCommandDelayCycles + 1;
+  command_head_ = (command_head_ + 1) % kSlots;
+  arrived_commands_[static_cast<std::size_t>(command_head_)] = last_arrived_Nm_;
+  const JointVector& due =
+      arrived_commands_[static_cast<std::size_t>((command_head_ - plant.command_delay_cycles + kSlots) % kSlots)];
+  if (!faults_.skip_command()) tau_add_Nm_ = due;
   for (int k = 0; k < substeps_; ++k) physics_step();
   ++cycle_;
+  if (plant.timestamp_jitter_s > 0.0) time_stamp_jitter_s_ = plant.timestamp_jitter_s * (2.0 * uniform() - 1.0);
+  if (plant.joint_torque_noise_sigma_Nm > 0.0)
+    for (int i = 0; i < kNumJoints; ++i)
+      tau_msr_noise_Nm_[i] = plant.joint_torque_noise_sigma_Nm * plant_normal_(plant_rng_);
   if (faults_.slip_due(d_->time)) {
     set_slip_friction(true);
     faults_.mark_slipped();
@@ -173,13 +246,13 @@ void SimulatedRobot::step_cycle() {
 RobotMeasurement SimulatedRobot::measure() const {
   RobotMeasurement out;
   out.cycle = cycle_;
-  out.time_s = d_->time;
-  const double res = config_.encoder_resolution_rad;
+  out.time_s = d_->time + time_stamp_jitter_s_;
+  const double res = config_.plant.joint_position_resolution_rad;
   for (int i = 0; i < kNumJoints; ++i) {
     const double q = d_->qpos[arm_qpos_[static_cast<std::size_t>(i)]];
     out.q_msr_rad[i] = res > 0.0 ? res * std::round(q / res) : q;
   }
-  out.tau_msr_Nm = tau_applied_Nm_;
+  out.tau_msr_Nm = tau_applied_Nm_ + tau_msr_offset_Nm_ + tau_msr_noise_Nm_;
   out.ft_raw_s = ft_.output();
   out.torque_saturated = saturated_;
   out.joint_limit_hit = limit_hit_;

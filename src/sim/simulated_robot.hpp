@@ -1,10 +1,15 @@
 #pragma once
-// The simulated LWR4+ behind an FRI-like torque interface (FACTS.md section 6, report section 6.1): joint
-// impedance mode with K = 0, D = 0, so the robot applies tau_FRI plus its own gravity compensation of the arm
-// and of the configured load (the URDF values: what the KRC believes), clipped at the joint torque limits.
-// One control cycle = a fixed number of physics steps; the F/T sensor model runs at the physics rate.
+// The simulated LWR4+ behind an FRI-like torque interface (KUKA FRI 1.0, report section 6.1): joint impedance
+// mode with K = 0, D = 0, so the robot applies tau_FRI plus its own gravity compensation of the arm and of the
+// configured load data (what the KRC believes: WorldConfig::plant.inertials_urdf_path, or the controller's URDF),
+// clipped at the joint torque limits. One control cycle = a fixed number of physics steps; the F/T sensor model
+// runs at the physics rate. With plant.profile realistic (docs/sim.md) the command of cycle k acts from cycle
+// k + command_delay_cycles (lost datagrams keep the last one), the applied torque lags it through the joint-torque
+// loop, residual joint friction with stiction opposes the motion, the plant's inertials and true hand differ
+// from the KRC's, time stamps jitter, and q and tau are measured with quantisation, noise and offset.
 #include <array>
 #include <cstdint>
+#include <random>
 #include <vector>
 
 #include "model/kinematics.hpp"
@@ -68,8 +73,14 @@ class SimulatedRobot {
   void start_faults_at(double t_origin_s) { faults_.start_at(t_origin_s); }
   /// What the injected faults did (evaluation and logging only).
   const FaultEvents& fault_events() const { return faults_.events(); }
-  /// The torque added during the last cycle (after a skipped cycle: the previous command).
+  /// The added torque tau_FRI the robot acted on during the last cycle (after the command delay; after a skipped
+  /// cycle or a lost datagram: the previous command).
   const JointVector& applied_command_Nm() const { return tau_add_Nm_; }
+  /// The joint torque the robot applied in the last physics step (tau_FRI + its gravity model, clipped, lagged),
+  /// before friction; what the noise-free joint torque sensors would read.
+  const JointVector& applied_joint_torque_Nm() const { return tau_applied_Nm_; }
+  /// The KRC's own model (its gravity compensation): the plant's inertials and the load data.
+  const model::RobotModel& krc_model() const { return krc_model_; }
   /// Only the true joint velocities (cheap part of the ground truth; evaluation and test damping only).
   JointVector true_joint_velocities_rad_s() const;
 
@@ -90,9 +101,14 @@ class SimulatedRobot {
   Wrench true_ft_reading_s() const;
   bool on_joint_limit() const;
 
+  /// Uniform in [0, 1) from 53 random bits.
+  double uniform();
+  void update_friction();
+
   WorldConfig config_;
   model::RobotModel model_;
-  model::RobotData model_data_;
+  model::RobotModel krc_model_;
+  model::RobotData krc_data_;
   model::TableFrame table_;
   mjModel_* m_ = nullptr;
   mjData_* d_ = nullptr;
@@ -112,6 +128,17 @@ class SimulatedRobot {
   JointVector tau_add_Nm_ = JointVector::Zero();
   JointVector tau_add_pending_Nm_ = JointVector::Zero();
   JointVector tau_applied_Nm_ = JointVector::Zero();
+  /// Commands as they arrived, newest at command_head_ (FRI transport delay).
+  std::array<JointVector, PlantConfig::kMaxCommandDelayCycles + 1> arrived_commands_{};
+  int command_head_ = 0;
+  JointVector last_arrived_Nm_ = JointVector::Zero();
+  std::mt19937_64 plant_rng_;
+  std::normal_distribution<double> plant_normal_{0.0, 1.0};
+  double time_stamp_jitter_s_ = 0.0;
+  JointVector tau_msr_noise_Nm_ = JointVector::Zero();
+  JointVector tau_msr_offset_Nm_ = JointVector::Zero();
+  bool has_friction_ = false;
+  double torque_lag_factor_ = 1.0;  ///< 1 - exp(-h / T): share of the gap the torque loop closes per step
   bool saturated_ = false;
   bool limit_hit_ = false;
 };

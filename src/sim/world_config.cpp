@@ -27,6 +27,10 @@ void finite3(const std::string& name, const Vector3& v) {
 void non_negative3(const std::string& name, const Vector3& v) {
   for (int i = 0; i < 3; ++i) non_negative(name + "[" + std::to_string(i) + "]", v[i]);
 }
+void in_range7(const std::string& name, const JointVector& v, double lo, double hi, const std::string& allowed) {
+  for (int i = 0; i < kNumJoints; ++i)
+    require(std::isfinite(v[i]) && v[i] >= lo && v[i] <= hi, name + "[" + std::to_string(i) + "]", allowed, v[i]);
+}
 void pose(const std::string& name, const TablePose& p) {
   finite(name + ".x_ws_m", p.x_ws_m);
   finite(name + ".y_ws_m", p.y_ws_m);
@@ -58,6 +62,38 @@ const char* to_string(ObjectKind kind) {
   return "unknown";
 }
 
+PlantProfile plant_profile_from_string(const std::string& name) {
+  if (name == "ideal") return PlantProfile::ideal;
+  if (name == "realistic") return PlantProfile::realistic;
+  throw std::invalid_argument("sim::WorldConfig: plant.profile = \"" + name +
+                              "\" is unknown; allowed: ideal, realistic");
+}
+
+const char* to_string(PlantProfile profile) { return profile == PlantProfile::ideal ? "ideal" : "realistic"; }
+
+WorldConfig WorldConfig::effective() const {
+  WorldConfig out = *this;
+  if (plant.profile == PlantProfile::realistic) return out;
+  PlantConfig& p = out.plant;
+  p.inertials_urdf_path.clear();
+  p.joint_coulomb_Nm.setZero();
+  p.joint_viscous_Nms_per_rad.setZero();
+  p.stiction_factor = 1.0;
+  p.krc_payload_error_kg = 0.0;
+  p.command_delay_cycles = 0;
+  p.torque_time_constant_s = 0.0;
+  p.timestamp_jitter_s = 0.0;
+  p.lost_datagram_probability = 0.0;
+  p.joint_position_resolution_rad = kIdealJointResolution_rad;
+  p.joint_torque_noise_sigma_Nm = 0.0;
+  p.joint_torque_offset_Nm = 0.0;
+  out.ft.sample_rate_Hz = 0.0;
+  out.ft.latency_s = 0.0;
+  out.ft.force_drift_N_per_sqrt_s = 0.0;
+  out.ft.torque_drift_Nm_per_sqrt_s = 0.0;
+  return out;
+}
+
 int WorldConfig::substeps() const { return static_cast<int>(std::lround(control_period_s / physics_timestep_s)); }
 
 void WorldConfig::validate() const {
@@ -68,7 +104,34 @@ void WorldConfig::validate() const {
   const double ratio = control_period_s / physics_timestep_s;
   require(std::abs(ratio - std::round(ratio)) < 1e-9 * ratio, "control_period_s",
           "a whole multiple of physics_timestep_s", control_period_s);
-  non_negative("encoder_resolution_rad", encoder_resolution_rad);
+  in_range7("plant.joint_coulomb_Nm", plant.joint_coulomb_Nm, 0.0, 20.0, "[0, 20] Nm");
+  in_range7("plant.joint_viscous_Nms_per_rad", plant.joint_viscous_Nms_per_rad, 0.0, 20.0, "[0, 20] Nm s/rad");
+  require(std::isfinite(plant.stiction_factor) && plant.stiction_factor >= 1.0 && plant.stiction_factor <= 3.0,
+          "plant.stiction_factor", "[1, 3]", plant.stiction_factor);
+  require(std::isfinite(plant.stiction_velocity_rad_s) && plant.stiction_velocity_rad_s >= 1e-4 &&
+              plant.stiction_velocity_rad_s <= 1.0,
+          "plant.stiction_velocity_rad_s", "[1e-4, 1] rad/s", plant.stiction_velocity_rad_s);
+  require(std::isfinite(plant.krc_payload_error_kg) && std::abs(plant.krc_payload_error_kg) <= 1.0,
+          "plant.krc_payload_error_kg", "[-1, 1] kg", plant.krc_payload_error_kg);
+  require(plant.command_delay_cycles >= 0 && plant.command_delay_cycles <= PlantConfig::kMaxCommandDelayCycles,
+          "plant.command_delay_cycles", "[0, 5]", plant.command_delay_cycles);
+  require(std::isfinite(plant.torque_time_constant_s) && plant.torque_time_constant_s >= 0.0 &&
+              plant.torque_time_constant_s <= 0.05,
+          "plant.torque_time_constant_s", "[0, 0.05] s", plant.torque_time_constant_s);
+  require(std::isfinite(plant.timestamp_jitter_s) && plant.timestamp_jitter_s >= 0.0 &&
+              plant.timestamp_jitter_s <= 0.25 * control_period_s,
+          "plant.timestamp_jitter_s", "[0, control_period_s / 4] s", plant.timestamp_jitter_s);
+  require(std::isfinite(plant.lost_datagram_probability) && plant.lost_datagram_probability >= 0.0 &&
+              plant.lost_datagram_probability <= 0.5,
+          "plant.lost_datagram_probability", "[0, 0.5]", plant.lost_datagram_probability);
+  require(std::isfinite(plant.joint_position_resolution_rad) && plant.joint_position_resolution_rad >= 0.0 &&
+              plant.joint_position_resolution_rad <= 1e-2,
+          "plant.joint_position_resolution_rad", "[0, 0.01] rad", plant.joint_position_resolution_rad);
+  require(std::isfinite(plant.joint_torque_noise_sigma_Nm) && plant.joint_torque_noise_sigma_Nm >= 0.0 &&
+              plant.joint_torque_noise_sigma_Nm <= 10.0,
+          "plant.joint_torque_noise_sigma_Nm", "[0, 10] Nm", plant.joint_torque_noise_sigma_Nm);
+  require(std::isfinite(plant.joint_torque_offset_Nm) && std::abs(plant.joint_torque_offset_Nm) <= 10.0,
+          "plant.joint_torque_offset_Nm", "[-10, 10] Nm", plant.joint_torque_offset_Nm);
 
   finite3("table.p_ws_b_m", table.p_ws_b_m);
   finite("table.height_offset_m", table.height_offset_m);
@@ -126,6 +189,11 @@ void WorldConfig::validate() const {
   }
   non_negative("ft.force_drift_N_per_sqrt_s", ft.force_drift_N_per_sqrt_s);
   non_negative("ft.torque_drift_Nm_per_sqrt_s", ft.torque_drift_Nm_per_sqrt_s);
+  require(std::isfinite(ft.sample_rate_Hz) && ft.sample_rate_Hz <= 1.0 / physics_timestep_s, "ft.sample_rate_Hz",
+          "finite and at most the physics rate (<= 0: every physics step)", ft.sample_rate_Hz);
+  require(std::isfinite(ft.latency_s) && ft.latency_s >= 0.0 && ft.latency_s <= 0.01 &&
+              ft.latency_s <= FtSensorConfig::kMaxLatencySteps * physics_timestep_s,
+          "ft.latency_s", "[0, 0.01] s and at most 127 physics steps", ft.latency_s);
 
   require(std::isfinite(mismatch.link_mass_scale) && mismatch.link_mass_scale > 0.0 && mismatch.link_mass_scale <= 10.0,
           "mismatch.link_mass_scale", "(0, 10]", mismatch.link_mass_scale);

@@ -96,6 +96,48 @@ struct FtSensorConfig {
   /// Slow zero drift, a random walk: standard deviation growth per sqrt(second).
   double force_drift_N_per_sqrt_s = 0.0;
   double torque_drift_Nm_per_sqrt_s = 0.0;
+  /// The stream as the controller receives it (a Net F/T box over UDP): the filtered output sampled at this
+  /// rate and held between samples; <= 0: every physics step (no hold).
+  double sample_rate_Hz = 0.0;
+  /// Transport latency of each sample, s (a whole number of physics steps, rounded).
+  double latency_s = 0.0;
+  static constexpr int kMaxLatencySteps = 127;
+};
+
+/// How the simulated arm differs from a perfect twin of the controller's model (docs/sim.md lists every effect
+/// with its default, range and source). `realistic` applies the values below; `ideal` switches every one off.
+enum class PlantProfile { ideal, realistic };
+PlantProfile plant_profile_from_string(const std::string& name);
+const char* to_string(PlantProfile profile);
+
+struct PlantConfig {
+  PlantProfile profile = PlantProfile::realistic;
+  /// URDF of the plant's inertials and of the KRC's own dynamic model (a relative path is taken from the folder
+  /// of the controller's URDF); empty: the controller's URDF.
+  std::string inertials_urdf_path = "lwr4plus_identified.urdf";
+  /// Residual joint friction after the KRC's own friction compensation: Coulomb (Nm) and viscous (Nm s/rad),
+  /// acting against the joint motion on the torque the robot applies.
+  JointVector joint_coulomb_Nm = (JointVector() << 0.5, 0.5, 0.4, 0.4, 0.3, 0.2, 0.2).finished();
+  JointVector joint_viscous_Nms_per_rad = JointVector::Constant(0.3);
+  /// Stiction: the break-away torque is stiction_factor x Coulomb at rest, blending to Coulomb above
+  /// stiction_velocity_rad_s (exp(-(v / v_s)^2)).
+  double stiction_factor = 1.2;
+  double stiction_velocity_rad_s = 0.01;
+  /// The hand really is this much heavier than the load data the KRC compensates (kg).
+  double krc_payload_error_kg = 0.065;
+  /// FRI transport: the command answering the measurement of cycle k acts from cycle k + delay.
+  int command_delay_cycles = 1;
+  /// Inner joint-torque loop: first-order lag of the applied torque, s; 0: none.
+  double torque_time_constant_s = 0.001;
+  /// Time stamp jitter (uniform in +-jitter) and lost command datagrams (the robot keeps the last command).
+  double timestamp_jitter_s = 1e-4;
+  double lost_datagram_probability = 1e-3;
+  /// Joint position quantum of q_msr, rad.
+  double joint_position_resolution_rad = 1e-5;
+  /// Measured joint torque: Gaussian noise and a constant offset per joint (alternating sign), Nm.
+  double joint_torque_noise_sigma_Nm = 0.05;
+  double joint_torque_offset_Nm = 0.1;
+  static constexpr int kMaxCommandDelayCycles = 5;
 };
 
 /// The world may differ from what the controller (and the KRC) believe.
@@ -112,9 +154,9 @@ struct WorldConfig {
   std::string urdf_path = "models/lwr4plus.urdf";  ///< relative paths are resolved by the caller's cwd
   double physics_timestep_s = 0.001;
   double control_period_s = 0.003;  ///< must be a whole multiple of the physics step
-  /// Encoder quantum of the measured joint positions.
-  double encoder_resolution_rad = 1e-6;
   std::uint64_t seed = 1;
+  /// The arm behind FRI (friction, the KRC's own model and load data, timing, joint sensing).
+  PlantConfig plant;
   TableConfig table;
   PadConfig pad;
   ObjectKind object = ObjectKind::none;
@@ -132,6 +174,10 @@ struct WorldConfig {
   double contact_solimp_dmax = 0.99;
   /// Number of physics steps per control cycle (valid after validate()).
   int substeps() const;
+  /// The world as simulated: with plant.profile ideal every plant effect off, the F/T stream delivered at every
+  /// physics step without latency or drift, q quantised at kIdealJointResolution_rad (a perfect twin).
+  WorldConfig effective() const;
+  static constexpr double kIdealJointResolution_rad = 1e-6;
   /// Throws std::invalid_argument naming the parameter and its allowed range.
   void validate() const;
 };

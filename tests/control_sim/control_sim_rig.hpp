@@ -34,6 +34,9 @@ inline JointVector working_seed() {
 inline sim::WorldConfig world_config(bool sensor_noise) {
   sim::WorldConfig config;
   config.urdf_path = std::string(HFPC_SOURCE_DIR) + "/models/lwr4plus.urdf";
+  // The controllers' own closed-loop properties, on the perfect twin; scenario tests run them on the realistic
+  // plant.
+  config.plant.profile = sim::PlantProfile::ideal;
   if (!sensor_noise) {
     config.ft.force_noise_sigma_N.setZero();
     config.ft.torque_noise_sigma_Nm.setZero();

@@ -16,7 +16,8 @@ namespace {
 sim::WorldConfig free_space_world() {
   sim::WorldConfig config;
   config.urdf_path = std::string(HFPC_SOURCE_DIR) + "/models/lwr4plus.urdf";
-  config.pad.compliant = false;  // hand + pad one rigid payload, as the URDF hand
+  config.pad.compliant = false;                     // hand + pad one rigid payload, as the URDF hand
+  config.plant.profile = sim::PlantProfile::ideal;  // the sensing formulas against MuJoCo's exact hand
   config.control_period_s = config.physics_timestep_s;
   return config;
 }

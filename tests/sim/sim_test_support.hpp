@@ -11,6 +11,9 @@ namespace hfpc::sim::test {
 inline WorldConfig test_config() {
   WorldConfig config;
   config.urdf_path = std::string(HFPC_SOURCE_DIR) + "/models/lwr4plus.urdf";
+  // These tests check the world against the model library: the perfect twin. The realistic plant's effects
+  // have their own tests (test_plant.cpp).
+  config.plant.profile = PlantProfile::ideal;
   return config;
 }
 
