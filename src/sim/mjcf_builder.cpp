@@ -189,10 +189,11 @@ void emit_body(Xml& xml, const BodySpec& body, const WorldConfig& config, bool i
     o << "<joint name=\"" << body.hinge.name << "\" type=\"hinge\" axis=\"";
     xml.vec(body.hinge.axis);
     // Residual joint friction (docs/sim.md): viscous as MuJoCo joint damping (implicit in the Euler integrator),
-    // Coulomb with stiction as a frictionloss constraint whose level SimulatedRobot sets every physics step.
+    // Coulomb with stiction as a frictionloss constraint whose level SimulatedRobot sets every physics step; a
+    // hard constraint impedance (solimpfriction 0.999) so that a joint below break-away creeps < 0.2 mrad/s.
     o << "\" limited=\"true\" range=\"" << body.hinge.lower_rad << ' ' << body.hinge.upper_rad << "\" damping=\""
       << body.hinge.viscous_Nms_per_rad << "\" armature=\"0\" frictionloss=\"" << body.hinge.breakaway_Nm
-      << "\" solreffriction=\"" << 2.0 * config.physics_timestep_s << " 1\"/>\n";
+      << "\" solreffriction=\"" << 2.0 * config.physics_timestep_s << " 1\" solimpfriction=\"0.999 0.9999 0.001\"/>\n";
   }
   if (body.inertia.mass_kg > 0.0) xml.inertial(body.inertia);
   const bool is_hand = body.name == mjcf_names::hand_body;
