@@ -1,5 +1,6 @@
 // Bare MuJoCo stepping of the pressing scene versus one full interface cycle (physics + gravity compensation +
-// F/T sensor model + bookkeeping), and 10 simulated seconds of pressing at 3 N (real-time factor).
+// F/T sensor model + bookkeeping), and 10 simulated seconds of pressing at 3 N (real-time factor) on the ideal
+// and on the realistic plant.
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
@@ -25,11 +26,13 @@ struct PressingScene {
   JointMatrix damping_Nms;
   std::vector<double> settled_qpos, settled_qvel;
 
-  explicit PressingScene(sim::ObjectKind object = sim::ObjectKind::none)
-      : robot([object] {
+  explicit PressingScene(sim::ObjectKind object = sim::ObjectKind::none,
+                         sim::PlantProfile profile = sim::PlantProfile::ideal)
+      : robot([object, profile] {
           sim::WorldConfig config;
           config.urdf_path = std::string(HFPC_SOURCE_DIR) + "/models/lwr4plus.urdf";
           config.object = object;
+          config.plant.profile = profile;
           return config;
         }()),
         model(robot.believed_model()),
@@ -102,18 +105,22 @@ BENCHMARK(BM_InterfaceCycle);
 
 void BM_TenSecondsPressing(benchmark::State& state) {
   const auto object = static_cast<sim::ObjectKind>(state.range(0));
-  PressingScene scene(object);
+  const auto profile = static_cast<sim::PlantProfile>(state.range(1));
+  PressingScene scene(object, profile);
   const int cycles = static_cast<int>(10.0 / scene.robot.config().control_period_s);
   for (auto _ : state) {
     for (int k = 0; k < cycles; ++k) scene.cycle();
   }
-  state.SetLabel(sim::to_string(object));
+  state.SetLabel(std::string(sim::to_string(object)) + ", " + sim::to_string(profile) + " plant");
   state.counters["contact_force_N"] = scene.robot.ground_truth().contact_wrench_ws_at_palm[2];
   state.counters["realtime_factor"] = benchmark::Counter(10.0, benchmark::Counter::kIsIterationInvariantRate);
 }
+// The ideal and the realistic plant side by side (issue 10: the realistic one may cost at most 1.3x).
 BENCHMARK(BM_TenSecondsPressing)
-    ->Arg(static_cast<int>(sim::ObjectKind::none))
-    ->Arg(static_cast<int>(sim::ObjectKind::ruler))
+    ->Args({static_cast<int>(sim::ObjectKind::none), static_cast<int>(sim::PlantProfile::ideal)})
+    ->Args({static_cast<int>(sim::ObjectKind::none), static_cast<int>(sim::PlantProfile::realistic)})
+    ->Args({static_cast<int>(sim::ObjectKind::ruler), static_cast<int>(sim::PlantProfile::ideal)})
+    ->Args({static_cast<int>(sim::ObjectKind::ruler), static_cast<int>(sim::PlantProfile::realistic)})
     ->Unit(benchmark::kMillisecond)
     ->Iterations(3);
 
