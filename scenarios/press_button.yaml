@@ -110,9 +110,14 @@ controller:
   impedance:                      # position/attitude laws of eq. 8, per DoF x y z psi theta phi (the report's ratios)
     stiffness: [450, 450, 450, 450, 450, 450]   # K (1/s^2), FACTS.md section 5
     damping: [30, 30, 30, 30, 30, 30]           # B (1/s)
-  force:                          # z force law of eq. 8: a_z = -B_f zdot + K_f (F_des - F)
-    K_f: 2.5                      # (1/kg); the report's 2 / 45 limit-cycles on a 1500 N/m pad (README)
-    B_f: 85.0                     # (1/s)
+  force:                          # --controller hybrid: a_z = -B_f zdot + K_f (F_des - F) + a_I (docs/control.md)
+    K_f: 1.0                      # (1/kg); chosen with the loop model, margins over 300..10000 N/m (README)
+    B_f: 30.0                     # (1/s)
+    K_i: 3.0                      # a_I = K_i * integral of (F_des - F) dt, from contact on (1/(kg s))
+    integral_limit_m_s2: 2.0      # anti-windup clamp on |a_I| (m/s^2): about 2.4 N at Lambda_z = 1.2 kg
+  report:                         # --controller report: eq. 8 exactly with the report's button gains (6.2-6.4)
+    K_f: 2.0                      # (1/kg)
+    B_f: 45.0                     # (1/s)
   force_feedback_xy: false        # -F term of eq. 8 in the x/y laws (README: off, as in the authors' final code)
   internal_motion:                # null-space command of section 3.2.1
     k_p_z: 500.0                  # link-4 height stiffness (N/m)

@@ -44,9 +44,10 @@ int main(int argc, char** argv) {
       run_cmd->add_option("--seed", seed, "Random seed of the simulated sensor (overrides world.seed)");
   run_cmd
       ->add_option("--controller", controller,
-                   "hybrid: the report's hybrid impedance controller; position: pure position control on all six "
-                   "DoFs (the baseline the report argues against)")
-      ->check(CLI::IsMember({"hybrid", "position"}))
+                   "hybrid: the report's hybrid impedance structure with integral force action (docs/control.md); "
+                   "report: the report's controller exactly (eq. 8 with controller.report gains, no integral); "
+                   "position: pure position control on all six DoFs (the baseline the report argues against)")
+      ->check(CLI::IsMember({"hybrid", "report", "position"}))
       ->capture_default_str();
   run_cmd->add_option("--calibration", calibration_file,
                       "calibration.yaml from `hfpc calibrate` (skips the calibration run; overrides calibration.file)");
@@ -86,7 +87,7 @@ int main(int argc, char** argv) {
       if (!out_dir.empty()) run.out_dir = out_dir;
       if (!calibration_file.empty()) run.calibration_file = calibration_file;
       if (seed_opt->count() > 0) run.seed = seed;
-      run.controller = controller == "position" ? hfpc::task::ControlMode::position : hfpc::task::ControlMode::hybrid;
+      run.controller = hfpc::task::control_mode_from_string(controller);
       return hfpc::app::run_scenario(run);
     }
     if (cal_cmd->parsed()) return hfpc::app::run_calibrate(cal);

@@ -134,10 +134,17 @@ Metrics compute_metrics(const std::vector<CycleRecord>& records, const std::vect
   m.orientation_max_deg = o.max;
   nlohmann::json segs = nlohmann::json::array();
   for (const task::ForceSegment& s : segments) {
-    io::RunningStats seg;
-    for (const CycleRecord& r : records)
-      if (r.t_s >= s.t0_s && r.t_s <= s.t1_s) seg.add(r.force_ref_N - r.force_meas_N);
+    io::RunningStats seg, seg_true;
+    for (const CycleRecord& r : records) {
+      if (r.t_s < s.t0_s || r.t_s > s.t1_s) continue;
+      seg.add(r.force_ref_N - r.force_meas_N);
+      seg_true.add(r.force_ref_N - r.force_true_N);
+    }
     nlohmann::json j = window_json(seg.stats());
+    const io::WindowStats st = seg_true.stats();
+    j["true_error_min_N"] = io::number_or_null(st.min);
+    j["true_error_max_N"] = io::number_or_null(st.max);
+    j["true_error_rms_N"] = io::number_or_null(st.rms);
     j["setpoint_N"] = s.setpoint_N;
     j["window_s"] = {s.t0_s, s.t1_s};
     segs.push_back(j);
@@ -457,7 +464,7 @@ int run_scenario(const RunOptions& options) {
         {{"t_s", e.t_s}, {"from", task::to_string(e.from)}, {"to", task::to_string(e.to)}, {"reason", e.reason}});
   nlohmann::json summary = {
       {"scenario", scenario.name},
-      {"controller", options.controller == task::ControlMode::hybrid ? "hybrid" : "position"},
+      {"controller", task::to_string(options.controller)},
       {"success", criteria},
       {"aborted", aborted},
       {"abort_reason", aborted ? nlohmann::json(task.safe_stop_reason()) : nlohmann::json(nullptr)},
@@ -508,8 +515,7 @@ int run_scenario(const RunOptions& options) {
     table.add_row({"object displacement [m]", io::TextTable::number(displacement_m, 3)});
     if (overhang_m) table.add_row({"overhang [m]", io::TextTable::number(*overhang_m, 3)});
     table.add_row({"real-time factor", io::TextTable::number(sim_time_s / wall_s, 1)});
-    std::cout << scenario.name << " (" << (options.controller == task::ControlMode::hybrid ? "hybrid" : "position")
-              << " controller)\n"
+    std::cout << scenario.name << " (" << task::to_string(options.controller) << " controller)\n"
               << table.render() << "results in " << out_dir.string() << "/\n";
   }
   return 0;

@@ -137,6 +137,11 @@ void read_controller(const io::ConfigReader& c, task::ContactTaskConfig& task) {
   const io::ConfigReader force = c.section("force");
   h.gains.force_gain = Vector6::Constant(force.get_double("K_f", 0.0, 1000.0, "1/kg"));
   h.gains.force_damping = Vector6::Constant(force.get_double("B_f", 0.0, 10000.0, "1/s"));
+  h.gains.force_integral_gain = Vector6::Constant(force.get_double("K_i", 0.0, 1000.0, "1/(kg s)"));
+  h.force_integral_limit_m_s2 = force.get_double("integral_limit_m_s2", 0.0, 100.0, "m/s^2");
+  const io::ConfigReader report = c.section("report");
+  task.report_force_gain = report.get_double("K_f", 0.0, 1000.0, "1/kg");
+  task.report_force_damping = report.get_double("B_f", 0.0, 10000.0, "1/s");
   const bool feedback_xy = c.get_bool("force_feedback_xy");
   h.position_force_feedback = {feedback_xy, feedback_xy, false, false, false, false};
   const io::ConfigReader im = c.section("internal_motion");

@@ -380,8 +380,8 @@ CLI::App* add_sweep_command(CLI::App& app, SweepOptions& options) {
   cmd->add_option("--seed", options.seed, "Seed of the draws; run i gets the sensor seed SEED + i")
       ->capture_default_str();
   cmd->add_option("--out", options.out_dir, "Output directory (default runs/sweep_<scenario name>)");
-  cmd->add_option("--controller", options.controller, "hybrid | position, passed to every run")
-      ->check(CLI::IsMember({"hybrid", "position"}))
+  cmd->add_option("--controller", options.controller, "hybrid | report | position, passed to every run")
+      ->check(CLI::IsMember({"hybrid", "report", "position"}))
       ->capture_default_str();
   cmd->add_option("--set", options.overrides, "Override a scenario key in every run (repeatable)");
   cmd->add_option("--calibration", options.calibration_file,

@@ -30,7 +30,7 @@ struct SweepOptions {
   int jobs = 0;                                           ///< 0: one per core
   std::uint64_t seed = 1;                                 ///< draws and per-run sensor seeds (seed + run index)
   std::optional<std::filesystem::path> out_dir;           ///< default runs/sweep_<scenario name>
-  std::string controller = "hybrid";                      ///< hybrid | position
+  std::string controller = "hybrid";                      ///< hybrid | report | position
   std::vector<std::string> overrides;                     ///< --set KEY=VALUE, applied to every run
   std::optional<std::filesystem::path> calibration_file;  ///< default: calibrate once first
   bool quiet = false;

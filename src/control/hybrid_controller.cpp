@@ -1,5 +1,6 @@
 #include "control/hybrid_controller.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -31,6 +32,7 @@ void HybridGains::validate() const {
   require_nonnegative(damping, "gains.damping");
   require_nonnegative(force_gain, "gains.force_gain");
   require_nonnegative(force_damping, "gains.force_damping");
+  require_nonnegative(force_integral_gain, "gains.force_integral_gain");
   require(std::isfinite(internal_motion.k_p_z) && internal_motion.k_p_z >= 0.0, "gains.internal_motion.k_p_z", ">= 0");
   require(std::isfinite(internal_motion.k_p_att) && internal_motion.k_p_att >= 0.0, "gains.internal_motion.k_p_att",
           ">= 0");
@@ -44,6 +46,8 @@ void HybridControllerConfig::validate() const {
           "finite or NaN (offset at activation)");
   require(std::isnan(link5_phi_des_rad) || std::isfinite(link5_phi_des_rad), "link5_phi_des_rad",
           "finite or NaN (value at activation)");
+  require(std::isfinite(force_integral_limit_m_s2) && force_integral_limit_m_s2 >= 0.0, "force_integral_limit_m_s2",
+          "finite and >= 0 (m/s^2)");
   require(gain_time_constant_s >= 0.0 && gain_time_constant_s < 10.0, "gain_time_constant_s", "in [0, 10) s");
   require(selection_switch_time_s >= 0.0 && selection_switch_time_s < 10.0, "selection_switch_time_s", "in [0, 10) s");
   require(velocity_smoothing_alpha > 0.0 && velocity_smoothing_alpha <= 1.0, "velocity_smoothing_alpha", "in (0, 1]");
@@ -134,6 +138,7 @@ Outcome HybridController::activate(const RobotMeasurement& measurement, const Wr
   force_ws.tail<3>() = model::zyz_rate_matrix(op_.x_ws.tail<3>()).transpose() * w_E_ws.tail<3>();
   force_traj_.hold(force_ws);
   force_weight_ = force_weight_target_;
+  force_integral_m_s2_.setZero();
   gains_ = gains_target_;
   l4_offset_m_ = std::isnan(config_.link4_height_offset_m)
                      ? m_->terms.T_b_l4.translation().z() - m_->terms.T_b_ee.translation().z()
@@ -150,6 +155,8 @@ Outcome HybridController::activate(const RobotMeasurement& measurement, const Wr
 
 void HybridController::deactivate() {
   active_ = false;
+  force_integral_enabled_ = false;
+  force_integral_m_s2_.setZero();
   status_.reason = ControlReason::not_active;
   command_.tau_add_Nm.setZero();
 }
@@ -185,6 +192,7 @@ const RobotCommand& HybridController::update(double t_s, double dt_s, const Robo
   first_order_toward(gains_.damping, gains_target_.damping, dt_s, config_.gain_time_constant_s);
   first_order_toward(gains_.force_gain, gains_target_.force_gain, dt_s, config_.gain_time_constant_s);
   first_order_toward(gains_.force_damping, gains_target_.force_damping, dt_s, config_.gain_time_constant_s);
+  first_order_toward(gains_.force_integral_gain, gains_target_.force_integral_gain, dt_s, config_.gain_time_constant_s);
   first_order_toward(gains_.internal_motion.k_p_z, gains_target_.internal_motion.k_p_z, dt_s,
                      config_.gain_time_constant_s);
   first_order_toward(gains_.internal_motion.k_p_att, gains_target_.internal_motion.k_p_att, dt_s,
@@ -218,7 +226,21 @@ const RobotCommand& HybridController::update(double t_s, double dt_s, const Robo
   for (int i = 0; i < 6; ++i) {
     if (config_.position_force_feedback[static_cast<std::size_t>(i)]) a_position(i) -= force_ws(i);
   }
-  const Vector6 a_force = -gains_.force_damping.cwiseProduct(op_.xdot_ws) + gains_.force_gain.cwiseProduct(force_error);
+  // Integral action (docs/control.md, "Integral action"): a_I += K_i (F_des - F) dt on DoFs fully under force
+  // control, frozen while the last output was saturated or rate limited, clamped to +-force_integral_limit_m_s2.
+  const bool output_limited = status_.torque_saturated || status_.rate_limited;
+  for (int i = 0; i < 6; ++i) {
+    if (!force_integral_enabled_ || force_weight_(i) < 1.0) {
+      force_integral_m_s2_(i) = 0.0;
+    } else if (!output_limited) {
+      const double limit = config_.force_integral_limit_m_s2;
+      force_integral_m_s2_(i) =
+          std::clamp(force_integral_m_s2_(i) + gains_.force_integral_gain(i) * force_error(i) * dt_s, -limit, limit);
+    }
+  }
+  // Eq. 8's force law plus the integral: a = -B_f xd + K_f (F_des - F) + a_I.
+  const Vector6 a_force = -gains_.force_damping.cwiseProduct(op_.xdot_ws) +
+                          gains_.force_gain.cwiseProduct(force_error) + force_integral_m_s2_;
   const Vector6 a_cmd =
       force_weight_.cwiseProduct(a_force) + (Vector6::Ones() - force_weight_).cwiseProduct(a_position);
 
@@ -241,6 +263,8 @@ const RobotCommand& HybridController::update(double t_s, double dt_s, const Robo
   status_.force_ref_ws = force_ref;
   status_.force_error_ws = force_error;
   status_.force_weight = force_weight_;
+  status_.force_integral_m_s2 = force_integral_m_s2_;
+  status_.force_integral_enabled = force_integral_enabled_;
   status_.x_im = im_.x_im;
   status_.z_l4_des_m = z_l4_des;
   status_.torque_saturated = flags.torque_saturated;
@@ -274,6 +298,11 @@ void HybridController::set_pressing_force(double t_s, double pressing_force_N, d
 void HybridController::set_gains(const HybridGains& gains) {
   gains.validate();
   gains_target_ = gains;
+}
+
+void HybridController::set_force_integral(bool enabled) {
+  if (enabled != force_integral_enabled_) force_integral_m_s2_.setZero();
+  force_integral_enabled_ = enabled;
 }
 
 void HybridController::set_force_selection(const DofMask& force_controlled) {

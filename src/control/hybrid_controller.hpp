@@ -27,8 +27,10 @@ using DofMask = std::array<bool, 6>;
 struct HybridGains {
   Vector6 stiffness = Vector6::Constant(450.0);     ///< K (1/s^2) of position/attitude laws
   Vector6 damping = Vector6::Constant(30.0);        ///< B (1/s)
-  Vector6 force_gain = Vector6::Constant(2.5);      ///< K_f (1/kg)
-  Vector6 force_damping = Vector6::Constant(85.0);  ///< B_f (1/s)
+  Vector6 force_gain = Vector6::Constant(1.0);      ///< K_f (1/kg)
+  Vector6 force_damping = Vector6::Constant(30.0);  ///< B_f (1/s)
+  /// K_i (1/(kg s)): integral of F_des - F added to the force law (docs/control.md, "Integral action"); 0 = eq. 8.
+  Vector6 force_integral_gain = Vector6::Constant(3.0);
   InternalMotionGains internal_motion{};
   void validate() const;
 };
@@ -47,7 +49,9 @@ struct HybridControllerConfig {
   double link4_height_offset_m = std::numeric_limits<double>::quiet_NaN();
   /// Link-5 ZYZ phi set point; the report uses 0 (comfortable in its set-up); NaN holds the value at activation.
   double link5_phi_des_rad = std::numeric_limits<double>::quiet_NaN();
-  double gain_time_constant_s = 0.05;        ///< first-order filter of gain changes
+  double gain_time_constant_s = 0.05;  ///< first-order filter of gain changes
+  /// Anti-windup: |a_I| of the force integral is clamped to this (m/s^2; times Lambda_z ~ 1.2 kg gives N).
+  double force_integral_limit_m_s2 = 2.0;
   double selection_switch_time_s = 0.3;      ///< blend time of a force <-> position switch
   double velocity_smoothing_alpha = 0.2;     ///< report section 6.1.2
   double min_abs_sin_theta = 0.1;            ///< ZYZ singularity threshold on R_ws_ee
@@ -64,10 +68,12 @@ struct HybridStatus {
   Vector6 x_ref_ws = Vector6::Zero();
   Vector6 xdot_ref_ws = Vector6::Zero();
   Vector6 a_cmd_ws = Vector6::Zero();
-  Vector6 force_ws = Vector6::Zero();        ///< F (hand on environment, dual coordinates)
-  Vector6 force_ref_ws = Vector6::Zero();    ///< F_des
-  Vector6 force_error_ws = Vector6::Zero();  ///< F_des - F
-  Vector6 force_weight = Vector6::Zero();    ///< 1 = force law, 0 = position law, between while switching
+  Vector6 force_ws = Vector6::Zero();             ///< F (hand on environment, dual coordinates)
+  Vector6 force_ref_ws = Vector6::Zero();         ///< F_des
+  Vector6 force_error_ws = Vector6::Zero();       ///< F_des - F
+  Vector6 force_weight = Vector6::Zero();         ///< 1 = force law, 0 = position law, between while switching
+  Vector6 force_integral_m_s2 = Vector6::Zero();  ///< a_I = K_i * integral of (F_des - F) dt, clamped
+  bool force_integral_enabled = false;
   Vector6 x_im = Vector6::Zero();
   double z_l4_des_m = 0.0;
   double abs_sin_theta = 0.0;
@@ -106,6 +112,10 @@ class HybridController {
   void set_gains(const HybridGains& gains);
   /// New force selection; blended bumplessly over selection_switch_time_s.
   void set_force_selection(const DofMask& force_controlled);
+  /// Integral action of the force law on / off. Switching on starts the integral at zero (bumpless: the command does
+  /// not jump); switching off clears it. It only integrates on DoFs fully under force control (weight 1) while the
+  /// torque is neither saturated nor rate limited (anti-windup). The task switches it on once contact is detected.
+  void set_force_integral(bool enabled);
 
   const HybridStatus& status() const { return status_; }
   const HybridControllerConfig& config() const { return config_; }
@@ -125,6 +135,8 @@ class HybridController {
   HybridGains gains_target_;
   Vector6 force_weight_ = Vector6::Zero();
   Vector6 force_weight_target_ = Vector6::Zero();
+  Vector6 force_integral_m_s2_ = Vector6::Zero();
+  bool force_integral_enabled_ = false;
   double l4_offset_m_ = 0.0;
   double l5_phi_des_rad_ = 0.0;
   ExponentialRateEstimator<kNumJoints> rates_;

@@ -25,6 +25,25 @@ enum DragStage { drag_ramp = 0, drag_settle = 1, drag_move = 2, drag_hold = 3 };
 
 }  // namespace
 
+const char* to_string(ControlMode mode) {
+  switch (mode) {
+    case ControlMode::hybrid:
+      return "hybrid";
+    case ControlMode::report:
+      return "report";
+    case ControlMode::position:
+      return "position";
+  }
+  return "hybrid";
+}
+
+ControlMode control_mode_from_string(const std::string& name) {
+  if (name == "hybrid") return ControlMode::hybrid;
+  if (name == "report") return ControlMode::report;
+  if (name == "position") return ControlMode::position;
+  throw std::invalid_argument("controller must be hybrid, report or position, not '" + name + "'");
+}
+
 Vector6 pre_contact_pose_ws(const ContactTaskConfig& config) {
   const Vector3& cp = config.contact_point_ws_m;
   Vector6 x;
@@ -77,6 +96,8 @@ void ContactTaskConfig::validate() const {
   require(non_negative(safe_stop_hold_s), "safe_stop_hold_s", ">= 0 s");
   require(positive(baseline_hand_stiffness_N_m), "baseline_hand_stiffness_N_m", "> 0 N/m");
   require(positive(baseline_press_duration_s), "baseline_press_duration_s", "> 0 s");
+  require(non_negative(report_force_gain), "report_force_gain", ">= 0 (1/kg)");
+  require(non_negative(report_force_damping), "report_force_damping", ">= 0 (1/s)");
   require(velocity_smoothing_alpha > 0.0 && velocity_smoothing_alpha <= 1.0, "velocity_smoothing_alpha", "in (0, 1]");
   baseline_gains.validate();
   hybrid.validate();
@@ -100,6 +121,13 @@ void ContactTask::configure(const model::RobotModel& model, const ContactTaskCon
   if (config.mode == ControlMode::position) {
     hybrid.force_controlled = kNoForce;
     hybrid.gains = config.baseline_gains;
+  } else if (config.mode == ControlMode::report) {
+    // The report's controller exactly: eq. 8 with its gains, no integral, no -F term on x/y.
+    hybrid.force_controlled = kNoForce;  // z joins force control at contact, bumplessly
+    hybrid.gains.force_gain = Vector6::Constant(config.report_force_gain);
+    hybrid.gains.force_damping = Vector6::Constant(config.report_force_damping);
+    hybrid.gains.force_integral_gain.setZero();
+    hybrid.position_force_feedback = kNoForce;
   } else {
     hybrid.force_controlled = kNoForce;  // z joins force control at contact, bumplessly
   }
@@ -153,7 +181,7 @@ void ContactTask::begin_contact(double t_s, const RobotMeasurement& measurement)
   hybrid_.set_pose_target(t_s, hover_ws_, 0.5);
   contact_cycles_ = 0;
   enter(t_s, Phase::contact, "approach trajectory done and settled");
-  if (config_.mode == ControlMode::hybrid) {
+  if (force_controlled()) {
     hybrid_.set_force_selection(kForceZ);
     hybrid_.set_pressing_force(t_s, config_.contact_force_N, config_.contact_force_ramp_s);
     current_force_ref_N_ = config_.contact_force_N;
@@ -167,7 +195,7 @@ void ContactTask::begin_contact(double t_s, const RobotMeasurement& measurement)
 
 void ContactTask::press(double t_s, double force_N, double ramp_s) {
   current_force_ref_N_ = force_N;
-  if (config_.mode == ControlMode::hybrid) {
+  if (force_controlled()) {
     hybrid_.set_pressing_force(t_s, force_N, ramp_s);
   } else {
     // Baseline: the depth that would give this force on the believed surface and hand.
@@ -260,6 +288,7 @@ void ContactTask::begin_retreat(double t_s) {
   enter(t_s, Phase::retreat, safe_stopped() ? safe_stop_reason_ : "contact force released");
   current_force_ref_N_ = std::numeric_limits<double>::quiet_NaN();
   if (hybrid_.active()) {
+    hybrid_.set_force_integral(false);
     hybrid_.set_force_selection(kNoForce);
     Vector6 goal = hybrid_.status().x_ws;
     goal(2) += config_.retreat_height_m;
@@ -274,6 +303,7 @@ void ContactTask::request_safe_stop(double t_s, const char* reason) {
   close_segment(t_s);
   if (hybrid_.active()) {
     // Hold the current pose under position control on every DoF (bumpless), then retreat.
+    hybrid_.set_force_integral(false);
     hybrid_.set_force_selection(kNoForce);
     hybrid_.set_pose_target(t_s, hybrid_.status().x_ws, config_.safe_stop_hold_s + 0.05);
   } else {
@@ -306,10 +336,9 @@ void ContactTask::fill_status(const RobotMeasurement& measurement) {
   status_.contact_wrench_ee_ws = compensator_->wrench_at_contact_ws(table_);
   status_.pressing_force_N = status_.contact_wrench_ee_ws(2);
   // The reference the force law tracks (the cubic ramp), where z is force-controlled; the target otherwise.
-  status_.pressing_force_ref_N =
-      hybrid_.active() && config_.mode == ControlMode::hybrid && !std::isnan(current_force_ref_N_)
-          ? -hybrid_.status().force_ref_ws(2)
-          : current_force_ref_N_;
+  status_.pressing_force_ref_N = hybrid_.active() && force_controlled() && !std::isnan(current_force_ref_N_)
+                                     ? -hybrid_.status().force_ref_ws(2)
+                                     : current_force_ref_N_;
   status_.qd_estimate_rad_s = rates_.velocity();
   status_.in_window = segment_open_;
 }
@@ -335,6 +364,7 @@ const RobotCommand& ContactTask::update(double t_s, double dt_s, const RobotMeas
       } else if (contact_cycles_ >= config_.contact_detect_cycles && stage_ == 0) {
         stage_ = 1;
         stage_start_s_ = t_s;
+        hybrid_.set_force_integral(true);  // bumpless: starts at zero, now that the hand touches
       } else if (stage_ == 1 && t_s - stage_start_s_ >= config_.contact_settle_s) {
         begin_task(t_s);
       } else if (stage_ == 0 && in_phase >= config_.contact_timeout_s) {

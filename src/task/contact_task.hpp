@@ -8,6 +8,7 @@
 // update() allocates nothing: every plan it makes is a polynomial re-plan; the IK of the approach goal is solved
 // in start(). Forces are magnitudes pressed onto the surface (positive = pushing down).
 #include <limits>
+#include <string>
 #include <vector>
 
 #include "control/approach_controller.hpp"
@@ -21,10 +22,17 @@
 namespace hfpc::task {
 
 enum class TaskKind { press, drag };
-/// hybrid: the report's controller. position: the baseline the report argues against, every DoF of the same
-/// operational-space controller position-controlled and stiff, z driven to where the force would be right if the
-/// world were as believed.
-enum class ControlMode { hybrid, position };
+/// hybrid: the report's structure (eq. 8 outer loop, eq. 18 inner loop, Khatib null space) with integral action
+/// on the force error from contact on (docs/control.md). report: the report's controller exactly, eq. 8 with its
+/// gains (report_force_gain / report_force_damping), no integral, no -F term on x/y. position: the baseline the
+/// report argues against, every DoF of the same operational-space controller position-controlled and stiff, z driven
+/// to where the force would be right if the world were as believed.
+enum class ControlMode { hybrid, report, position };
+
+/// "hybrid" / "report" / "position".
+const char* to_string(ControlMode mode);
+/// Throws std::invalid_argument on anything but the three names.
+ControlMode control_mode_from_string(const std::string& name);
 
 struct ForceSetpoint {
   double force_N = 1.0;  ///< pressing force (> 0 pushes down)
@@ -69,6 +77,8 @@ struct ContactTaskConfig {
   double baseline_hand_stiffness_N_m = 1500.0;  ///< position mode: stiffness the controller believes
   double baseline_press_duration_s = 2.0;       ///< position mode: quintic from hover to the pressing depth
   control::HybridGains baseline_gains{};        ///< position mode: gains of all six DoFs
+  double report_force_gain = 2.5;               ///< report mode: K_f of eq. 8 (1/kg), report 6.2-6.4
+  double report_force_damping = 45.0;           ///< report mode: B_f of eq. 8 (1/s)
 
   double velocity_smoothing_alpha = 0.2;  ///< joint rate estimates for compensation (report 6.1.2)
   control::HybridControllerConfig hybrid{};
@@ -132,6 +142,8 @@ class ContactTask {
   const sensing::WrenchCompensator& compensator() const { return *compensator_; }
 
  private:
+  /// hybrid and report modes force-control z from contact on; position mode never does.
+  bool force_controlled() const { return config_.mode != ControlMode::position; }
   void enter(double t_s, Phase to, const char* reason);
   void begin_contact(double t_s, const RobotMeasurement& measurement);
   void begin_task(double t_s);

@@ -128,7 +128,8 @@ struct ForceRun {
 };
 
 ForceRun press_table(double noise_sigma_N, const HybridGains& gains,
-                     const DofMask& selection = {false, false, true, false, false, false}) {
+                     const DofMask& selection = {false, false, true, false, false, false},
+                     const JointVector& tau_disturbance = JointVector::Zero(), bool integral = false) {
   test::Plant plant(lwr_model(), test::nominal_q());
   const double z_ee0_ws = plant.table().point_in_ws(plant.T_b_ee().translation()).z();
   plant.pad.enabled = true;
@@ -161,6 +162,7 @@ ForceRun press_table(double noise_sigma_N, const HybridGains& gains,
       [&](double t, double dt) {
         if (in_contact && !set_point_sent) {
           controller.set_pressing_force(t, 3.0, 1.0);
+          controller.set_force_integral(integral);
           set_point_sent = true;
         }
         return controller.update(t, dt, plant.measurement(), sensor.output()).tau_add_Nm;
@@ -186,7 +188,8 @@ ForceRun press_table(double noise_sigma_N, const HybridGains& gains,
           sum_sq += error * error;
           ++samples;
         }
-      });
+      },
+      tau_disturbance);
   run.steady_error_rms_N = std::sqrt(sum_sq / std::max(samples, 1));
   run.final_x_ws = controller.status().x_ws;
   run.start_x_ws = start_x_ws;
@@ -200,6 +203,30 @@ TEST(HybridClosedLoop, PressesAtThreeNewtonWithoutNoise) {
               run.contact_lost);
   EXPECT_LT(run.steady_error_max_N, 0.05);
   EXPECT_FALSE(run.contact_lost);
+}
+
+TEST(HybridClosedLoop, IntegralActionRemovesTheBiasOfAnUnmodelledJointTorque) {
+  // A 0.5 N vertical force at the palm the controller does not know of (load-data error, residual friction), as
+  // joint torques J_E,lin' f: without the integral it leaves a steady bias f / (Lambda_z K_f), halved by doubling
+  // K_f; with it, none.
+  model::RobotData data(lwr_model());
+  model::forward_kinematics(lwr_model(), data, test::nominal_q());
+  Jacobian J_ee;
+  model::frame_jacobian(lwr_model(), data, lwr_model().frame_id("palm"), J_ee);
+  const JointVector tau_d = J_ee.topRows<3>().transpose() * Vector3(0.0, 0.0, -0.5);
+  HybridGains eq8 = HybridGains{};
+  eq8.force_integral_gain.setZero();
+  HybridGains eq8_stiff = eq8;
+  eq8_stiff.force_gain *= 2.0;
+  const ForceRun without = press_table(0.0, eq8, {false, false, true, false, false, false}, tau_d, false);
+  const ForceRun without_stiff = press_table(0.0, eq8_stiff, {false, false, true, false, false, false}, tau_d, false);
+  const ForceRun with = press_table(0.0, HybridGains{}, {false, false, true, false, false, false}, tau_d, true);
+  std::printf("0.5 N at the palm: bias %.4f N (K_f 1), %.4f N (K_f 2), %.4f N with K_i 3\n", without.steady_error_max_N,
+              without_stiff.steady_error_max_N, with.steady_error_max_N);
+  EXPECT_GT(without.steady_error_max_N, 0.1);
+  EXPECT_NEAR(without_stiff.steady_error_max_N / without.steady_error_max_N, 0.5, 0.05);
+  EXPECT_LT(with.steady_error_max_N, 0.01);
+  EXPECT_FALSE(with.contact_lost);
 }
 
 TEST(HybridClosedLoop, AnyForceSelectionWorks) {

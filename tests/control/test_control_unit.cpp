@@ -396,6 +396,7 @@ TEST(RealTime, NoHeapAllocationInUpdate) {
   hybrid.configure(lwr_model(), HybridControllerConfig{});
   ASSERT_TRUE(hybrid.activate(m0).ok);
   hybrid.set_pressing_force(0.0, 2.0, 1.0);
+  hybrid.set_force_integral(true);  // the integral's path runs every cycle until the selection change at k = 500
   HybridControllerConfig position_config;
   position_config.force_controlled = {};
   HybridController position;
@@ -420,6 +421,8 @@ TEST(RealTime, NoHeapAllocationInUpdate) {
     sum += hybrid.update(t, 0.003, m, contact).tau_add_Nm;
     sum += position.update(t, 0.003, m, contact).tau_add_Nm;
     sum += approach.update(t, 0.003, m).tau_add_Nm;
+    if (k == 250) hybrid.set_force_integral(false);
+    if (k == 300) hybrid.set_force_integral(true);
     if (k == 500) {
       hybrid.set_force_selection({false, false, false, false, false, false});
       hybrid.set_gains(HybridGains{});
@@ -427,6 +430,33 @@ TEST(RealTime, NoHeapAllocationInUpdate) {
   }
   EXPECT_EQ(scope.count(), 0u);
   EXPECT_TRUE(sum.allFinite());
+}
+
+TEST(HybridController, ForceIntegralIsClampedAndOnlyRunsUnderForceControl) {
+  // Free air (no contact) with a 2 N set point: F_des - F = -2 N every cycle, so a_I would grow by K_i * 2 N per
+  // second without the clamp. It must stop at -force_integral_limit_m_s2, and stay zero on position DoFs.
+  const RobotMeasurement m0 = measurement_at(test::nominal_q());
+  HybridControllerConfig config;
+  config.force_integral_limit_m_s2 = 0.5;
+  config.max_torque_rate_Nm_per_s = 1e6;  // keep the anti-windup freeze (rate limit) out of this test
+  HybridController hybrid;
+  hybrid.configure(lwr_model(), config);
+  ASSERT_TRUE(hybrid.activate(m0).ok);
+  hybrid.set_pressing_force(0.0, 2.0, 0.0);
+  hybrid.set_force_integral(true);
+  double t = 0.0;
+  for (int k = 0; k < 100; ++k) hybrid.update(t += 0.003, 0.003, m0, Wrench::Zero());
+  // 0.3 s of -2 N error at K_i = 3: -1.8 m/s^2 unclamped, clamped at -0.5.
+  EXPECT_DOUBLE_EQ(hybrid.status().force_integral_m_s2(2), -0.5);
+  EXPECT_DOUBLE_EQ(hybrid.status().force_integral_m_s2(0), 0.0);
+  EXPECT_TRUE(hybrid.status().force_integral_enabled);
+  hybrid.set_force_integral(false);
+  hybrid.update(t += 0.003, 0.003, m0, Wrench::Zero());
+  EXPECT_DOUBLE_EQ(hybrid.status().force_integral_m_s2(2), 0.0);
+  // One cycle after switching on: exactly K_i * error * dt (the integral starts at zero: bumpless).
+  hybrid.set_force_integral(true);
+  hybrid.update(t += 0.003, 0.003, m0, Wrench::Zero());
+  EXPECT_NEAR(hybrid.status().force_integral_m_s2(2), 3.0 * hybrid.status().force_error_ws(2) * 0.003, 1e-12);
 }
 
 }  // namespace
