@@ -1,8 +1,10 @@
-// The report's three experiments end to end (issue 6): each scenario runs in the simulator, F/T calibration
+// The report's three experiments end to end (issues 6 and 11): each scenario runs in the simulator, F/T calibration
 // included, and its summary.json must meet the targets (the report's real-robot figures in brackets):
-//  drags: force error within +-0.25 N [-0.6..-0.25; +-0.6], RMS <= 0.10 N, true error within +-0.35 N, x/y tracking
-//  RMS <= 1 mm, max <= 3 mm, orientation <= 1 deg, ruler overhang >= 5 cm, banana moved >= 11 cm;
-//  button: every segment within +-0.2 N [-0.35..0.5], RMS <= 0.08 N, contact spike below 2.5 N.
+//  drags: force error within +-0.15 N [-0.6..-0.25; +-0.6], RMS <= 0.05 N, true error within +-0.35 N, true RMS
+//  <= 0.08 N, x/y tracking RMS <= 1 mm, max <= 3 mm, orientation <= 1 deg, ruler overhang >= 5 cm, banana moved
+//  >= 11 cm; button: every segment within +-0.15 N [-0.35..0.5], RMS <= 0.05 N, true within +-0.25 N, true RMS
+//  <= 0.08 N, contact spike below 2.5 N; drag_ruler on a 300 N/m pad and a 10 000 N/m tool: within +-0.25 N, RMS
+//  <= 0.08 N, no loss of contact, no safe stop.
 // Real-time factors are reported in summary.json and the README, never asserted (shared, noisy machines).
 #include <gtest/gtest.h>
 
@@ -27,7 +29,7 @@ nlohmann::json run(const std::string& scenario, const std::vector<std::string>& 
                    task::ControlMode mode = task::ControlMode::hybrid) {
   RunOptions options;
   options.scenario_file = std::string(HFPC_SOURCE_DIR) + "/scenarios/" + scenario + ".yaml";
-  options.out_dir = fresh_dir(scenario + (mode == task::ControlMode::position ? "_position" : ""));
+  options.out_dir = fresh_dir(scenario + "_" + task::to_string(mode));
   options.overrides = overrides;
   options.controller = mode;
   options.quiet = true;
@@ -42,11 +44,12 @@ void expect_drag_targets(const nlohmann::json& s) {
   const nlohmann::json& f = s["force"];
   EXPECT_TRUE(s["success"].get<bool>());
   EXPECT_FALSE(s["aborted"].get<bool>());
-  EXPECT_GE(f["error_min_N"].get<double>(), -0.25);
-  EXPECT_LE(f["error_max_N"].get<double>(), 0.25);
-  EXPECT_LE(f["error_rms_N"].get<double>(), 0.10);
+  EXPECT_GE(f["error_min_N"].get<double>(), -0.15);
+  EXPECT_LE(f["error_max_N"].get<double>(), 0.15);
+  EXPECT_LE(f["error_rms_N"].get<double>(), 0.05);
   EXPECT_GE(f["true_error_min_N"].get<double>(), -0.35);
   EXPECT_LE(f["true_error_max_N"].get<double>(), 0.35);
+  EXPECT_LE(f["true_error_rms_N"].get<double>(), 0.08);
   const nlohmann::json& t = s["tracking"];
   EXPECT_LE(t["position_rms_mm"].get<double>(), 1.0);
   EXPECT_LE(t["position_max_mm"].get<double>(), 3.0);
@@ -76,13 +79,42 @@ TEST(Scenarios, PressButtonHoldsEverySetPoint) {
   const double expected[] = {2.5, 1.5, 3.5, 1.0};
   for (std::size_t i = 0; i < segments.size(); ++i) {
     EXPECT_DOUBLE_EQ(segments[i]["setpoint_N"].get<double>(), expected[i]);
-    EXPECT_GE(segments[i]["error_min_N"].get<double>(), -0.2) << "segment " << i;
-    EXPECT_LE(segments[i]["error_max_N"].get<double>(), 0.2) << "segment " << i;
-    EXPECT_LE(segments[i]["error_rms_N"].get<double>(), 0.08) << "segment " << i;
+    EXPECT_GE(segments[i]["error_min_N"].get<double>(), -0.15) << "segment " << i;
+    EXPECT_LE(segments[i]["error_max_N"].get<double>(), 0.15) << "segment " << i;
+    EXPECT_LE(segments[i]["error_rms_N"].get<double>(), 0.05) << "segment " << i;
+    EXPECT_GE(segments[i]["true_error_min_N"].get<double>(), -0.25) << "segment " << i;
+    EXPECT_LE(segments[i]["true_error_max_N"].get<double>(), 0.25) << "segment " << i;
+    EXPECT_LE(segments[i]["true_error_rms_N"].get<double>(), 0.08) << "segment " << i;
     EXPECT_GT(segments[i]["window_s"][1].get<double>(), segments[i]["window_s"][0].get<double>() + 1.0);
   }
   EXPECT_LT(s["force"]["contact_peak_N"].get<double>(), 2.5);
   EXPECT_GT(s["object"]["button_travel_max_m"].get<double>(), 0.001);
+}
+
+TEST(Scenarios, DragRulerHoldsOnASoftPadAndOnAStiffTool) {
+  // The same gains from 300 to 10 000 N/m (the loop model's range, docs/control.md): no retuning.
+  for (const char* pad : {"world.hand.pad_stiffness_N_m=300", "world.hand.pad_stiffness_N_m=10000"}) {
+    const nlohmann::json s = run("drag_ruler", {pad, "calibration.poses=12"});
+    const nlohmann::json& f = s["force"];
+    EXPECT_TRUE(s["success"].get<bool>()) << pad;
+    EXPECT_FALSE(s["aborted"].get<bool>()) << pad;
+    EXPECT_GE(f["error_min_N"].get<double>(), -0.25) << pad;
+    EXPECT_LE(f["error_max_N"].get<double>(), 0.25) << pad;
+    EXPECT_LE(f["error_rms_N"].get<double>(), 0.08) << pad;
+    // No loss of contact in the drag: the true force never falls to zero (error = set point).
+    EXPECT_LT(f["true_error_max_N"].get<double>(), 3.0) << pad;
+  }
+}
+
+TEST(Scenarios, ReportControllerRunsEq8WithTheReportGains) {
+  // --controller report on the button: eq. 8 with K_f 2 / B_f 45 and no integral. Its 3.5 N set point sits on the
+  // button's stop (the pad's 1500 N/m), where the loop model predicts those gains unstable: a limit cycle that the
+  // hybrid controller does not have.
+  const nlohmann::json report = run("press_button", {"calibration.poses=12"}, task::ControlMode::report);
+  EXPECT_EQ(report["controller"].get<std::string>(), "report");
+  const nlohmann::json& stop = report["force"]["segments"][2];
+  EXPECT_DOUBLE_EQ(stop["setpoint_N"].get<double>(), 3.5);
+  EXPECT_GT(stop["error_max_N"].get<double>() - stop["error_min_N"].get<double>(), 0.5);
 }
 
 TEST(Scenarios, PositionControlPressesFarTooHardOnAHigherTable) {
