@@ -37,6 +37,12 @@ int run_calibrate(const CalibrateOptions& options) {
       source = "CSV " + options.csv_file;
     } else {
       task::CalibrationTaskConfig config;
+      try {
+        config.poses_rad = sensing::calibration_poses(
+            model, sensing::calibration_pose_set_from_string(options.pose_set), options.pose_count);
+      } catch (const std::invalid_argument& e) {
+        throw io::ConfigError(e.what());
+      }
       if (!options.poses_file.empty()) {
         try {
           config.poses_rad = io::read_pose_list(options.poses_file);
@@ -48,17 +54,22 @@ int run_calibrate(const CalibrateOptions& options) {
       try {
         config.validate(model);
       } catch (const std::invalid_argument& e) {
-        throw io::ConfigError((options.poses_file.empty() ? std::string("built-in poses") : options.poses_file) + ": " +
+        throw io::ConfigError((options.poses_file.empty() ? options.pose_set + " poses" : options.poses_file) + ": " +
                               e.what());
       }
       sim::WorldConfig world;
       world.urdf_path = HFPC_DEFAULT_URDF;
       world.seed = options.seed;
       sim::SimulatedRobot robot(world);
-      robot.reset(calibration_home_configuration());
+      robot.reset(sensing::calibration_home_configuration());
       robot.ft_bias();
-      result = calibrate_in_simulation(robot, model, config, options.quiet).identification;
+      const SimCalibrationResult cal = calibrate_in_simulation(robot, model, config, options.quiet);
+      result = cal.identification;
       source = "simulation seed " + std::to_string(options.seed);
+      if (!options.quiet)
+        std::cout << "calibration run: " << config.poses_rad.size() << " poses, " << cal.sim_time_s
+                  << " s robot time (tour " << cal.tour_time_s << " s), " << cal.late_poses
+                  << " pose(s) sampled before the joints came to rest\n";
     }
   } catch (const sensing::IdentificationError& e) {
     std::cerr << "hfpc calibrate: " << e.what() << "\n";

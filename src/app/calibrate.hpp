@@ -4,12 +4,16 @@
 #include <filesystem>
 #include <string>
 
+#include "sensing/calibration.hpp"
+
 namespace hfpc::app {
 
 struct CalibrateOptions {
   std::filesystem::path out_dir = "runs/calibration";
-  std::string poses_file;  ///< empty: the built-in pose set
-  std::string csv_file;    ///< non-empty: offline identification from recorded readings
+  std::string poses_file;                              ///< non-empty: the poses of this file instead of pose_set
+  std::string pose_set = "optimal";                    ///< "optimal" | "report60" (sensing::CalibrationPoseSet)
+  int pose_count = sensing::kDefaultOptimalPoseCount;  ///< poses of pose_set (report60: its first pose_count)
+  std::string csv_file;                                ///< non-empty: offline identification from recorded readings
   std::uint64_t seed = 1;
   int samples_per_pose = 100;
   bool quiet = false;

@@ -62,8 +62,14 @@ int main(int argc, char** argv) {
       "the simulated robot, or offline from a CSV of recorded readings; writes calibration.yaml/json");
   cal_cmd->add_option("--out", cal.out_dir, "Output directory")->capture_default_str();
   cal_cmd->add_option("--poses", cal.poses_file,
-                      "Pose list (.yaml with `poses:` [and `unit: deg`] or .csv with q1..q7); default: the built-in "
-                      "60 poses");
+                      "Pose list (.yaml with `poses:` [and `unit: deg`] or .csv with q1..q7) instead of --pose-set");
+  cal_cmd
+      ->add_option("--pose-set", cal.pose_set,
+                   "optimal: poses chosen for information (D-optimal); report60: the report's 60-pose set")
+      ->capture_default_str();
+  cal_cmd->add_option("--pose-count", cal.pose_count, "Number of poses of --pose-set (report60: its first N)")
+      ->capture_default_str()
+      ->check(CLI::Range(3, 60));
   cal_cmd->add_option("--from-csv", cal.csv_file,
                       "Identify offline from recorded readings (columns q1..q7 or gx,gy,gz, then fx,fy,fz,tx,ty,tz)");
   cal_cmd->add_option("--seed", cal.seed, "Random seed of the simulated sensor")->capture_default_str();

@@ -222,10 +222,16 @@ Scenario load_scenario(const std::filesystem::path& file, const std::vector<std:
 
   const io::ConfigReader calibration = root.section("calibration");
   s.calibration_file = calibration.get_string("file");
+  const sensing::CalibrationPoseSet pose_set =
+      sensing::calibration_pose_set_from_string(calibration.get_choice("pose_set", {"optimal", "report60"}));
   const int poses = calibration.get_int("poses", 3, 60);
-  s.calibration.poses_rad.resize(static_cast<std::size_t>(poses));
+  s.calibration.poses_rad = sensing::calibration_poses(model, pose_set, poses);
   s.calibration.samples_per_pose = calibration.get_int("samples_per_pose", 1, 10000);
-  s.calibration.settle_s = calibration.get_double("settle_s", 0.0, 10.0, "s");
+  s.calibration.settle_speed_rad_s = calibration.get_double("settle_speed_rad_s", 1e-4, 10.0, "rad/s");
+  s.calibration.settle_hold_s = calibration.get_double("settle_hold_s", 0.0, 10.0, "s");
+  s.calibration.settle_max_s = calibration.get_double("settle_max_s", 0.0, 30.0, "s");
+  if (s.calibration.settle_max_s < s.calibration.settle_hold_s)
+    calibration.at("settle_max_s").fail("must be >= calibration.settle_hold_s");
 
   read_world(root.section("world"), s.world);
   read_task(root.section("task"), s.task);

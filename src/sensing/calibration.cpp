@@ -1,9 +1,164 @@
 #include "sensing/calibration.hpp"
 
+#include <Eigen/Cholesky>
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 namespace hfpc::sensing {
+
+namespace {
+
+/// Distance from point p to the segment a-b.
+double distance_to_segment(const Vector3& p, const Vector3& a, const Vector3& b) {
+  const Vector3 ab = b - a;
+  const double t = std::clamp((p - a).dot(ab) / ab.squaredNorm(), 0.0, 1.0);
+  return (a + t * ab - p).norm();
+}
+
+using InformationMatrix = Eigen::Matrix<double, kNumPayloadParameters, kNumPayloadParameters>;
+
+InformationMatrix pose_information(const Vector3& gravity_s) {
+  const PayloadRegressor H = payload_regressor(gravity_s);
+  return H.transpose() * H;
+}
+
+double log_det(const InformationMatrix& M) {
+  const Eigen::LDLT<InformationMatrix> ldlt(M);
+  double sum = 0.0;
+  for (int i = 0; i < kNumPayloadParameters; ++i) sum += std::log(std::max(ldlt.vectorD()(i), 1e-300));
+  return sum;
+}
+
+}  // namespace
+
+CalibrationPoseSet calibration_pose_set_from_string(const std::string& name) {
+  if (name == "optimal") return CalibrationPoseSet::optimal;
+  if (name == "report60") return CalibrationPoseSet::report60;
+  throw std::invalid_argument("calibration pose set \"" + name + "\": expected optimal or report60");
+}
+
+const char* to_string(CalibrationPoseSet set) { return set == CalibrationPoseSet::optimal ? "optimal" : "report60"; }
+
+JointVector calibration_home_configuration() {
+  JointVector q;
+  q << 0.0, 0.0, 0.0, 0.9, 0.0, -0.9, 0.0;
+  return q;
+}
+
+std::vector<JointVector> calibration_pose_candidates(const model::RobotModel& model) {
+  constexpr double kLimitMargin_rad = 0.25, kMinHeight_b_m = 0.35, kUpperArmClearance_m = 0.15;
+  constexpr double kHandLength_m = 0.31;
+  const model::JointLimits& limits = model.limits();
+  model::RobotData data(model);
+  const model::FrameId sensor = model.frame_id("ft_sensor");
+  const model::FrameId palm = model.frame_id("palm");
+  const model::FrameId elbow = model.frame_id("link_4");
+  std::vector<JointVector> candidates;
+  JointVector q = JointVector::Zero();
+  for (int i3 = -4; i3 <= 4; ++i3)
+    for (int i4 = -4; i4 <= 4; ++i4)
+      for (int i5 = -6; i5 <= 6; ++i5)
+        for (int i6 = -4; i6 <= 4; ++i6) {
+          q << 0.0, 0.0, 0.0, 0.3 * i3, 0.6 * i4, 0.3 * i5, 0.6 * i6;
+          if ((q.array() < limits.position_min_rad.array() + kLimitMargin_rad).any() ||
+              (q.array() > limits.position_max_rad.array() - kLimitMargin_rad).any())
+            continue;
+          model::forward_kinematics(model, data, q);
+          const Pose T_b_s = model::frame_pose(model, data, sensor);
+          const Vector3 elbow_b = model::frame_pose(model, data, elbow).translation();
+          const Vector3 hand_points_b[] = {T_b_s.translation(), model::frame_pose(model, data, palm).translation(),
+                                           T_b_s * Vector3(0.0, 0.0, kHandLength_m)};
+          bool safe = true;
+          for (const Vector3& p : hand_points_b)
+            safe = safe && p.z() > kMinHeight_b_m &&
+                   distance_to_segment(p, Vector3::Zero(), elbow_b) > kUpperArmClearance_m;
+          if (safe) candidates.push_back(q);
+        }
+  return candidates;
+}
+
+double calibration_information_log_det(const model::RobotModel& model, const std::vector<JointVector>& poses_rad,
+                                       const std::string& sensor_frame, double ridge) {
+  model::RobotData data(model);
+  const model::FrameId sensor = model.frame_id(sensor_frame);
+  InformationMatrix M = ridge * InformationMatrix::Identity();
+  for (const JointVector& q : poses_rad) M += pose_information(gravity_in_frame(model, data, sensor, q));
+  return log_det(M);
+}
+
+std::vector<JointVector> d_optimal_calibration_poses(const model::RobotModel& model, const JointVector& first_rad,
+                                                     int count, const std::vector<JointVector>& candidates_rad,
+                                                     const std::string& sensor_frame) {
+  if (count < 1) throw std::invalid_argument("d_optimal_calibration_poses: count must be >= 1");
+  if (candidates_rad.size() + 1 < static_cast<std::size_t>(count))
+    throw std::invalid_argument("d_optimal_calibration_poses: " + std::to_string(count) + " poses requested from " +
+                                std::to_string(candidates_rad.size()) + " candidates");
+  constexpr double kRidge = 1e-6;
+  model::RobotData data(model);
+  const model::FrameId sensor = model.frame_id(sensor_frame);
+  std::vector<InformationMatrix> candidate_information;
+  candidate_information.reserve(candidates_rad.size());
+  for (const JointVector& q : candidates_rad)
+    candidate_information.push_back(pose_information(gravity_in_frame(model, data, sensor, q)));
+  std::vector<bool> taken(candidates_rad.size(), false);
+  std::vector<JointVector> chosen{first_rad};
+  std::vector<std::size_t> chosen_index{candidates_rad.size()};  // the first pose is not a candidate
+  InformationMatrix M =
+      kRidge * InformationMatrix::Identity() + pose_information(gravity_in_frame(model, data, sensor, first_rad));
+  while (static_cast<int>(chosen.size()) < count) {
+    std::size_t best = 0;
+    double best_log_det = -std::numeric_limits<double>::infinity();
+    for (std::size_t i = 0; i < candidates_rad.size(); ++i) {
+      if (taken[i]) continue;
+      const double value = log_det(M + candidate_information[i]);
+      if (value > best_log_det) {
+        best_log_det = value;
+        best = i;
+      }
+    }
+    taken[best] = true;
+    M += candidate_information[best];
+    chosen.push_back(candidates_rad[best]);
+    chosen_index.push_back(best);
+  }
+  // Fedorov exchange: swap a chosen pose (never the first) for a candidate while that raises log det.
+  double current = log_det(M);
+  for (int pass = 0; pass < 20; ++pass) {
+    bool improved = false;
+    for (std::size_t slot = 1; slot < chosen.size(); ++slot) {
+      const InformationMatrix without = M - candidate_information[chosen_index[slot]];
+      for (std::size_t i = 0; i < candidates_rad.size(); ++i) {
+        if (taken[i]) continue;
+        const double value = log_det(without + candidate_information[i]);
+        if (value > current + 1e-9) {
+          taken[chosen_index[slot]] = false;
+          taken[i] = true;
+          chosen_index[slot] = i;
+          chosen[slot] = candidates_rad[i];
+          M = without + candidate_information[i];
+          current = value;
+          improved = true;
+          break;
+        }
+      }
+    }
+    if (!improved) break;
+  }
+  return chosen;
+}
+
+std::vector<JointVector> calibration_poses(const model::RobotModel& model, CalibrationPoseSet set, int count) {
+  if (set == CalibrationPoseSet::optimal)
+    return d_optimal_calibration_poses(model, calibration_home_configuration(), count,
+                                       calibration_pose_candidates(model));
+  std::vector<JointVector> poses = default_calibration_poses();
+  if (count < 1 || count > static_cast<int>(poses.size()))
+    throw std::invalid_argument("calibration_poses: report60 has 1..60 poses, " + std::to_string(count) + " requested");
+  poses.resize(static_cast<std::size_t>(count));
+  return poses;
+}
 
 std::vector<JointVector> default_calibration_poses() {
   // Roberts' R_4 sequence: alpha_k = phi^-k with phi the real root of x^5 = x + 1.

@@ -1,8 +1,8 @@
 #pragma once
-// The calibration procedure without a simulator or robot (report section 4.3): a default set of still poses,
-// gravity in {s} from q, and an accumulator that averages the raw readings of each pose and identifies the
-// payload. The caller (e.g. `hfpc calibrate`) moves the robot to each pose, waits until it is still, feeds
-// samples, and writes the result (io/calibration_file.hpp). Configuration-time code.
+// The calibration procedure without a simulator or robot (report section 4.3): the report's set of 60 still
+// poses, a D-optimal choice of a few poses, gravity in {s} from q, and an accumulator that averages the raw
+// readings of each pose and identifies the payload. The caller (e.g. `hfpc calibrate`) moves the robot to each pose,
+// waits until it is still, feeds samples, and writes the result (io/calibration_file.hpp). Configuration-time code.
 #include <string>
 #include <vector>
 
@@ -12,12 +12,50 @@
 namespace hfpc::sensing {
 
 inline constexpr int kDefaultCalibrationPoseCount = 60;  // report section 4.3.1
+inline constexpr int kDefaultOptimalPoseCount = 8;
+
+/// Which still poses a calibration run visits.
+enum class CalibrationPoseSet {
+  optimal,   ///< d_optimal_calibration_poses(): a few poses chosen for information
+  report60,  ///< default_calibration_poses(): the report's 60-pose set (a prefix of it for fewer poses)
+};
+/// Parse "optimal" | "report60"; throws std::invalid_argument naming the allowed values.
+CalibrationPoseSet calibration_pose_set_from_string(const std::string& name);
+const char* to_string(CalibrationPoseSet set);
+
+/// Where a calibration run starts and ends: upper arm vertical, elbow and wrist bent, the hand hanging free
+/// well above the table (z_b > 0.6 m), next to the calibration poses. It is the first of the optimal poses.
+JointVector calibration_home_configuration();
 
 /// Built-in pose set: 60 joint configurations from a low-discrepancy (Roberts R_4) sequence over the elbow and
 /// the three wrist joints (a3, a4, a5, a6 in [-1, 1], [-2.6, 2.6], [-1.6, 1.6], [-2.6, 2.6] rad; a1 = a2 = e1 = 0:
 /// upper arm vertical). Every pose is inside the joint limits with >= 0.37 rad margin, the hand stays above
 /// z_b = 0.55 m away from the upper arm, and the sensor axis spans tilts up to 149 deg from vertical.
 std::vector<JointVector> default_calibration_poses();
+
+/// Candidates for the optimal choice: a grid over the elbow a3 (+-1.2 rad, step 0.3) and the wrist joints a4
+/// (+-2.4, step 0.6), a5 (+-1.8, step 0.3), a6 (+-2.4, step 0.6) with a1 = a2 = e1 = 0 (upper arm vertical), kept
+/// where every joint is >= 0.25 rad inside its limits, the hand (S, E and the point 0.31 m along z_s) is above
+/// z_b = 0.35 m (the table top is at 0.075 m) and 0.15 m clear of the upper arm. With the upper arm vertical, a1 and e1
+/// do not change gravity in {s}, so they stay 0.
+std::vector<JointVector> calibration_pose_candidates(const model::RobotModel& model);
+
+/// log det(H_n^T H_n + ridge I) of the stacked regressor of the poses' gravity directions in {s} (report 4.3).
+/// The ridge keeps rank-deficient sets comparable: 1e-6 against entries of order |g|^2 n.
+double calibration_information_log_det(const model::RobotModel& model, const std::vector<JointVector>& poses_rad,
+                                       const std::string& sensor_frame = "ft_sensor", double ridge = 1e-6);
+
+/// D-optimal design: starts from `first_rad` and adds, `count - 1` times, the candidate (not yet chosen) that
+/// maximises log det(H_n^T H_n + 1e-6 I) of all poses so far (greedy), then exchanges chosen poses (never the
+/// first) for candidates while that raises log det (Fedorov's exchange). Deterministic; returns `count` poses with
+/// `first_rad` first. Throws std::invalid_argument when count < 1 or there are fewer candidates than needed.
+std::vector<JointVector> d_optimal_calibration_poses(const model::RobotModel& model, const JointVector& first_rad,
+                                                     int count, const std::vector<JointVector>& candidates_rad,
+                                                     const std::string& sensor_frame = "ft_sensor");
+
+/// The pose set of a calibration run: `count` optimal poses from the home configuration over
+/// calibration_pose_candidates(), or the first `count` of default_calibration_poses().
+std::vector<JointVector> calibration_poses(const model::RobotModel& model, CalibrationPoseSet set, int count);
 
 /// Joint configurations outside [min + margin, max - margin]: returns the index of the first one, or -1.
 int first_pose_outside_limits(const model::RobotModel& model, const std::vector<JointVector>& poses, double margin_rad);
@@ -42,6 +80,8 @@ class CalibrationAccumulator {
   void add_pose(const Vector3& gravity_s, const Wrench& mean_ft_raw_s);
 
   const std::vector<PoseSample>& poses() const { return poses_; }
+  /// Room for n poses, so that end_pose() does not allocate during a run.
+  void reserve(std::size_t n) { poses_.reserve(n); }
   int samples_in_current_pose() const { return sample_count_; }
   void clear();
 

@@ -1,5 +1,6 @@
 #include "task/calibration_task.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -18,7 +19,10 @@ void CalibrationTaskConfig::validate(const model::RobotModel& model) const {
   if (!(min_move_duration_s > 0.0)) throw std::invalid_argument("calibration.min_move_duration_s: must be > 0 s");
   if (!(joint_speed_fraction > 0.0 && joint_speed_fraction <= 1.0))
     throw std::invalid_argument("calibration.joint_speed_fraction: must be in (0, 1]");
-  if (!(settle_s >= 0.0)) throw std::invalid_argument("calibration.settle_s: must be >= 0 s");
+  if (!(settle_speed_rad_s > 0.0)) throw std::invalid_argument("calibration.settle_speed_rad_s: must be > 0 rad/s");
+  if (!(settle_hold_s >= 0.0)) throw std::invalid_argument("calibration.settle_hold_s: must be >= 0 s");
+  if (!(settle_max_s >= settle_hold_s))
+    throw std::invalid_argument("calibration.settle_max_s: must be >= calibration.settle_hold_s");
   if (samples_per_pose < 1 || samples_per_pose > 100000)
     throw std::invalid_argument("calibration.samples_per_pose: must be in [1, 100000]");
   approach.validate();
@@ -43,34 +47,97 @@ double joint_move_duration(const model::RobotModel& model, const CalibrationTask
   return duration;
 }
 
-control::Outcome CalibrationTask::start(double t_s, const RobotMeasurement& measurement,
-                                        const JointVector& tau_previous_Nm) {
-  if (!model_) return {false, control::ControlReason::not_configured, "CalibrationTask: start() before configure()"};
-  // Nearest-neighbour tour from the start configuration (largest joint step as the distance).
-  std::vector<JointVector> remaining = config_.poses_rad;
-  order_.clear();
-  JointVector at = measurement.q_msr_rad;
-  planned_duration_s_ = 0.0;
+namespace {
+
+/// Poses closer than this to where the arm is are sampled where it is, without a move (e.g. the home pose right
+/// after the move to the home configuration): 10 mrad changes gravity in {s} by 0.1 m/s^2, no loss of information.
+constexpr double kSkipMove_rad = 0.01;
+
+bool same_configuration(const JointVector& a, const JointVector& b) {
+  return (a - b).cwiseAbs().maxCoeff() < kSkipMove_rad;
+}
+
+/// joint_move_duration(), or 0 when there is nothing to move.
+double move_s(const model::RobotModel& model, const CalibrationTaskConfig& config, const JointVector& from,
+              const JointVector& to) {
+  return same_configuration(from, to) ? 0.0 : joint_move_duration(model, config, from, to);
+}
+
+}  // namespace
+
+double tour_move_duration_s(const model::RobotModel& model, const CalibrationTaskConfig& config,
+                            const JointVector& start_rad, const std::vector<JointVector>& tour_rad, bool closed) {
+  double total = 0.0;
+  JointVector at = start_rad;
+  for (const JointVector& q : tour_rad) {
+    total += move_s(model, config, at, q);
+    at = q;
+  }
+  if (closed) total += move_s(model, config, at, start_rad);
+  return total;
+}
+
+std::vector<JointVector> order_calibration_tour(const model::RobotModel& model, const CalibrationTaskConfig& config,
+                                                const JointVector& start_rad,
+                                                const std::vector<JointVector>& poses_rad) {
+  // Nearest neighbour from the start (a pose at the start costs nothing and comes first)...
+  std::vector<JointVector> remaining = poses_rad;
+  std::vector<JointVector> tour;
+  tour.reserve(poses_rad.size());
+  JointVector at = start_rad;
   while (!remaining.empty()) {
     std::size_t best = 0;
-    double best_distance = std::numeric_limits<double>::infinity();
+    double best_s = std::numeric_limits<double>::infinity();
     for (std::size_t i = 0; i < remaining.size(); ++i) {
-      const double d = joint_move_duration(*model_, config_, at, remaining[i]);
-      if (d < best_distance) {
-        best_distance = d;
+      const double d = move_s(model, config, at, remaining[i]);
+      if (d < best_s) {
+        best_s = d;
         best = i;
       }
     }
     at = remaining[best];
-    order_.push_back(at);
-    planned_duration_s_ +=
-        best_distance + config_.settle_s + config_.samples_per_pose * 0.003;  // sampling at the default 3 ms cycle
+    tour.push_back(at);
     remaining.erase(remaining.begin() + static_cast<std::ptrdiff_t>(best));
   }
+  // ...then 2-opt on the closed tour start -> tour -> start: reverse tour[i..k] while that shortens it.
+  const std::size_t n = tour.size();
+  auto node = [&](std::size_t index) -> const JointVector& { return index == 0 ? start_rad : tour[index - 1]; };
+  auto edge = [&](std::size_t a, std::size_t b) { return move_s(model, config, node(a), node(b % (n + 1))); };
+  bool improved = true;
+  for (int pass = 0; improved && pass < 100; ++pass) {
+    improved = false;
+    // Nodes 0..n (0 = start); reversing nodes i..k replaces edges (i-1, i) and (k, k+1) by (i-1, k) and (i, k+1).
+    for (std::size_t i = 1; i + 1 <= n; ++i) {
+      for (std::size_t k = i + 1; k <= n; ++k) {
+        const double before = edge(i - 1, i) + edge(k, k + 1);
+        const double after = edge(i - 1, k) + edge(i, k + 1);
+        if (after < before - 1e-9) {
+          std::reverse(tour.begin() + static_cast<std::ptrdiff_t>(i - 1),
+                       tour.begin() + static_cast<std::ptrdiff_t>(k));
+          improved = true;
+        }
+      }
+    }
+  }
+  return tour;
+}
+
+control::Outcome CalibrationTask::start(double t_s, const RobotMeasurement& measurement,
+                                        const JointVector& tau_previous_Nm) {
+  if (!model_) return {false, control::ControlReason::not_configured, "CalibrationTask: start() before configure()"};
+  order_ = order_calibration_tour(*model_, config_, measurement.q_msr_rad, config_.poses_rad);
+  constexpr double kAssumedCycle_s = 0.003;  // the default control period, for the estimate only
+  planned_duration_s_ =
+      tour_move_duration_s(*model_, config_, measurement.q_msr_rad, order_, false) +
+      static_cast<double>(order_.size()) * (config_.settle_hold_s + config_.samples_per_pose * kAssumedCycle_s);
   accumulator_->clear();
+  accumulator_->reserve(order_.size());
   const control::Outcome outcome = approach_.activate(measurement, tau_previous_Nm);
   if (!outcome.ok) return outcome;
+  joint_rates_.set_alpha(config_.approach.velocity_smoothing_alpha);
+  joint_rates_.reset(measurement.q_msr_rad);
   next_ = 0;
+  late_poses_ = 0;
   finished_ = false;
   plan_next(t_s);
   return outcome;
@@ -78,19 +145,31 @@ control::Outcome CalibrationTask::start(double t_s, const RobotMeasurement& meas
 
 void CalibrationTask::plan_next(double t_s) {
   const JointVector& goal = order_[next_];
-  const double duration = joint_move_duration(*model_, config_, approach_.status().q_ref_rad, goal);
-  approach_.plan_to_joints(t_s, goal, duration);
+  const JointVector& from = approach_.status().q_ref_rad;
+  const double duration = move_s(*model_, config_, from, goal);
+  if (duration > 0.0) approach_.plan_to_joints(t_s, goal, duration);
   stage_ = Stage::moving;
-  stage_end_s_ = t_s + duration + config_.settle_s;
+  move_end_s_ = t_s + duration;
+  still_ = false;
   samples_ = 0;
 }
 
 const RobotCommand& CalibrationTask::update(double t_s, double dt_s, const RobotMeasurement& measurement) {
   command_ = approach_.update(t_s, dt_s, measurement);
+  joint_rates_.update(measurement.q_msr_rad, dt_s);
   if (finished_) return command_;
-  if (stage_ == Stage::moving && t_s >= stage_end_s_) {
-    accumulator_->begin_pose(measurement.q_msr_rad);
-    stage_ = Stage::sampling;
+  if (stage_ == Stage::moving && t_s >= move_end_s_) stage_ = Stage::settling;
+  if (stage_ == Stage::settling) {
+    const bool slow = joint_rates_.velocity().cwiseAbs().maxCoeff() < config_.settle_speed_rad_s;
+    if (slow && !still_) still_since_s_ = t_s;
+    still_ = slow;
+    const bool settled = still_ && t_s - still_since_s_ >= config_.settle_hold_s - 1e-9;
+    const bool late = !settled && t_s - move_end_s_ >= config_.settle_max_s - 1e-9;
+    if (settled || late) {
+      if (late) ++late_poses_;
+      accumulator_->begin_pose(measurement.q_msr_rad);
+      stage_ = Stage::sampling;
+    }
   }
   if (stage_ == Stage::sampling) {
     accumulator_->add_sample(measurement.ft_raw_s);

@@ -1,7 +1,8 @@
 #pragma once
 // The F/T calibration run of report section 4.3 as a phase machine over the joint-space approach controller:
-// for each still pose, move (quintic), wait until still, average the raw readings, then identify the payload.
-// Poses are visited in nearest-neighbour order from the start configuration to keep the moves short.
+// for each still pose, move (quintic), wait until the joints are still, average the raw readings, then identify
+// the payload. The poses are visited on a short closed tour from the start configuration (nearest neighbour, then
+// 2-opt on the summed move durations).
 #include <vector>
 
 #include "control/approach_controller.hpp"
@@ -14,8 +15,14 @@ struct CalibrationTaskConfig {
   std::string sensor_frame = "ft_sensor";
   double min_move_duration_s = 1.0;
   double joint_speed_fraction = 0.4;  ///< quintic peak speed as a share of each joint's velocity limit
-  double settle_s = 0.6;              ///< still time before sampling (8 Hz sensor filter, arm settling)
-  int samples_per_pose = 100;         ///< report: 101 samples averaged per pose
+  /// Settling after each move: once the quintic has ended, sampling starts when every joint's estimated speed
+  /// (exponential smoothing of the measured q, approach.velocity_smoothing_alpha) has stayed below
+  /// settle_speed_rad_s for settle_hold_s, covering the 8 Hz sensor filter too; after settle_max_s it samples
+  /// anyway (counted in late_poses()). A large settle_speed_rad_s makes it a fixed wait of settle_hold_s.
+  double settle_speed_rad_s = 0.01;
+  double settle_hold_s = 0.15;
+  double settle_max_s = 2.0;
+  int samples_per_pose = 100;  ///< report: 101 samples averaged per pose
   control::ApproachControllerConfig approach{};
   /// Throws std::invalid_argument naming the field and its range.
   void validate(const model::RobotModel& model) const;
@@ -25,6 +32,18 @@ struct CalibrationTaskConfig {
 /// config.joint_speed_fraction of every joint's velocity limit, and at least config.min_move_duration_s.
 double joint_move_duration(const model::RobotModel& model, const CalibrationTaskConfig& config, const JointVector& from,
                            const JointVector& to);
+
+/// The poses in visiting order on a closed tour from `start_rad` back to it: nearest neighbour by
+/// joint_move_duration(), then 2-opt (segment reversals) while the summed duration shrinks. Deterministic.
+/// A pose within 10 mrad (every joint) of the previous one costs no move: the task samples it where the arm is.
+std::vector<JointVector> order_calibration_tour(const model::RobotModel& model, const CalibrationTaskConfig& config,
+                                                const JointVector& start_rad,
+                                                const std::vector<JointVector>& poses_rad);
+
+/// Summed joint_move_duration() of start -> tour[0] -> ... -> tour[n-1], plus
+/// the move back to the start when `closed`.
+double tour_move_duration_s(const model::RobotModel& model, const CalibrationTaskConfig& config,
+                            const JointVector& start_rad, const std::vector<JointVector>& tour_rad, bool closed);
 
 class CalibrationTask {
  public:
@@ -41,8 +60,11 @@ class CalibrationTask {
   sensing::IdentificationResult identify() const { return accumulator_->identify(); }
   const sensing::CalibrationAccumulator& accumulator() const { return *accumulator_; }
   const control::ApproachController& approach() const { return approach_; }
-  /// Simulated time the whole run will take from the start configuration (for progress bars).
+  /// Simulated time the tour will take from the start configuration (for progress bars): moves, settling at
+  /// the hold time, sampling at the 3 ms default cycle.
   double planned_duration_s() const { return planned_duration_s_; }
+  /// Poses sampled after settle_max_s without the joints having come to rest.
+  int late_poses() const { return late_poses_; }
 
  private:
   void plan_next(double t_s);
@@ -53,9 +75,14 @@ class CalibrationTask {
   std::unique_ptr<sensing::CalibrationAccumulator> accumulator_;
   std::vector<JointVector> order_;
   std::size_t next_ = 0;
-  enum class Stage { moving, sampling } stage_ = Stage::moving;
-  double stage_end_s_ = 0.0;
+  enum class Stage { moving, settling, sampling } stage_ = Stage::moving;
+  double move_end_s_ = 0.0;
+  double still_since_s_ = 0.0;
+  bool still_ = false;
   int samples_ = 0;
+  int late_poses_ = 0;
+  double last_t_s_ = 0.0;
+  control::ExponentialRateEstimator<kNumJoints> joint_rates_;
   bool finished_ = false;
   double planned_duration_s_ = 0.0;
   RobotCommand command_;

@@ -7,3 +7,5 @@ hfpc_add_test(test_fuzz_regressions SOURCES test_fuzz_regressions.cpp LIBS hfpc_
 hfpc_add_test(test_calibrate_command SOURCES test_calibrate_command.cpp LIBS hfpc_sensing nlohmann_json::nlohmann_json)
 add_dependencies(test_calibrate_command hfpc)
 target_compile_definitions(test_calibrate_command PRIVATE HFPC_BINARY="$<TARGET_FILE:hfpc>")
+
+hfpc_add_test(test_calibration_run SOURCES test_calibration_run.cpp LIBS hfpc_app_lib)

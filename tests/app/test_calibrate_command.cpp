@@ -45,7 +45,25 @@ TEST(CalibrateCommand, RecoversTheUrdfHandInSimulationAndWritesBothFiles) {
   for (const char* key : {"residual_rms_N", "residual_rms_Nm", "condition_number"})
     EXPECT_TRUE(j[key].is_number()) << key;
   EXPECT_EQ(j["rank"].get<int>(), 10);
-  EXPECT_EQ(j["poses"].get<int>(), 60);
+  EXPECT_EQ(j["poses"].get<int>(), hfpc::sensing::kDefaultOptimalPoseCount);
+}
+
+TEST(CalibrateCommand, ReportPoseSetOnRequest) {
+  // The report's set instead of the optimal poses: its first 12, still the URDF hand.
+  const std::filesystem::path out = fresh("report60");
+  ASSERT_EQ(hfpc("calibrate --quiet --pose-set report60 --pose-count 12 --out " + out.string(), fresh("report60_log")),
+            0);
+  std::ifstream in(out / "calibration.json");
+  const nlohmann::json j = nlohmann::json::parse(in);
+  EXPECT_EQ(j["poses"].get<int>(), 12);
+  EXPECT_NEAR(j["mass_kg"].get<double>(), 0.6848, 0.01 * 0.6848);
+  const double c[3] = {0.0032, 0.0028, 0.112};
+  for (int i = 0; i < 3; ++i) EXPECT_NEAR(j["com_m"][i].get<double>(), c[i], 0.002);
+}
+
+TEST(CalibrateCommand, UnknownPoseSetExitsTwo) {
+  EXPECT_EQ(hfpc("calibrate --quiet --pose-set grid --out " + fresh("bad_set").string(), fresh("bad_set_log")), 2);
+  EXPECT_FALSE(std::filesystem::exists(fresh("bad_set")));
 }
 
 TEST(CalibrateCommand, IdentifiesOfflineFromARecordedCsv) {

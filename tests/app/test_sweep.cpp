@@ -50,7 +50,7 @@ std::vector<std::string> split(const std::string& line, char separator) {
 
 // Fast drag_ruler: a short calibration; the task itself is the shipped one.
 const std::string kFastSets =
-    " --set calibration.poses=4 --set calibration.samples_per_pose=5 --set calibration.settle_s=0.2";
+    " --set calibration.poses=4 --set calibration.samples_per_pose=5 --set calibration.settle_hold_s=0.05";
 
 }  // namespace
 

@@ -1,8 +1,10 @@
-// The built-in calibration pose set and the sample accumulator.
+// The calibration pose sets (the report's 60 poses, the D-optimal choice) and the sample accumulator.
 #include <gtest/gtest.h>
 
+#include <Eigen/Eigenvalues>
 #include <cmath>
 #include <numbers>
+#include <random>
 
 #include "sensing/calibration.hpp"
 #include "synthetic.hpp"
@@ -26,7 +28,7 @@ TEST(DefaultCalibrationPoses, SafeAndInsideLimits) {
   const model::FrameId sensor = model.frame_id("ft_sensor");
   const model::FrameId palm = model.frame_id("palm");
   const model::FrameId elbow = model.frame_id("link_4");
-  constexpr double kHandLength_m = 0.31;  // FACTS.md section 4: the hand as a cylinder h = 0.31 m from S
+  constexpr double kHandLength_m = 0.31;  // the hand reaches about 0.31 m past S
   for (std::size_t i = 0; i < poses.size(); ++i) {
     model::forward_kinematics(model, data, poses[i]);
     const Pose T_b_s = model::frame_pose(model, data, sensor);
@@ -69,6 +71,98 @@ TEST(DefaultCalibrationPoses, SpanTheOrientationsOfGravity) {
   for (PoseSample& s : samples) s.ft_raw_s = predict_static_reading(test::report_estimate(), s.gravity_s);
   const IdentificationResult result = identify_payload(samples);
   EXPECT_LT(result.condition_number, 30.0);
+}
+
+/// log det(sum_i H(g_i)^T H(g_i) + ridge I) by the eigenvalues of the explicitly stacked regressor (a route
+/// independent of calibration_information_log_det's per-pose sum and LDLT).
+double stacked_log_det(const std::vector<JointVector>& poses, double ridge = 1e-6) {
+  const model::RobotModel& model = test::lwr_model();
+  model::RobotData data(model);
+  Eigen::MatrixXd H(6 * static_cast<int>(poses.size()), kNumPayloadParameters);
+  for (std::size_t i = 0; i < poses.size(); ++i)
+    H.block<6, kNumPayloadParameters>(6 * static_cast<int>(i), 0) =
+        payload_regressor(gravity_in_frame(model, data, model.frame_id("ft_sensor"), poses[i]));
+  const Eigen::MatrixXd M = H.transpose() * H + ridge * Eigen::MatrixXd::Identity(10, 10);
+  return Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(M).eigenvalues().array().log().sum();
+}
+
+TEST(OptimalCalibrationPoses, CandidatesAreSafe) {
+  const model::RobotModel& model = test::lwr_model();
+  const std::vector<JointVector> candidates = calibration_pose_candidates(model);
+  ASSERT_GT(candidates.size(), 1000u);
+  EXPECT_EQ(first_pose_outside_limits(model, candidates, 0.25), -1);
+  model::RobotData data(model);
+  const model::FrameId sensor = model.frame_id("ft_sensor");
+  const model::FrameId elbow = model.frame_id("link_4");
+  for (const JointVector& q : candidates) {
+    EXPECT_EQ(q.head<3>().norm(), 0.0);  // upper arm vertical
+    model::forward_kinematics(model, data, q);
+    const Pose T_b_s = model::frame_pose(model, data, sensor);
+    const Vector3 tip_b = T_b_s * Vector3(0.0, 0.0, 0.31);
+    ASSERT_GT(tip_b.z(), 0.35);
+    ASSERT_GT(distance_to_segment(tip_b, Vector3::Zero(), model::frame_pose(model, data, elbow).translation()), 0.15);
+  }
+}
+
+TEST(OptimalCalibrationPoses, InformationLogDetMatchesTheStackedRegressor) {
+  const std::vector<JointVector> poses = default_calibration_poses();
+  for (std::size_t n : {1u, 2u, 5u, 60u}) {
+    const std::vector<JointVector> first(poses.begin(), poses.begin() + static_cast<std::ptrdiff_t>(n));
+    EXPECT_NEAR(calibration_information_log_det(test::lwr_model(), first), stacked_log_det(first), 1e-6) << n;
+  }
+}
+
+TEST(OptimalCalibrationPoses, GreedyChoiceBeatsRandomSetsAndTheReportsFirstPoses) {
+  const model::RobotModel& model = test::lwr_model();
+  const std::vector<JointVector> candidates = calibration_pose_candidates(model);
+  const JointVector home = calibration_home_configuration();
+  const std::vector<JointVector> chosen =
+      d_optimal_calibration_poses(model, home, kDefaultOptimalPoseCount, candidates);
+  ASSERT_EQ(chosen.size(), static_cast<std::size_t>(kDefaultOptimalPoseCount));
+  EXPECT_EQ(chosen.front(), home);
+  for (std::size_t i = 0; i < chosen.size(); ++i)
+    for (std::size_t k = 0; k < i; ++k) EXPECT_GT((chosen[i] - chosen[k]).norm(), 0.0) << i << " " << k;
+  const double chosen_log_det = stacked_log_det(chosen);
+  // Better than the same number of the report's low-discrepancy poses...
+  const std::vector<JointVector> report = default_calibration_poses();
+  EXPECT_GT(chosen_log_det, stacked_log_det({report.begin(), report.begin() + kDefaultOptimalPoseCount}));
+  // ...and than every one of 200 random sets of candidates with the home pose.
+  std::mt19937 rng(7);
+  std::uniform_int_distribution<std::size_t> pick(0, candidates.size() - 1);
+  double best_random = -1e300;
+  for (int trial = 0; trial < 200; ++trial) {
+    std::vector<JointVector> set{home};
+    while (set.size() < chosen.size()) set.push_back(candidates[pick(rng)]);
+    best_random = std::max(best_random, stacked_log_det(set));
+  }
+  EXPECT_GT(chosen_log_det, best_random);
+  // Identification is well conditioned with these few poses.
+  model::RobotData data(model);
+  std::vector<PoseSample> samples;
+  for (const JointVector& q : chosen) {
+    const Vector3 g_s = gravity_in_frame(model, data, model.frame_id("ft_sensor"), q);
+    samples.push_back({g_s, predict_static_reading(test::report_estimate(), g_s)});
+  }
+  EXPECT_EQ(count_distinct_directions(samples, 0.05), kDefaultOptimalPoseCount);
+  const IdentificationResult result = identify_payload(samples);
+  EXPECT_LT(result.condition_number, 30.0);
+  EXPECT_NEAR(result.params.mass_kg, test::report_estimate().mass_kg, 1e-9);
+}
+
+TEST(OptimalCalibrationPoses, PoseSetsAndMisuse) {
+  const model::RobotModel& model = test::lwr_model();
+  EXPECT_EQ(calibration_pose_set_from_string("optimal"), CalibrationPoseSet::optimal);
+  EXPECT_EQ(calibration_pose_set_from_string("report60"), CalibrationPoseSet::report60);
+  EXPECT_STREQ(to_string(CalibrationPoseSet::report60), "report60");
+  EXPECT_THROW(calibration_pose_set_from_string("grid"), std::invalid_argument);
+  const std::vector<JointVector> report12 = calibration_poses(model, CalibrationPoseSet::report60, 12);
+  ASSERT_EQ(report12.size(), 12u);
+  EXPECT_EQ(report12[11], default_calibration_poses()[11]);
+  EXPECT_EQ(calibration_poses(model, CalibrationPoseSet::optimal, 5).size(), 5u);
+  EXPECT_THROW(calibration_poses(model, CalibrationPoseSet::report60, 61), std::invalid_argument);
+  EXPECT_THROW(d_optimal_calibration_poses(model, calibration_home_configuration(), 0, {}), std::invalid_argument);
+  EXPECT_THROW(d_optimal_calibration_poses(model, calibration_home_configuration(), 3, {JointVector::Zero()}),
+               std::invalid_argument);
 }
 
 TEST(CalibrationAccumulator, AveragesSamplesPerPose) {
