@@ -10,10 +10,11 @@ calibration:
   file: ""                        # calibration.yaml from `hfpc calibrate`; "" calibrates first (report 4.3)
   pose_set: optimal               # optimal: D-optimal poses for information | report60: the report's 60-pose set
   poses: 8                        # poses of that set (3..60; report60: its first N)
-  samples_per_pose: 100           # raw readings averaged per pose
-  settle_speed_rad_s: 0.01        # still: every joint's estimated speed below this (rad/s)...
+  samples_per_pose: 50            # raw readings averaged per pose
+  joint_speed_fraction: 0.6       # peak speed of each joint move, share of the velocity limit (0.05..0.8)
+  settle_speed_rad_s: 0.05        # still: every joint's estimated speed below this (rad/s)...
   settle_hold_s: 0.15             # ...for this long after the move, then sample (s)
-  settle_max_s: 2.0               # sample anyway this long after the move (s, >= settle_hold_s)
+  settle_max_s: 1.0               # sample anyway this long after the move (s, >= settle_hold_s)
 
 world:
   physics_timestep_s: 0.0005      # MuJoCo step (s): 0.5 ms keeps the light objects' contacts quiet (README)

@@ -15,7 +15,7 @@ struct CalibrateOptions {
   int pose_count = sensing::kDefaultOptimalPoseCount;  ///< poses of pose_set (report60: its first pose_count)
   std::string csv_file;                                ///< non-empty: offline identification from recorded readings
   std::uint64_t seed = 1;
-  int samples_per_pose = 100;
+  int samples_per_pose = 50;
   bool quiet = false;
 };
 

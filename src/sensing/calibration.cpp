@@ -211,6 +211,8 @@ void CalibrationAccumulator::begin_pose_with_gravity(const Vector3& gravity_s) {
   current_gravity_s_ = gravity_s;
   sum_.setZero();
   sample_count_ = 0;
+  gravity_sum_s_.setZero();
+  gravity_count_ = 0;
 }
 
 void CalibrationAccumulator::add_sample(const Wrench& ft_raw_s) {
@@ -219,12 +221,21 @@ void CalibrationAccumulator::add_sample(const Wrench& ft_raw_s) {
   ++sample_count_;
 }
 
+void CalibrationAccumulator::add_sample(const Wrench& ft_raw_s, const JointVector& q_rad) {
+  add_sample(ft_raw_s);
+  gravity_sum_s_ += gravity_in_frame(*model_, data_, sensor_id_, q_rad);
+  ++gravity_count_;
+}
+
 void CalibrationAccumulator::end_pose() {
   if (!pose_open_) throw std::logic_error("calibration: end_pose() before begin_pose()");
   if (sample_count_ == 0) {
     throw std::logic_error("calibration: pose " + std::to_string(poses_.size()) + " closed without samples");
   }
-  add_pose(current_gravity_s_, sum_ / sample_count_);
+  if (gravity_count_ != 0 && gravity_count_ != sample_count_) {
+    throw std::logic_error("calibration: pose " + std::to_string(poses_.size()) + " mixes samples with and without q");
+  }
+  add_pose(gravity_count_ > 0 ? Vector3(gravity_sum_s_ / gravity_count_) : current_gravity_s_, sum_ / sample_count_);
   pose_open_ = false;
 }
 

@@ -74,7 +74,12 @@ class CalibrationAccumulator {
   void begin_pose_with_gravity(const Vector3& gravity_s);
   /// One raw reading of the current pose.
   void add_sample(const Wrench& ft_raw_s);
-  /// Close the current pose: stores the mean reading. Throws std::logic_error without begin_pose or samples.
+  /// One raw reading with the joint configuration it was taken at: the pose's gravity becomes the mean of g_s(q)
+  /// over its samples (an arm still creeping against friction does not bias it). Allocation-free. Use either
+  /// this or add_sample(ft) within one pose.
+  void add_sample(const Wrench& ft_raw_s, const JointVector& q_rad);
+  /// Close the current pose: stores the mean reading. Throws std::logic_error without begin_pose or samples, or
+  /// when only some samples of the pose came with q.
   void end_pose();
   /// A pose whose reading is already averaged.
   void add_pose(const Vector3& gravity_s, const Wrench& mean_ft_raw_s);
@@ -96,6 +101,8 @@ class CalibrationAccumulator {
   Vector3 current_gravity_s_ = Vector3::Zero();
   Wrench sum_ = Wrench::Zero();
   int sample_count_ = 0;
+  Vector3 gravity_sum_s_ = Vector3::Zero();
+  int gravity_count_ = 0;
 };
 
 }  // namespace hfpc::sensing

@@ -172,7 +172,7 @@ const RobotCommand& CalibrationTask::update(double t_s, double dt_s, const Robot
     }
   }
   if (stage_ == Stage::sampling) {
-    accumulator_->add_sample(measurement.ft_raw_s);
+    accumulator_->add_sample(measurement.ft_raw_s, measurement.q_msr_rad);
     if (++samples_ >= config_.samples_per_pose) {
       accumulator_->end_pose();
       if (++next_ < order_.size()) {

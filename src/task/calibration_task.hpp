@@ -14,15 +14,15 @@ struct CalibrationTaskConfig {
   std::vector<JointVector> poses_rad = sensing::default_calibration_poses();
   std::string sensor_frame = "ft_sensor";
   double min_move_duration_s = 1.0;
-  double joint_speed_fraction = 0.4;  ///< quintic peak speed as a share of each joint's velocity limit
+  double joint_speed_fraction = 0.6;  ///< quintic peak speed as a share of each joint's velocity limit
   /// Settling after each move: once the quintic has ended, sampling starts when every joint's estimated speed
   /// (exponential smoothing of the measured q, approach.velocity_smoothing_alpha) has stayed below
   /// settle_speed_rad_s for settle_hold_s, covering the 8 Hz sensor filter too; after settle_max_s it samples
   /// anyway (counted in late_poses()). A large settle_speed_rad_s makes it a fixed wait of settle_hold_s.
-  double settle_speed_rad_s = 0.01;
+  double settle_speed_rad_s = 0.05;
   double settle_hold_s = 0.15;
-  double settle_max_s = 2.0;
-  int samples_per_pose = 100;  ///< report: 101 samples averaged per pose
+  double settle_max_s = 1.0;
+  int samples_per_pose = 50;  ///< report: 101 samples averaged per pose; 50 x 3 ms spans ~1.2 periods of 8 Hz
   control::ApproachControllerConfig approach{};
   /// Throws std::invalid_argument naming the field and its range.
   void validate(const model::RobotModel& model) const;

@@ -1,5 +1,6 @@
-// `hfpc calibrate` end to end (issue 5): on the simulated robot it recovers the URDF hand (0.6848 kg, CoM
-// (0.0032, 0.0028, 0.112) m in {s}) and writes both files with the documented keys; offline from a CSV it
+// `hfpc calibrate` end to end (issue 5): on the simulated robot (the realistic plant) it recovers the true hand,
+// the URDF's load data (0.6848 kg, CoM (0.0032, 0.0028, 0.112) m in {s}) plus the plant's payload error in mass,
+// and writes both files with the documented keys; offline from a CSV it
 // identifies what the CSV holds; bad input exits 2 and writes nothing; a degenerate pose set exits 1 saying why.
 #include <gtest/gtest.h>
 #include <sys/wait.h>
@@ -13,6 +14,7 @@
 #include "model/kinematics.hpp"
 #include "sensing/calibration.hpp"
 #include "sensing/payload.hpp"
+#include "sim/world_config.hpp"
 
 namespace {
 
@@ -27,18 +29,21 @@ int hfpc(const std::string& args, const std::filesystem::path& output) {
   return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
 
+/// The simulated hand: the URDF hand, heavier by the realistic plant's default payload error.
+const double kTrueHandMass_kg = 0.6848 + hfpc::sim::PlantConfig{}.krc_payload_error_kg;
+
 std::string read_text(const std::filesystem::path& path) {
   std::ifstream in(path);
   return std::string(std::istreambuf_iterator<char>(in), {});
 }
 
-TEST(CalibrateCommand, RecoversTheUrdfHandInSimulationAndWritesBothFiles) {
+TEST(CalibrateCommand, RecoversTheTrueHandInSimulationAndWritesBothFiles) {
   const std::filesystem::path out = fresh("sim");
   ASSERT_EQ(hfpc("calibrate --quiet --out " + out.string(), fresh("sim_log")), 0);
   ASSERT_TRUE(std::filesystem::exists(out / "calibration.yaml"));
   std::ifstream in(out / "calibration.json");
   const nlohmann::json j = nlohmann::json::parse(in);
-  EXPECT_NEAR(j["mass_kg"].get<double>(), 0.6848, 0.01 * 0.6848);
+  EXPECT_NEAR(j["mass_kg"].get<double>(), kTrueHandMass_kg, 0.01 * kTrueHandMass_kg);
   const double c[3] = {0.0032, 0.0028, 0.112};
   for (int i = 0; i < 3; ++i) EXPECT_NEAR(j["com_m"][i].get<double>(), c[i], 0.002);
   for (const char* key : {"force_offset_N", "torque_offset_Nm"}) EXPECT_EQ(j[key].size(), 3u) << key;
@@ -49,14 +54,14 @@ TEST(CalibrateCommand, RecoversTheUrdfHandInSimulationAndWritesBothFiles) {
 }
 
 TEST(CalibrateCommand, ReportPoseSetOnRequest) {
-  // The report's set instead of the optimal poses: its first 12, still the URDF hand.
+  // The report's set instead of the optimal poses: its first 12, the same hand.
   const std::filesystem::path out = fresh("report60");
   ASSERT_EQ(hfpc("calibrate --quiet --pose-set report60 --pose-count 12 --out " + out.string(), fresh("report60_log")),
             0);
   std::ifstream in(out / "calibration.json");
   const nlohmann::json j = nlohmann::json::parse(in);
   EXPECT_EQ(j["poses"].get<int>(), 12);
-  EXPECT_NEAR(j["mass_kg"].get<double>(), 0.6848, 0.01 * 0.6848);
+  EXPECT_NEAR(j["mass_kg"].get<double>(), kTrueHandMass_kg, 0.01 * kTrueHandMass_kg);
   const double c[3] = {0.0032, 0.0028, 0.112};
   for (int i = 0; i < 3; ++i) EXPECT_NEAR(j["com_m"][i].get<double>(), c[i], 0.002);
 }

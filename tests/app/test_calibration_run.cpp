@@ -28,14 +28,18 @@ struct SeedResult {
   int late_poses = 0;
 };
 
-/// The hand the world simulates: the URDF hand unless the scenario's mismatch replaces it.
-sensing::PayloadParameters true_hand(const Scenario& scenario, const model::RobotModel& model) {
+/// The hand the world simulates: the KRC's load data (the hand of the plant's URDF) or the scenario's mismatch
+/// hand, plus the plant's payload error in mass (sim/mjcf_builder.cpp builds the true hand the same way).
+sensing::PayloadParameters true_hand(const sim::SimulatedRobot& robot) {
+  const model::RobotModel& krc = robot.krc_model();
   sensing::PayloadParameters hand =
-      sensing::PayloadParameters::from_inertia(model.inertia_past_frame(model.frame_id("ft_sensor")));
-  if (scenario.world.mismatch.payload_mass_kg >= 0.0) {
-    hand.mass_kg = scenario.world.mismatch.payload_mass_kg;
-    hand.com_m = scenario.world.mismatch.payload_com_s_m;
+      sensing::PayloadParameters::from_inertia(krc.inertia_past_frame(krc.frame_id("ft_sensor")));
+  const sim::WorldConfig& world = robot.config();
+  if (world.mismatch.payload_mass_kg >= 0.0) {
+    hand.mass_kg = world.mismatch.payload_mass_kg;
+    hand.com_m = world.mismatch.payload_com_s_m;
   }
+  hand.mass_kg += world.plant.krc_payload_error_kg;
   return hand;
 }
 
@@ -51,7 +55,7 @@ std::vector<SeedResult> calibrate_over_seeds(const std::vector<std::string>& ove
     robot.reset(scenario.initial_q_rad);
     robot.ft_bias();  // as hfpc run: bias with the hand still and free at the start
     const SimCalibrationResult cal = calibrate_in_simulation(robot, model, scenario.calibration, true);
-    const sensing::PayloadParameters truth = true_hand(scenario, model);
+    const sensing::PayloadParameters truth = true_hand(robot);
     const sensing::PayloadParameters& found = cal.identification.params;
     results.push_back({std::abs(found.mass_kg - truth.mass_kg) / truth.mass_kg, (found.com_m - truth.com_m).norm(),
                        cal.sim_time_s, cal.late_poses});

@@ -185,6 +185,27 @@ TEST(CalibrationAccumulator, AveragesSamplesPerPose) {
   EXPECT_LT((R_b_s * accumulator.poses()[0].gravity_s - model.gravity_b()).norm(), 1e-12);
 }
 
+TEST(CalibrationAccumulator, GravityIsAveragedOverTheSamplesTakenWithQ) {
+  const model::RobotModel& model = test::lwr_model();
+  model::RobotData data(model);
+  const model::FrameId sensor = model.frame_id("ft_sensor");
+  JointVector q_a = calibration_home_configuration(), q_b = q_a;
+  q_b(6) += 0.2;  // the flange turned: gravity in {s} turns about z_s
+  CalibrationAccumulator accumulator(model);
+  accumulator.begin_pose(q_a);
+  accumulator.add_sample(Wrench::Zero(), q_a);
+  accumulator.add_sample(Wrench::Zero(), q_b);
+  accumulator.end_pose();
+  const Vector3 expected =
+      0.5 * (gravity_in_frame(model, data, sensor, q_a) + gravity_in_frame(model, data, sensor, q_b));
+  EXPECT_LT((accumulator.poses()[0].gravity_s - expected).norm(), 1e-12);
+  EXPECT_GT((accumulator.poses()[0].gravity_s - gravity_in_frame(model, data, sensor, q_a)).norm(), 0.1);
+  accumulator.begin_pose(q_a);
+  accumulator.add_sample(Wrench::Zero(), q_a);
+  accumulator.add_sample(Wrench::Zero());
+  EXPECT_THROW(accumulator.end_pose(), std::logic_error);
+}
+
 TEST(CalibrationAccumulator, MisuseIsReported) {
   CalibrationAccumulator accumulator(test::lwr_model());
   EXPECT_THROW(accumulator.add_sample(Wrench::Zero()), std::logic_error);
