@@ -145,7 +145,7 @@ control::Outcome CalibrationTask::start(double t_s, const RobotMeasurement& meas
 
 void CalibrationTask::plan_next(double t_s) {
   const JointVector& goal = order_[next_];
-  const JointVector& from = approach_.status().q_ref_rad;
+  const JointVector& from = approach_.goal_rad();  // where the reference rests (status() lags until update())
   const double duration = move_s(*model_, config_, from, goal);
   if (duration > 0.0) approach_.plan_to_joints(t_s, goal, duration);
   stage_ = Stage::moving;

@@ -94,10 +94,12 @@ TEST(CalibrationRun, OptimalPosesMatchTheTrueHandWithinFortySecondsOverTwentySee
 }
 
 TEST(CalibrationRun, DISABLED_ReportSixtyPoseSetOverTwentySeeds) {
-  // The design before issue 10: the report's 60 poses and a fixed 0.6 s wait after each move.
+  // The design before issue 10: the report's 60 poses, moves at 0.4 of the velocity limits, a fixed 0.6 s wait
+  // after each move (any speed counts as still), 100 samples per pose. Its late-pose count is meaningless.
   const std::vector<SeedResult> results = calibrate_over_seeds(
-      {"calibration.pose_set=report60", "calibration.poses=60", "calibration.settle_speed_rad_s=10",
-       "calibration.settle_hold_s=0.6", "calibration.settle_max_s=0.6"});
+      {"calibration.pose_set=report60", "calibration.poses=60", "calibration.joint_speed_fraction=0.4",
+       "calibration.samples_per_pose=100", "calibration.settle_speed_rad_s=10", "calibration.settle_hold_s=0.6",
+       "calibration.settle_max_s=0.6"});
   print_summary("report60, fixed 0.6 s wait", results);
   for (std::size_t i = 0; i < results.size(); ++i) {
     EXPECT_LT(results[i].mass_error_rel, 0.01) << "seed " << i + 1;

@@ -1,0 +1,122 @@
+// The calibration task (report section 4.3, issue 10): the closed tour of poses and the settling rule. The tour
+// is checked against exhaustive search; the settling rule against the simulator's true joint speeds and its
+// noise-free sensor reading at the moment sampling starts.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <numeric>
+#include <string>
+
+#include "sensing/calibration.hpp"
+#include "sim/simulated_robot.hpp"
+#include "task/calibration_task.hpp"
+
+namespace hfpc::task {
+namespace {
+
+const model::RobotModel& lwr_model() {
+  static const model::RobotModel model =
+      model::RobotModel::from_urdf_file(std::string(HFPC_SOURCE_DIR) + "/models/lwr4plus.urdf");
+  return model;
+}
+
+TEST(CalibrationTour, ClosedTourIsAPermutationCloseToTheShortest) {
+  const model::RobotModel& model = lwr_model();
+  const CalibrationTaskConfig config;
+  const JointVector home = sensing::calibration_home_configuration();
+  const std::vector<JointVector> poses = sensing::calibration_poses(model, sensing::CalibrationPoseSet::optimal, 7);
+  const std::vector<JointVector> tour = order_calibration_tour(model, config, home, poses);
+  ASSERT_EQ(tour.size(), poses.size());
+  for (const JointVector& q : poses) EXPECT_EQ(std::count(tour.begin(), tour.end(), q), 1);
+  // The summed duration, by hand.
+  double by_hand = 0.0;
+  JointVector at = home;
+  for (const JointVector& q : tour) {
+    by_hand += (q - at).cwiseAbs().maxCoeff() < 0.01 ? 0.0 : joint_move_duration(model, config, at, q);
+    at = q;
+  }
+  by_hand += joint_move_duration(model, config, at, home);
+  const double ordered_s = tour_move_duration_s(model, config, home, tour, true);
+  EXPECT_NEAR(ordered_s, by_hand, 1e-12);
+  // Every order of the 7 poses: the 2-opt tour is within 10 % of the shortest and shorter than the given order.
+  std::vector<std::size_t> index(poses.size());
+  std::iota(index.begin(), index.end(), 0);
+  double shortest_s = 1e300;
+  do {
+    std::vector<JointVector> order;
+    for (std::size_t i : index) order.push_back(poses[i]);
+    shortest_s = std::min(shortest_s, tour_move_duration_s(model, config, home, order, true));
+  } while (std::next_permutation(index.begin(), index.end()));
+  EXPECT_LE(ordered_s, 1.1 * shortest_s);
+  EXPECT_LT(ordered_s, tour_move_duration_s(model, config, home, poses, true));
+}
+
+TEST(CalibrationTour, SlowerMovesTakeLonger) {
+  const model::RobotModel& model = lwr_model();
+  CalibrationTaskConfig fast, slow;
+  fast.joint_speed_fraction = 0.6;
+  slow.joint_speed_fraction = 0.3;
+  JointVector from = sensing::calibration_home_configuration(), to = from;
+  to(6) += 2.0;  // a6: 2 rad at 0.6 x 3.21 rad/s peak -> 1.875 x 2 / 1.93 = 1.95 s
+  EXPECT_NEAR(joint_move_duration(model, fast, from, to), 1.875 * 2.0 / (0.6 * 3.2114058237), 1e-9);
+  EXPECT_NEAR(joint_move_duration(model, slow, from, to), 2.0 * joint_move_duration(model, fast, from, to), 1e-9);
+  to(6) = from(6) + 0.1;  // short: the minimum duration
+  EXPECT_EQ(joint_move_duration(model, fast, from, to), fast.min_move_duration_s);
+}
+
+/// Runs the task on the simulated robot from the home configuration; checks each pose where sampling starts.
+void expect_sampling_only_when_settled(sim::PlantProfile profile, int max_late_poses) {
+  sim::WorldConfig world;
+  world.urdf_path = std::string(HFPC_SOURCE_DIR) + "/models/lwr4plus.urdf";
+  world.plant.profile = profile;
+  sim::SimulatedRobot robot(world);
+  const model::RobotModel& model = robot.believed_model();
+  robot.reset(sensing::calibration_home_configuration());
+  CalibrationTaskConfig config;
+  config.poses_rad = sensing::calibration_poses(model, sensing::CalibrationPoseSet::optimal, 8);
+  CalibrationTask task;
+  task.configure(model, config);
+  RobotMeasurement m = robot.measure();
+  ASSERT_TRUE(task.start(m.time_s, m, robot.applied_command_Nm()).ok);
+  const double dt = robot.config().control_period_s;
+  int poses_started = 0;
+  double first_pose_done_s = -1.0;
+  while (!task.finished() && m.time_s < 120.0) {
+    m = robot.measure();
+    const int late_before = task.late_poses();
+    robot.command(task.update(m.time_s, dt, m));
+    if (task.accumulator().samples_in_current_pose() == 1) {
+      // Sampling began with this measurement: unless it waited settle_max_s, the arm must really be still.
+      ++poses_started;
+      const double true_speed = robot.true_joint_velocities_rad_s().cwiseAbs().maxCoeff();
+      if (task.late_poses() == late_before) {
+        EXPECT_LT(true_speed, 1.5 * config.settle_speed_rad_s) << "pose " << poses_started;
+      }
+    }
+    robot.step_cycle();
+    if (first_pose_done_s < 0.0 && task.poses_done() == 1) first_pose_done_s = m.time_s;
+  }
+  ASSERT_TRUE(task.finished());
+  EXPECT_EQ(poses_started, 8);
+  EXPECT_LE(task.late_poses(), max_late_poses);
+  std::printf("%d of 8 poses sampled after settle_max_s\n", task.late_poses());
+  // The home pose comes first without a move: hold time and samples only.
+  EXPECT_LT(first_pose_done_s, config.settle_hold_s + config.samples_per_pose * dt + 0.1);
+  EXPECT_EQ(task.ordered_poses().front(), sensing::calibration_home_configuration());
+  const sensing::IdentificationResult result = task.identify();
+  EXPECT_EQ(result.rank, 10);
+}
+
+TEST(CalibrationTaskOnSim, IdealPlantSamplesOnlyWhenStill) {
+  expect_sampling_only_when_settled(sim::PlantProfile::ideal, 0);
+}
+
+TEST(CalibrationTaskOnSim, RealisticPlantFinishesWithFewLatePoses) {
+  // Residual friction on the flange joint a6 leaves it creeping after large turns; those poses are sampled after
+  // settle_max_s with gravity averaged over the samples (checked by the 20-seed test in tests/app).
+  expect_sampling_only_when_settled(sim::PlantProfile::realistic, 5);
+}
+
+}  // namespace
+}  // namespace hfpc::task
