@@ -38,8 +38,8 @@ int run_calibrate(const CalibrateOptions& options) {
     } else {
       task::CalibrationTaskConfig config;
       try {
-        config.poses_rad = sensing::calibration_poses(
-            model, sensing::calibration_pose_set_from_string(options.pose_set), options.pose_count);
+        config.poses_rad = task::plan_calibration_poses(
+            model, config, sensing::calibration_pose_set_from_string(options.pose_set), options.pose_count);
       } catch (const std::invalid_argument& e) {
         throw io::ConfigError(e.what());
       }

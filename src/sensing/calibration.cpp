@@ -17,21 +17,19 @@ double distance_to_segment(const Vector3& p, const Vector3& a, const Vector3& b)
   return (a + t * ab - p).norm();
 }
 
-using InformationMatrix = Eigen::Matrix<double, kNumPayloadParameters, kNumPayloadParameters>;
+}  // namespace
 
-InformationMatrix pose_information(const Vector3& gravity_s) {
+PayloadInformation pose_information(const Vector3& gravity_s) {
   const PayloadRegressor H = payload_regressor(gravity_s);
   return H.transpose() * H;
 }
 
-double log_det(const InformationMatrix& M) {
-  const Eigen::LDLT<InformationMatrix> ldlt(M);
+double information_log_det(const PayloadInformation& M) {
+  const Eigen::LDLT<PayloadInformation> ldlt(M);
   double sum = 0.0;
   for (int i = 0; i < kNumPayloadParameters; ++i) sum += std::log(std::max(ldlt.vectorD()(i), 1e-300));
   return sum;
 }
-
-}  // namespace
 
 CalibrationPoseSet calibration_pose_set_from_string(const std::string& name) {
   if (name == "optimal") return CalibrationPoseSet::optimal;
@@ -83,9 +81,9 @@ double calibration_information_log_det(const model::RobotModel& model, const std
                                        const std::string& sensor_frame, double ridge) {
   model::RobotData data(model);
   const model::FrameId sensor = model.frame_id(sensor_frame);
-  InformationMatrix M = ridge * InformationMatrix::Identity();
+  PayloadInformation M = ridge * PayloadInformation::Identity();
   for (const JointVector& q : poses_rad) M += pose_information(gravity_in_frame(model, data, sensor, q));
-  return log_det(M);
+  return information_log_det(M);
 }
 
 std::vector<JointVector> d_optimal_calibration_poses(const model::RobotModel& model, const JointVector& first_rad,
@@ -98,21 +96,21 @@ std::vector<JointVector> d_optimal_calibration_poses(const model::RobotModel& mo
   constexpr double kRidge = 1e-6;
   model::RobotData data(model);
   const model::FrameId sensor = model.frame_id(sensor_frame);
-  std::vector<InformationMatrix> candidate_information;
+  std::vector<PayloadInformation> candidate_information;
   candidate_information.reserve(candidates_rad.size());
   for (const JointVector& q : candidates_rad)
     candidate_information.push_back(pose_information(gravity_in_frame(model, data, sensor, q)));
   std::vector<bool> taken(candidates_rad.size(), false);
   std::vector<JointVector> chosen{first_rad};
   std::vector<std::size_t> chosen_index{candidates_rad.size()};  // the first pose is not a candidate
-  InformationMatrix M =
-      kRidge * InformationMatrix::Identity() + pose_information(gravity_in_frame(model, data, sensor, first_rad));
+  PayloadInformation M =
+      kRidge * PayloadInformation::Identity() + pose_information(gravity_in_frame(model, data, sensor, first_rad));
   while (static_cast<int>(chosen.size()) < count) {
     std::size_t best = 0;
     double best_log_det = -std::numeric_limits<double>::infinity();
     for (std::size_t i = 0; i < candidates_rad.size(); ++i) {
       if (taken[i]) continue;
-      const double value = log_det(M + candidate_information[i]);
+      const double value = information_log_det(M + candidate_information[i]);
       if (value > best_log_det) {
         best_log_det = value;
         best = i;
@@ -124,14 +122,14 @@ std::vector<JointVector> d_optimal_calibration_poses(const model::RobotModel& mo
     chosen_index.push_back(best);
   }
   // Fedorov exchange: swap a chosen pose (never the first) for a candidate while that raises log det.
-  double current = log_det(M);
+  double current = information_log_det(M);
   for (int pass = 0; pass < 20; ++pass) {
     bool improved = false;
     for (std::size_t slot = 1; slot < chosen.size(); ++slot) {
-      const InformationMatrix without = M - candidate_information[chosen_index[slot]];
+      const PayloadInformation without = M - candidate_information[chosen_index[slot]];
       for (std::size_t i = 0; i < candidates_rad.size(); ++i) {
         if (taken[i]) continue;
-        const double value = log_det(without + candidate_information[i]);
+        const double value = information_log_det(without + candidate_information[i]);
         if (value > current + 1e-9) {
           taken[chosen_index[slot]] = false;
           taken[i] = true;

@@ -40,6 +40,12 @@ std::vector<JointVector> default_calibration_poses();
 /// do not change gravity in {s}, so they stay 0.
 std::vector<JointVector> calibration_pose_candidates(const model::RobotModel& model);
 
+/// Information matrix H(g_s)^T H(g_s) of one still pose; H_n^T H_n is the sum over the poses (report 4.3).
+using PayloadInformation = Eigen::Matrix<double, kNumPayloadParameters, kNumPayloadParameters>;
+PayloadInformation pose_information(const Vector3& gravity_s);
+/// log det of a positive definite information matrix (LDLT).
+double information_log_det(const PayloadInformation& information);
+
 /// log det(H_n^T H_n + ridge I) of the stacked regressor of the poses' gravity directions in {s} (report 4.3).
 /// The ridge keeps rank-deficient sets comparable: 1e-6 against entries of order |g|^2 n.
 double calibration_information_log_det(const model::RobotModel& model, const std::vector<JointVector>& poses_rad,

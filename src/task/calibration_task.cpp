@@ -122,6 +122,65 @@ std::vector<JointVector> order_calibration_tour(const model::RobotModel& model, 
   return tour;
 }
 
+std::vector<JointVector> plan_calibration_poses(const model::RobotModel& model, const CalibrationTaskConfig& config,
+                                                sensing::CalibrationPoseSet set, int count, double time_weight_per_s) {
+  if (set == sensing::CalibrationPoseSet::report60) return sensing::calibration_poses(model, set, count);
+  const JointVector home = sensing::calibration_home_configuration();
+  const std::vector<JointVector> candidates = sensing::calibration_pose_candidates(model);
+  std::vector<JointVector> tour = order_calibration_tour(
+      model, config, home, sensing::d_optimal_calibration_poses(model, home, count, candidates, config.sensor_frame));
+  model::RobotData data(model);
+  const model::FrameId sensor = model.frame_id(config.sensor_frame);
+  auto information = [&](const JointVector& q) {
+    return sensing::pose_information(sensing::gravity_in_frame(model, data, sensor, q));
+  };
+  std::vector<sensing::PayloadInformation> candidate_information;
+  candidate_information.reserve(candidates.size());
+  for (const JointVector& q : candidates) candidate_information.push_back(information(q));
+  constexpr double kRidge = 1e-6;
+  auto total_information = [&] {
+    sensing::PayloadInformation M = kRidge * sensing::PayloadInformation::Identity();
+    for (const JointVector& q : tour) M += information(q);
+    return M;
+  };
+  sensing::PayloadInformation M = total_information();
+  double tour_s = tour_move_duration_s(model, config, home, tour, true);
+  double objective = sensing::information_log_det(M) - time_weight_per_s * tour_s;
+  const std::size_t n = tour.size();
+  for (int pass = 0; pass < 20; ++pass) {
+    bool improved = false;
+    for (std::size_t slot = 0; slot < n; ++slot) {
+      if (same_configuration(tour[slot], home)) continue;
+      const JointVector& before = slot == 0 ? home : tour[slot - 1];
+      const JointVector& after = slot + 1 == n ? home : tour[slot + 1];
+      const sensing::PayloadInformation without = M - information(tour[slot]);
+      const double without_s =
+          tour_s - move_s(model, config, before, tour[slot]) - move_s(model, config, tour[slot], after);
+      std::size_t best = candidates.size();
+      double best_objective = objective + 1e-9;
+      for (std::size_t i = 0; i < candidates.size(); ++i) {
+        if (std::find(tour.begin(), tour.end(), candidates[i]) != tour.end()) continue;
+        const double s_i =
+            without_s + move_s(model, config, before, candidates[i]) + move_s(model, config, candidates[i], after);
+        const double value = sensing::information_log_det(without + candidate_information[i]) - time_weight_per_s * s_i;
+        if (value > best_objective) {
+          best_objective = value;
+          best = i;
+        }
+      }
+      if (best == candidates.size()) continue;
+      tour[slot] = candidates[best];
+      tour = order_calibration_tour(model, config, home, tour);
+      M = total_information();
+      tour_s = tour_move_duration_s(model, config, home, tour, true);
+      objective = sensing::information_log_det(M) - time_weight_per_s * tour_s;
+      improved = true;
+    }
+    if (!improved) break;
+  }
+  return tour;
+}
+
 control::Outcome CalibrationTask::start(double t_s, const RobotMeasurement& measurement,
                                         const JointVector& tau_previous_Nm) {
   if (!model_) return {false, control::ControlReason::not_configured, "CalibrationTask: start() before configure()"};

@@ -45,6 +45,20 @@ std::vector<JointVector> order_calibration_tour(const model::RobotModel& model, 
 double tour_move_duration_s(const model::RobotModel& model, const CalibrationTaskConfig& config,
                             const JointVector& start_rad, const std::vector<JointVector>& tour_rad, bool closed);
 
+/// Weight of robot time against information in the optimal pose set: one second of closed-tour moves costs as
+/// much as 0.2 in log det(H_n^T H_n), i.e. 2 % in its geometric mean over the 10 parameters.
+inline constexpr double kInformationPerTourSecond = 0.2;
+
+/// The poses of a calibration run. optimal: `count` D-optimal poses from the calibration home
+/// (sensing::d_optimal_calibration_poses), then exchanged for candidates while log det(H_n^T H_n + 1e-6 I) -
+/// time_weight x (closed-tour duration from home at config's move speed) rises, re-ordering the tour after each
+/// exchange; the home pose stays. The information is nearly flat across good designs, so this mostly shortens the
+/// moves. report60: the first `count` of the report's 60 poses. Configuration-time (allocates, ~0.5 s). Throws
+/// std::invalid_argument for a count the set cannot give.
+std::vector<JointVector> plan_calibration_poses(const model::RobotModel& model, const CalibrationTaskConfig& config,
+                                                sensing::CalibrationPoseSet set, int count,
+                                                double time_weight_per_s = kInformationPerTourSecond);
+
 class CalibrationTask {
  public:
   void configure(const model::RobotModel& model, const CalibrationTaskConfig& config);

@@ -52,6 +52,33 @@ TEST(CalibrationTour, ClosedTourIsAPermutationCloseToTheShortest) {
   EXPECT_LT(ordered_s, tour_move_duration_s(model, config, home, poses, true));
 }
 
+TEST(CalibrationPoses, TimeAwareExchangeShortensTheTourAtAlmostTheSameInformation) {
+  const model::RobotModel& model = lwr_model();
+  const CalibrationTaskConfig config;
+  const JointVector home = sensing::calibration_home_configuration();
+  const std::vector<JointVector> d_optimal = order_calibration_tour(
+      model, config, home,
+      sensing::d_optimal_calibration_poses(model, home, 8, sensing::calibration_pose_candidates(model)));
+  const std::vector<JointVector> planned =
+      plan_calibration_poses(model, config, sensing::CalibrationPoseSet::optimal, 8);
+  ASSERT_EQ(planned.size(), 8u);
+  EXPECT_EQ(std::count(planned.begin(), planned.end(), home), 1);
+  const double d_optimal_s = tour_move_duration_s(model, config, home, d_optimal, true);
+  const double planned_s = tour_move_duration_s(model, config, home, planned, true);
+  const double d_optimal_log_det = sensing::calibration_information_log_det(model, d_optimal);
+  const double planned_log_det = sensing::calibration_information_log_det(model, planned);
+  EXPECT_GE(planned_log_det - kInformationPerTourSecond * planned_s,
+            d_optimal_log_det - kInformationPerTourSecond * d_optimal_s);
+  EXPECT_LT(planned_s, 0.7 * d_optimal_s);
+  EXPECT_GT(planned_log_det, d_optimal_log_det - 0.2);  // det^(1/10) within 2 %
+  // Weight 0: nothing to trade, the D-optimal poses stay.
+  const std::vector<JointVector> untouched =
+      plan_calibration_poses(model, config, sensing::CalibrationPoseSet::optimal, 8, 0.0);
+  EXPECT_NEAR(sensing::calibration_information_log_det(model, untouched), d_optimal_log_det, 1e-9);
+  EXPECT_EQ(plan_calibration_poses(model, config, sensing::CalibrationPoseSet::report60, 60),
+            sensing::default_calibration_poses());
+}
+
 TEST(CalibrationTour, SlowerMovesTakeLonger) {
   const model::RobotModel& model = lwr_model();
   CalibrationTaskConfig fast, slow;
@@ -74,7 +101,7 @@ void expect_sampling_only_when_settled(sim::PlantProfile profile, int max_late_p
   const model::RobotModel& model = robot.believed_model();
   robot.reset(sensing::calibration_home_configuration());
   CalibrationTaskConfig config;
-  config.poses_rad = sensing::calibration_poses(model, sensing::CalibrationPoseSet::optimal, 8);
+  config.poses_rad = plan_calibration_poses(model, config, sensing::CalibrationPoseSet::optimal, 8);
   CalibrationTask task;
   task.configure(model, config);
   RobotMeasurement m = robot.measure();
@@ -114,8 +141,9 @@ TEST(CalibrationTaskOnSim, IdealPlantSamplesOnlyWhenStill) {
 
 TEST(CalibrationTaskOnSim, RealisticPlantFinishesWithFewLatePoses) {
   // Residual friction on the flange joint a6 leaves it creeping after large turns; those poses are sampled after
-  // settle_max_s with gravity averaged over the samples (checked by the 20-seed test in tests/app).
-  expect_sampling_only_when_settled(sim::PlantProfile::realistic, 5);
+  // settle_max_s (here 5 of 8) with gravity averaged over the samples; the 20-seed test in tests/app checks
+  // that this costs no accuracy.
+  expect_sampling_only_when_settled(sim::PlantProfile::realistic, 7);
 }
 
 }  // namespace
