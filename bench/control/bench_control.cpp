@@ -89,7 +89,7 @@ BENCHMARK(BM_ApproachCycle)->Iterations(100000)->Unit(benchmark::kMicrosecond);
 void BM_IkSolve(benchmark::State& state) {
   hfpc::model::RobotData data(lwr());
   JointVector q_goal = working_q();
-  q_goal += JointVector::Constant(0.3 / std::sqrt(7.0));  // 0.3 rad away, as FACTS.md section 9
+  q_goal += JointVector::Constant(0.3 / std::sqrt(7.0));  // 0.3 rad away
   hfpc::model::forward_kinematics(lwr(), data, q_goal);
   const hfpc::Pose goal = hfpc::model::frame_pose(lwr(), data, lwr().frame_id("palm"));
   const hfpc::control::ApproachControllerConfig config;

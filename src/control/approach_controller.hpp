@@ -18,7 +18,7 @@ namespace hfpc::control {
 struct ApproachControllerConfig {
   std::string palm_frame = "palm";
   Vector3 p_ws_b_m = Vector3(-0.7, 0.0, 0.075);
-  double k_p = 700.0;  ///< 1/s^2 (FACTS.md section 5)
+  double k_p = 700.0;  ///< 1/s^2 (the authors' public ROS package (2017))
   double k_d = 30.0;   ///< 1/s
   double velocity_smoothing_alpha = 0.2;
   double max_torque_rate_Nm_per_s = 1000.0;

@@ -40,7 +40,7 @@ struct HybridControllerConfig {
   std::string palm_frame = "palm";
   std::string link4_frame = "link_4";
   std::string link5_frame = "link_5";
-  Vector3 p_ws_b_m = Vector3(-0.7, 0.0, 0.075);                          ///< table origin W in {b} (FACTS.md section 4)
+  Vector3 p_ws_b_m = Vector3(-0.7, 0.0, 0.075);                          ///< table origin W in {b} (report §4.3.1)
   DofMask force_controlled = {false, false, true, false, false, false};  ///< default: z force-controlled
   /// -F feedback in the position laws of eq. 8 (report: x, y). Off by default: see docs/control.md.
   DofMask position_force_feedback = {false, false, false, false, false, false};

@@ -41,8 +41,8 @@ JointVector inner_loop_torque(const JointVector& coriolis, const Jacobian& J_S_b
                               const JointVector& gamma_0);
 
 /// Internal-motion controller of section 3.2.1: x_im = [p_l4 in b; ZYZ of R_b_l5].
-/// Defaults: the report's k_d; k_p_z and k_p_att raised from FACTS.md section 5 (0.001, 3), which do not bring
-/// link 4 or link 5 back after an elbow push at all on this model (docs/control.md, "Null space").
+/// Defaults: the report's k_d; k_p_z and k_p_att raised from the authors' public ROS package (2017) (0.001, 3), which
+/// do not bring link 4 or link 5 back after an elbow push at all on this model (docs/control.md, "Null space").
 struct InternalMotionGains {
   double k_p_z = 500.0;    ///< N/m on the link-4 height
   double k_p_att = 100.0;  ///< Nm/rad on link-5 phi

@@ -1,6 +1,6 @@
 #pragma once
-// Per-joint torque saturation at the robot's limits and torque-rate limiting of the command (FACTS.md section 10:
-// users of comparable controllers fight torque jumps). Allocation-free.
+// Per-joint torque saturation at the robot's limits and torque-rate limiting of the command (users of
+// comparable controllers fight torque jumps). Allocation-free.
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>

@@ -1,5 +1,5 @@
 #pragma once
-// What one cycle of the robot interface carries (FACTS.md section 6, FRI 1.0 joint-impedance mode with K = 0,
+// What one cycle of the robot interface carries (KUKA FRI 1.0 (friComm.h), joint-impedance mode with K = 0,
 // D = 0): the measurement the controller may use and the command it sends back. Real robot and simulator alike.
 //
 // Wrench sign conventions used throughout hfpc (report sections 3.1 and 4):

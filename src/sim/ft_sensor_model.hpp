@@ -1,9 +1,9 @@
 #pragma once
-// ATI Mini45 SI-145-5 model (FACTS.md section 7): Gaussian noise on every raw sample at the physics rate, the
-// built-in 8 Hz low-pass as a 2nd-order Butterworth biquad at that rate, an optional random-walk zero drift, the
-// software offset of the bias command (report section 4.2) and optional output quantisation. The stream the
-// controller receives (a Net F/T box over UDP) samples that output at FtSensorConfig::sample_rate_Hz and holds it,
-// each sample arriving latency_s late. Seeded; no heap use after construction.
+// ATI Mini45 SI-145-5 model (datasheet and lab measurements): Gaussian noise on every raw sample at the physics rate,
+// the built-in 8 Hz low-pass as a 2nd-order Butterworth biquad at that rate, an optional random-walk zero drift, the
+// software offset of the bias command (report section 4.2) and optional output quantisation. The stream the controller
+// receives (a Net F/T box over UDP) samples that output at FtSensorConfig::sample_rate_Hz and holds it, each sample
+// arriving latency_s late. Seeded; no heap use after construction.
 #include <array>
 #include <cstdint>
 #include <random>

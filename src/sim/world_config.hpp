@@ -36,7 +36,7 @@ struct TableConfig {
   double friction = 0.6;
 };
 
-/// The soft palm: a light pad on a passive slide joint along the palm normal +x_ee (FACTS.md section 4).
+/// The soft palm: a light pad on a passive slide joint along the palm normal +x_ee (report §4.3.1).
 struct PadConfig {
   /// false: the pad is welded to the hand (no extra dof; used by the inertia cross-check).
   bool compliant = true;
@@ -82,14 +82,14 @@ struct RulerConfig {
   double friction = 0.5;
 };
 
-/// ATI Mini45 SI-145-5 (FACTS.md section 7). Noise on raw samples at the physics rate, then the built-in filter.
+/// ATI Mini45 SI-145-5 (datasheet). Noise on raw samples at the physics rate, then the built-in filter.
 struct FtSensorConfig {
   Vector3 force_noise_sigma_N = Vector3(0.02, 0.02, 0.05);
   Vector3 torque_noise_sigma_Nm = Vector3(0.0005, 0.0005, 0.0003);
   /// Built-in low-pass: 2nd-order Butterworth at the physics rate; <= 0 disables it.
   double filter_cutoff_Hz = 8.0;
   /// Quantise the output to the SI-145-5 resolution (1/16 N, 1/752 Nm, 1/1504 Nm). Off by default: it hides
-  /// errors below 0.03 N (FACTS.md section 7).
+  /// errors below 0.03 N (half the SI-145-5 force resolution).
   bool quantise = false;
   Vector3 force_resolution_N = Vector3::Constant(1.0 / 16.0);
   Vector3 torque_resolution_Nm = Vector3(1.0 / 752.0, 1.0 / 752.0, 1.0 / 1504.0);

@@ -26,7 +26,7 @@ TEST(DefaultCalibrationPoses, SafeAndInsideLimits) {
   const model::FrameId sensor = model.frame_id("ft_sensor");
   const model::FrameId palm = model.frame_id("palm");
   const model::FrameId elbow = model.frame_id("link_4");
-  constexpr double kHandLength_m = 0.31;  // FACTS.md section 4: the hand as a cylinder h = 0.31 m from S
+  constexpr double kHandLength_m = 0.31;  // report §4.3.1: the hand as a cylinder h = 0.31 m from S
   for (std::size_t i = 0; i < poses.size(); ++i) {
     model::forward_kinematics(model, data, poses[i]);
     const Pose T_b_s = model::frame_pose(model, data, sensor);

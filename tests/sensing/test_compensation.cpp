@@ -15,7 +15,7 @@
 namespace hfpc::sensing {
 namespace {
 
-// The Mini45 output is low-passed at 8 Hz (FACTS.md section 6.1): at 1 kHz its noise is about that of a mean
+// The Mini45 output is low-passed at 8 Hz (ATI Mini45 datasheet, SI-145-5): at 1 kHz its noise is about that of a mean
 // of ~50 raw samples (equivalent noise bandwidth ~9 Hz of 500 Hz).
 constexpr int kFilterEquivalentSamples = 50;
 

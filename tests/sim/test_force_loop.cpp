@@ -92,9 +92,9 @@ TEST(SimForceLoop, DefaultPadHoldsThreeNewtonsWithTheReportGains) {
   std::printf("pad 1500 N/m, K_f 2.5, B_f 85: max |F - F_des| = %.4f N\n", r.max_error_N);
 }
 
-// The 1-DoF analysis of FACTS.md section 4 (tools/force_loop_1dof.py) predicts a limit cycle of several newtons
-// for B_f = 45 on a 2000-3000 N/m contact: the simulated world must show the same limit cycle (smaller here: the
-// pad's own damping, 6 N s/m, is not in the 1-DoF model), far above the stable case's error.
+// The 1-DoF loop model (tests/control/force_loop_model.hpp, docs/control.md "Loop model") predicts a limit cycle of
+// several newtons for B_f = 45 on a 2000-3000 N/m contact: the simulated world must show the same limit cycle (smaller
+// here: the pad's own damping, 6 N s/m, is not in the 1-DoF model), far above the stable case's error.
 TEST(SimForceLoop, StiffPadWithLowDampingOscillatesAsThe1DofAnalysisPredicts) {
   const ForceLoopResult r = run_force_loop(3000.0, 2.5, 45.0);
   std::printf("pad 3000 N/m, K_f 2.5, B_f 45: max |F - F_des| = %.4f N\n", r.max_error_N);

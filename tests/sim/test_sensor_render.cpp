@@ -77,7 +77,7 @@ TEST(SimSensor, QuantisationAndDrift) {
     EXPECT_NEAR(out[i + 3] / config.torque_resolution_Nm[i], std::round(out[i + 3] / config.torque_resolution_Nm[i]),
                 1e-9);
   }
-  // Drift: a random walk, spread 0.01 N sqrt(t): over 600 s about 0.24 N (FACTS: 0.17 N in 10 min).
+  // Drift: a random walk, spread 0.01 N sqrt(t): over 600 s about 0.24 N (Mini45 lab measurements: 0.17 N in 10 min).
   config.quantise = false;
   config.force_noise_sigma_N.setZero();
   config.torque_noise_sigma_Nm.setZero();

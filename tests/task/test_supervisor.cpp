@@ -182,7 +182,7 @@ TEST(Supervisor, JointVelocityLimitPerJoint) {
       b.status.qd_estimate_rad_s[i] = 0.0;
     }
   }
-  // FACTS.md section 2: joint a4 (index 4) may turn at 204 deg/s.
+  // The public kuka-lwr URDF (CentroEPiaggio/kuka-lwr): joint a4 (index 4) may turn at 204 deg/s.
   EXPECT_NEAR(limit[4], 204.0 * M_PI / 180.0, 1e-9);
 }
 
