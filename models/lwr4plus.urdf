@@ -3,11 +3,12 @@
   KUKA LWR4+ with an ATI Mini45 F/T sensor and a Pisa/IIT SoftHand-like hand: the one robot description of hfpc.
   The model library (src/model) and the simulator (src/sim) both build their robot from this file.
 
-  Kinematics and limits: FACTS.md section 2 (public kuka-lwr URDF: every joint origin is a pure z offset).
-  Inertial parameters of the arm: FACTS.md section 3, the default set of the public kuka-lwr URDF
+  Kinematics and limits: the public kuka-lwr description (CentroEPiaggio/kuka-lwr URDF: every joint origin
+  is a pure z offset).
+  Inertial parameters of the arm: the default set of the public kuka-lwr URDF
   (box/cylinder approximations; rough but physically consistent). Joint friction and damping are left out,
   as that URDF's README advises for simulation.
-  Sensor and hand: FACTS.md section 4 and the report (section 4.3.1).
+  Sensor and hand: the report (section 4.3.1) and the authors' public ROS package (2017).
     - flange = origin of link_7 (0.078 m past the wrist joint a5);
     - sensor support 0.194 kg (CoM z 0.013 m) and sensor body 0.099 kg (CoM z 0.0335 m), both before the
       measuring point, so they belong to the arm side of the sensor;

@@ -41,7 +41,7 @@ world:
     edge_x_ws_m: -0.25            # the straight far edge, x in {ws} (m)
     friction: 0.4                 # table friction coefficient (object-table uses the larger of the two)
   hand:
-    pad_stiffness_N_m: 1500.0     # soft palm pad stiffness (N/m), FACTS.md section 4
+    pad_stiffness_N_m: 1500.0     # soft palm pad stiffness (N/m), report §4.3.1 / authors' ROS package
     pad_damping_N_s_m: 6.0        # pad damping (N s/m)
     pad_mass_kg: 0.002            # pad mass, part of the hand's (kg): a thin rubber layer
     friction: 1.0                 # palm rubber friction
@@ -55,7 +55,7 @@ world:
     travel_m: 0.006               # head travel to its stop (m)
     friction: 1.0                 # head friction coefficient
   sensor:
-    force_noise_sigma_N: [0.02, 0.02, 0.05]           # raw-sample noise, Fx Fy Fz (N), FACTS.md section 7
+    force_noise_sigma_N: [0.02, 0.02, 0.05]           # raw-sample noise, Fx Fy Fz (N), ATI Mini45 lab measurements
     torque_noise_sigma_Nm: [0.0005, 0.0005, 0.0003]   # raw-sample noise, Tx Ty Tz (Nm)
     filter_cutoff_Hz: 8.0         # built-in low-pass (Hz), report 6.1.1; 0 disables
     quantise: false               # quantise to the SI-145-5 resolution (hides errors below 0.03 N)
@@ -108,7 +108,7 @@ task:
 
 controller:
   impedance:                      # position/attitude laws of eq. 8, per DoF x y z psi theta phi (the report's ratios)
-    stiffness: [450, 450, 450, 450, 450, 450]   # K (1/s^2), FACTS.md section 5
+    stiffness: [450, 450, 450, 450, 450, 450]   # K (1/s^2), authors' ROS package
     damping: [30, 30, 30, 30, 30, 30]           # B (1/s)
   force:                          # --controller hybrid: a_z = -B_f zdot + K_f (F_des - F) + a_I (docs/control.md)
     K_f: 1.0                      # (1/kg); chosen with the loop model, margins over 300..10000 N/m (README)
