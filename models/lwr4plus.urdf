@@ -5,9 +5,9 @@
 
   Kinematics and limits: the public kuka-lwr description (CentroEPiaggio/kuka-lwr URDF: every joint origin
   is a pure z offset).
-  Inertial parameters of the arm: the default set of the public kuka-lwr URDF
-  (box/cylinder approximations; rough but physically consistent). Joint friction and damping are left out,
-  as that URDF's README advises for simulation.
+  Inertial parameters of the arm: the default set of the public kuka-lwr URDF (box/cylinder approximations;
+  rough but physically consistent). Joint friction and damping are left out, as that URDF's README advises
+  for simulation.
   Sensor and hand: the report (section 4.3.1) and the authors' public ROS package (2017).
     - flange = origin of link_7 (0.078 m past the wrist joint a5);
     - sensor support 0.194 kg (CoM z 0.013 m) and sensor body 0.099 kg (CoM z 0.0335 m), both before the
