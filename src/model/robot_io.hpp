@@ -19,13 +19,13 @@ namespace hfpc {
 
 /// Sent by the robot every cycle: only what a real LWR4+ with an ATI Mini45 gives.
 struct RobotMeasurement {
-  std::uint64_t cycle = 0;                      ///< cycle counter (sendSeqCount)
-  double time_s = 0.0;                          ///< time stamp of the measurement
-  JointVector q_msr_rad = JointVector::Zero();  ///< measured joint positions (encoder-quantised)
-  JointVector tau_msr_Nm = JointVector::Zero(); ///< measured joint torques
-  Wrench ft_raw_s = Wrench::Zero();             ///< raw F/T reading [f; tau] in the sensor frame {s}, N and Nm
-  bool torque_saturated = false;                ///< the last command was clipped at a joint torque limit
-  bool joint_limit_hit = false;                 ///< a joint sits on its hard stop
+  std::uint64_t cycle = 0;                       ///< cycle counter (sendSeqCount)
+  double time_s = 0.0;                           ///< time stamp of the measurement
+  JointVector q_msr_rad = JointVector::Zero();   ///< measured joint positions (encoder-quantised)
+  JointVector tau_msr_Nm = JointVector::Zero();  ///< measured joint torques
+  Wrench ft_raw_s = Wrench::Zero();              ///< raw F/T reading [f; tau] in the sensor frame {s}, N and Nm
+  bool torque_saturated = false;                 ///< the last command was clipped at a joint torque limit
+  bool joint_limit_hit = false;                  ///< a joint sits on its hard stop
 };
 
 /// Sent back by the controller: the additional joint torque tau_FRI (gravity is compensated by the robot).
