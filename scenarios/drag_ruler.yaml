@@ -98,6 +98,7 @@ task:
     ramp_s: 0.3                   # cubic ramp to it (s)
     detect_N: 0.5                 # compensated force that counts as contact (N)
     timeout_s: 5.0                # no contact by then: safe stop (s)
+    integral_limit_m_s2: 0.8      # force-integral clamp until contact (m/s^2): pushes through model error
     settle_s: 1.0                 # hold after contact (s)
   drag:
     force_N: 3.0                  # pressing force while dragging (N)

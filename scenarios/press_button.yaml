@@ -97,6 +97,7 @@ task:
     ramp_s: 0.3                   # cubic ramp to it (s)
     detect_N: 0.5                 # compensated force that counts as contact (N)
     timeout_s: 5.0                # no contact by then: safe stop (s)
+    integral_limit_m_s2: 0.8      # force-integral clamp until contact (m/s^2): pushes through model error
     settle_s: 1.0                 # hold after contact (s)
   setpoints:                      # after contact: cubic ramp to each, then hold (report 6.2)
     - {force_N: 2.5, ramp_s: 1.0, hold_s: 3.0}   # pressing force (N), ramp (s), hold (s)

@@ -171,6 +171,7 @@ void read_task(const io::ConfigReader& t, task::ContactTaskConfig& task) {
   task.contact_force_ramp_s = contact.get_double("ramp_s", 0.0, 10.0, "s");
   task.contact_detect_N = contact.get_double("detect_N", 0.05, 20.0, "N");
   task.contact_timeout_s = contact.get_double("timeout_s", 0.1, 60.0, "s");
+  task.contact_integral_limit_m_s2 = contact.get_double("integral_limit_m_s2", 0.0, 100.0, "m/s^2");
   task.contact_settle_s = contact.get_double("settle_s", 0.0, 10.0, "s");
   if (task.kind == task::TaskKind::press) {
     for (const io::ConfigReader& sp : t.get_list("setpoints", 1, 32)) {

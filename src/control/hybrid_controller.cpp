@@ -139,6 +139,7 @@ Outcome HybridController::activate(const RobotMeasurement& measurement, const Wr
   force_traj_.hold(force_ws);
   force_weight_ = force_weight_target_;
   force_integral_m_s2_.setZero();
+  force_integral_limit_m_s2_ = config_.force_integral_limit_m_s2;
   gains_ = gains_target_;
   l4_offset_m_ = std::isnan(config_.link4_height_offset_m)
                      ? m_->terms.T_b_l4.translation().z() - m_->terms.T_b_ee.translation().z()
@@ -157,6 +158,7 @@ void HybridController::deactivate() {
   active_ = false;
   force_integral_enabled_ = false;
   force_integral_m_s2_.setZero();
+  force_integral_limit_m_s2_ = config_.force_integral_limit_m_s2;
   status_.reason = ControlReason::not_active;
   command_.tau_add_Nm.setZero();
 }
@@ -233,7 +235,7 @@ const RobotCommand& HybridController::update(double t_s, double dt_s, const Robo
     if (!force_integral_enabled_ || force_weight_(i) < 1.0) {
       force_integral_m_s2_(i) = 0.0;
     } else if (!output_limited) {
-      const double limit = config_.force_integral_limit_m_s2;
+      const double limit = force_integral_limit_m_s2_;
       force_integral_m_s2_(i) =
           std::clamp(force_integral_m_s2_(i) + gains_.force_integral_gain(i) * force_error(i) * dt_s, -limit, limit);
     }
@@ -298,6 +300,10 @@ void HybridController::set_pressing_force(double t_s, double pressing_force_N, d
 void HybridController::set_gains(const HybridGains& gains) {
   gains.validate();
   gains_target_ = gains;
+}
+
+void HybridController::set_force_integral_limit(double limit_m_s2) {
+  force_integral_limit_m_s2_ = std::isfinite(limit_m_s2) && limit_m_s2 >= 0.0 ? limit_m_s2 : 0.0;
 }
 
 void HybridController::set_force_integral(bool enabled) {

@@ -114,8 +114,11 @@ class HybridController {
   void set_force_selection(const DofMask& force_controlled);
   /// Integral action of the force law on / off. Switching on starts the integral at zero (bumpless: the command does
   /// not jump); switching off clears it. It only integrates on DoFs fully under force control (weight 1) while the
-  /// torque is neither saturated nor rate limited (anti-windup). The task switches it on once contact is detected.
+  /// torque is neither saturated nor rate limited (anti-windup). The task switches it on as the hand moves in to
+  /// touch, with a low clamp, and raises the clamp once contact is detected.
   void set_force_integral(bool enabled);
+  /// The anti-windup clamp from now on (m/s^2; configure() and activate() start at force_integral_limit_m_s2).
+  void set_force_integral_limit(double limit_m_s2);
 
   const HybridStatus& status() const { return status_; }
   const HybridControllerConfig& config() const { return config_; }
@@ -136,6 +139,7 @@ class HybridController {
   Vector6 force_weight_ = Vector6::Zero();
   Vector6 force_weight_target_ = Vector6::Zero();
   Vector6 force_integral_m_s2_ = Vector6::Zero();
+  double force_integral_limit_m_s2_ = 0.0;
   bool force_integral_enabled_ = false;
   double l4_offset_m_ = 0.0;
   double l5_phi_des_rad_ = 0.0;

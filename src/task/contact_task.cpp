@@ -67,6 +67,7 @@ void ContactTaskConfig::validate() const {
   require(non_negative(approach_settle_s), "approach_settle_s", ">= 0 s");
   require(positive(contact_force_N) && contact_force_N <= 20.0, "contact_force_N", "in (0, 20] N");
   require(non_negative(contact_force_ramp_s), "contact_force_ramp_s", ">= 0 s");
+  require(non_negative(contact_integral_limit_m_s2), "contact_integral_limit_m_s2", ">= 0 m/s^2");
   require(positive(contact_detect_N) && contact_detect_N < contact_force_N, "contact_detect_N",
           "in (0, contact_force_N) N");
   require(contact_detect_cycles >= 1, "contact_detect_cycles", ">= 1");
@@ -184,6 +185,8 @@ void ContactTask::begin_contact(double t_s, const RobotMeasurement& measurement)
   if (force_controlled()) {
     hybrid_.set_force_selection(kForceZ);
     hybrid_.set_pressing_force(t_s, config_.contact_force_N, config_.contact_force_ramp_s);
+    hybrid_.set_force_integral(true);  // starts at zero: bumpless
+    hybrid_.set_force_integral_limit(config_.contact_integral_limit_m_s2);
     current_force_ref_N_ = config_.contact_force_N;
   } else {
     // Baseline: drive z to the depth that would give the contact force on the believed surface and hand.
@@ -364,7 +367,7 @@ const RobotCommand& ContactTask::update(double t_s, double dt_s, const RobotMeas
       } else if (contact_cycles_ >= config_.contact_detect_cycles && stage_ == 0) {
         stage_ = 1;
         stage_start_s_ = t_s;
-        hybrid_.set_force_integral(true);  // bumpless: starts at zero, now that the hand touches
+        hybrid_.set_force_integral_limit(config_.hybrid.force_integral_limit_m_s2);  // the full clamp in contact
       } else if (stage_ == 1 && t_s - stage_start_s_ >= config_.contact_settle_s) {
         begin_task(t_s);
       } else if (stage_ == 0 && in_phase >= config_.contact_timeout_s) {

@@ -57,6 +57,9 @@ struct ContactTaskConfig {
   double contact_detect_N = 0.5;  ///< compensated pressing force that counts as contact
   int contact_detect_cycles = 5;  ///< ... for this many consecutive cycles
   double contact_timeout_s = 5.0;
+  /// Before contact the force integral runs with this clamp (m/s^2, about 1 N at Lambda_z 1.2 kg), enough to push
+  /// through a hand lighter than its load data or through joint stiction without a large bump at the touch.
+  double contact_integral_limit_m_s2 = 0.8;
   double contact_settle_s = 1.0;  ///< after contact, before the task
 
   std::vector<ForceSetpoint> setpoints;  ///< press: the set points after contact

@@ -166,7 +166,8 @@ struct PressResult {
   std::size_t control_allocations = 0;
 };
 
-PressResult press_table(const sim::WorldConfig& world) {
+/// Press the table at 3 N; with `integral` the force integral switches on at the first touch, as ContactTask does.
+PressResult press_table(const sim::WorldConfig& world, bool integral = false) {
   HybridRig rig(world, Vector3(0.0, 0.0, 0.01), control::HybridControllerConfig{});
   const double force_N = 3.0, ramp_s = 1.0, settle_s = 3.0, hold_s = 3.0;
   const double t0 = rig.time_s();
@@ -179,6 +180,7 @@ PressResult press_table(const sim::WorldConfig& world) {
     const RobotMeasurement measurement = rig.cycle();
     r.saturated = r.saturated || measurement.torque_saturated;
     const sim::GroundTruth truth = rig.robot().ground_truth();
+    if (integral && !touched && truth.pad_compression_m > 0.0) rig.controller().set_force_integral(true);
     touched = touched || truth.pad_compression_m > 0.0;
     if (touched) {
       r.min_pad_compression_m = std::min(r.min_pad_compression_m, truth.pad_compression_m);
@@ -232,7 +234,8 @@ TEST(HybridSim, PressesTheTableAtThreeNewtonsWithSensorNoise) {
 TEST(HybridSim, HeavierLinksGiveABoundedSteadyForceBias) {
   sim::WorldConfig world = world_config(false);
   world.mismatch.link_mass_scale = 1.1;
-  const PressResult r = press_table(world);
+  // Eq. 8 alone leaves the unmodelled weight as a bias f / (Lambda_z K_f); the force integral removes it.
+  const PressResult r = press_table(world, true);
   std::printf("press 3 N, links +10 %% mass: steady max |err| true %.4f N, measured %.4f N, RMS %.4f N\n",
               r.max_true_error_N, r.max_measured_error_N, r.rms_true_error_N);
   EXPECT_LT(r.max_true_error_N, 0.25);

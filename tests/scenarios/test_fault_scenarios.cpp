@@ -30,6 +30,10 @@ struct FaultCase {
 
 nlohmann::json run_ruler(const std::string& name, std::vector<std::string> overrides) {
   overrides.push_back("calibration.poses=12");  // a shorter calibration keeps the suite fast
+  // Each fault alone, on the perfect twin: the relaxed bounds then measure the fault and the supervisor, not the
+  // realistic plant's friction (whose +-1.1 N in this drag is reported in the README and tested in
+  // test_scenarios.cpp).
+  overrides.push_back("world.plant.profile=ideal");
   RunOptions options;
   options.scenario_file = std::string(HFPC_SOURCE_DIR) + "/scenarios/drag_ruler.yaml";
   options.out_dir = std::filesystem::temp_directory_path() / ("hfpc_fault_" + name);
