@@ -297,9 +297,10 @@ int run_scenario(const RunOptions& options) {
     payload.force_offset_N = offsets.head<3>();
     payload.torque_offset_Nm = offsets.tail<3>();
   } else {
+    const task::CalibrationTaskConfig calibration = planned_calibration(scenario, model);
     if (!options.quiet)
-      std::cerr << "hfpc: calibrating the F/T payload (" << scenario.calibration.poses_rad.size() << " poses)\n";
-    const SimCalibrationResult cal = calibrate_in_simulation(robot, model, scenario.calibration, options.quiet);
+      std::cerr << "hfpc: calibrating the F/T payload (" << calibration.poses_rad.size() << " poses)\n";
+    const SimCalibrationResult cal = calibrate_in_simulation(robot, model, calibration, options.quiet);
     calibration_time_s = cal.sim_time_s;
     calibration_record = to_record(cal.identification, "simulation seed " + std::to_string(scenario.world.seed));
     io::write_calibration_files(out_dir, *calibration_record);

@@ -214,6 +214,13 @@ void read_supervisor(const io::ConfigReader& r, task::SupervisorConfig& sup) {
 
 }  // namespace
 
+task::CalibrationTaskConfig planned_calibration(const Scenario& scenario, const model::RobotModel& model) {
+  task::CalibrationTaskConfig config = scenario.calibration;
+  config.poses_rad =
+      task::plan_calibration_poses(model, config, scenario.calibration_pose_set, scenario.calibration_pose_count);
+  return config;
+}
+
 Scenario load_scenario(const std::filesystem::path& file, const std::vector<std::string>& overrides,
                        const model::RobotModel& model) {
   io::ConfigDocument doc = io::load_config_file(file);
@@ -228,12 +235,11 @@ Scenario load_scenario(const std::filesystem::path& file, const std::vector<std:
 
   const io::ConfigReader calibration = root.section("calibration");
   s.calibration_file = calibration.get_string("file");
-  const sensing::CalibrationPoseSet pose_set =
+  s.calibration_pose_set =
       sensing::calibration_pose_set_from_string(calibration.get_choice("pose_set", {"optimal", "report60"}));
-  const int poses = calibration.get_int("poses", 3, 60);
+  s.calibration_pose_count = calibration.get_int("poses", 3, 60);
   s.calibration.samples_per_pose = calibration.get_int("samples_per_pose", 1, 10000);
   s.calibration.joint_speed_fraction = calibration.get_double("joint_speed_fraction", 0.05, 0.8, "");
-  s.calibration.poses_rad = task::plan_calibration_poses(model, s.calibration, pose_set, poses);
   s.calibration.settle_speed_rad_s = calibration.get_double("settle_speed_rad_s", 1e-4, 10.0, "rad/s");
   s.calibration.settle_hold_s = calibration.get_double("settle_hold_s", 0.0, 10.0, "s");
   s.calibration.settle_max_s = calibration.get_double("settle_max_s", 0.0, 30.0, "s");

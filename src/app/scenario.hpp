@@ -26,12 +26,19 @@ struct Scenario {
   JointVector initial_q_rad = JointVector::Zero();
   double max_duration_s = 60.0;
   std::string calibration_file;  ///< empty: calibrate first
+  /// The calibration run; its poses are planned only when it runs (planned_calibration()).
   task::CalibrationTaskConfig calibration;
+  sensing::CalibrationPoseSet calibration_pose_set = sensing::CalibrationPoseSet::optimal;
+  int calibration_pose_count = sensing::kDefaultOptimalPoseCount;
   sim::WorldConfig world;
   task::ContactTaskConfig task;
   task::SupervisorConfig supervisor;
   SuccessCriteria success;
 };
+
+/// The scenario's calibration run with its poses planned (the D-optimal design takes a fraction of a second, so it
+/// is done when a calibration runs, not at every load).
+task::CalibrationTaskConfig planned_calibration(const Scenario& scenario, const model::RobotModel& model);
 
 /// Load and check a scenario, with `--set KEY=VALUE` overrides applied first. Throws io::ConfigError.
 Scenario load_scenario(const std::filesystem::path& file, const std::vector<std::string>& overrides,

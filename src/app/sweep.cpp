@@ -315,9 +315,10 @@ std::filesystem::path calibrate_once(const Scenario& base, const std::filesystem
   sim::SimulatedRobot robot(world);
   robot.reset(base.initial_q_rad);
   robot.ft_bias();
+  const task::CalibrationTaskConfig calibration = planned_calibration(base, model);
   if (!quiet)
-    std::cerr << "hfpc sweep: calibrating the F/T payload once (" << base.calibration.poses_rad.size() << " poses)\n";
-  const SimCalibrationResult cal = calibrate_in_simulation(robot, model, base.calibration, true);
+    std::cerr << "hfpc sweep: calibrating the F/T payload once (" << calibration.poses_rad.size() << " poses)\n";
+  const SimCalibrationResult cal = calibrate_in_simulation(robot, model, calibration, true);
   io::write_calibration_files(dir,
                               to_record(cal.identification, "sweep calibration, seed " + std::to_string(world.seed)));
   return dir / "calibration.yaml";

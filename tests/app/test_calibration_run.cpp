@@ -54,7 +54,7 @@ std::vector<SeedResult> calibrate_over_seeds(const std::vector<std::string>& ove
     sim::SimulatedRobot robot(scenario.world);
     robot.reset(scenario.initial_q_rad);
     robot.ft_bias();  // as hfpc run: bias with the hand still and free at the start
-    const SimCalibrationResult cal = calibrate_in_simulation(robot, model, scenario.calibration, true);
+    const SimCalibrationResult cal = calibrate_in_simulation(robot, model, planned_calibration(scenario, model), true);
     const sensing::PayloadParameters truth = true_hand(robot);
     const sensing::PayloadParameters& found = cal.identification.params;
     results.push_back({std::abs(found.mass_kg - truth.mass_kg) / truth.mass_kg, (found.com_m - truth.com_m).norm(),

@@ -31,7 +31,7 @@ struct FaultCase {
 nlohmann::json run_ruler(const std::string& name, std::vector<std::string> overrides) {
   overrides.push_back("calibration.poses=12");  // a shorter calibration keeps the suite fast
   // Each fault alone, on the perfect twin: the relaxed bounds then measure the fault and the supervisor, not the
-  // realistic plant's friction (whose +-1.1 N in this drag is reported in the README and tested in
+  // realistic plant's friction (whose +-1 N in this drag is reported in the README and tested in
   // test_scenarios.cpp).
   overrides.push_back("world.plant.profile=ideal");
   RunOptions options;
