@@ -8,15 +8,33 @@ max_duration_s: 60.0              # safety stop after this long in the task (s)
 
 calibration:
   file: ""                        # calibration.yaml from `hfpc calibrate`; "" calibrates first (report 4.3)
-  poses: 60                       # still poses of the built-in set (3..60)
-  samples_per_pose: 100           # raw readings averaged per pose
-  settle_s: 0.6                   # wait before sampling each pose (s)
+  pose_set: optimal               # optimal: D-optimal poses for information | report60: the report's 60-pose set
+  poses: 8                        # poses of that set (3..60; report60: its first N)
+  samples_per_pose: 50            # raw readings averaged per pose
+  joint_speed_fraction: 0.6       # peak speed of each joint move, share of the velocity limit (0.05..0.8)
+  settle_speed_rad_s: 0.05        # still: every joint's estimated speed below this (rad/s)...
+  settle_hold_s: 0.15             # ...for this long after the move, then sample (s)
+  settle_max_s: 1.0               # sample anyway this long after the move (s, >= settle_hold_s)
 
 world:
   physics_timestep_s: 0.0005      # MuJoCo step (s): 0.5 ms keeps the light objects' contacts quiet (README)
   control_period_s: 0.003         # FRI cycle (s), the report's 3 ms
-  encoder_resolution_rad: 1.0e-6  # joint position quantum (rad)
   seed: 1                         # sensor noise seed
+  plant:                          # the arm behind FRI as a real LWR4+ (docs/sim.md: sources of every value)
+    profile: realistic            # realistic | ideal (every effect below and the F/T timing off: a perfect twin)
+    inertials: identified         # identified (models/lwr4plus_identified.urdf) | urdf (the controller's own)
+    joint_coulomb_Nm: [0.5, 0.5, 0.4, 0.4, 0.3, 0.2, 0.2]  # residual Coulomb friction after the KRC's (Nm)
+    joint_viscous_Nms_per_rad: [0.3, 0.3, 0.3, 0.3, 0.3, 0.3, 0.3]  # residual viscous friction (Nm s/rad)
+    stiction_factor: 1.2          # break-away torque at rest / Coulomb
+    stiction_velocity_rad_s: 0.01 # below this joint speed the friction blends to break-away (rad/s)
+    krc_payload_error_kg: 0.065   # the hand is this much heavier than the KRC's load data (kg)
+    command_delay_cycles: 1       # the command answering measurement k acts from cycle k + this
+    torque_time_constant_s: 0.001 # joint-torque loop, first-order lag (s)
+    timestamp_jitter_s: 0.0001    # uniform time stamp jitter (s)
+    lost_datagram_probability: 0.001  # the robot keeps the last command
+    joint_position_resolution_rad: 1.0e-5  # q_msr quantum (rad)
+    joint_torque_noise_sigma_Nm: 0.05  # measured joint torque noise (Nm)
+    joint_torque_offset_Nm: 0.1   # measured joint torque offset, alternating sign by joint (Nm)
   contact:                        # MuJoCo soft-contact parameters of every geom (sim/world_config.hpp)
     timeconst_s: 0.002            # solref time constant (s), >= 2 physics steps
     dampratio: 1.0                # solref damping ratio
@@ -27,7 +45,7 @@ world:
     edge_x_ws_m: -0.25            # the straight far edge, x in {ws} (m)
     friction: 0.4                 # table friction coefficient (object-table uses the larger of the two)
   hand:
-    pad_stiffness_N_m: 1500.0     # soft palm pad stiffness (N/m), FACTS.md section 4
+    pad_stiffness_N_m: 1500.0     # soft palm pad stiffness (N/m), report §4.3.1 / authors' ROS package
     pad_damping_N_s_m: 6.0        # pad damping (N s/m)
     pad_mass_kg: 0.002            # pad mass, part of the hand's (kg): a thin rubber layer
     friction: 1.0                 # palm rubber friction
@@ -42,11 +60,13 @@ world:
     thickness_m: 0.003            # (m)
     friction: 0.4                 # ruler friction coefficient
   sensor:
-    force_noise_sigma_N: [0.02, 0.02, 0.05]           # raw-sample noise, Fx Fy Fz (N), FACTS.md section 7
+    force_noise_sigma_N: [0.02, 0.02, 0.05]           # raw-sample noise, Fx Fy Fz (N), ATI Mini45 lab measurements
     torque_noise_sigma_Nm: [0.0005, 0.0005, 0.0003]   # raw-sample noise, Tx Ty Tz (Nm)
     filter_cutoff_Hz: 8.0         # built-in low-pass (Hz), report 6.1.1; 0 disables
     quantise: false               # quantise to the SI-145-5 resolution (hides errors below 0.03 N)
-    force_drift_N_per_sqrt_s: 0.0 # zero drift, random walk (N/sqrt(s))
+    force_drift_N_per_sqrt_s: 0.007  # zero drift, random walk (N/sqrt(s)); Mini45: 0.17 N in 10 min
+    sample_rate_Hz: 500.0         # Net F/T stream as received, held between samples (Hz)
+    latency_s: 0.001              # transport latency of each sample (s)
   faults:                         # injected faults (issue 7), all off here; times count from the task start
     ft_dropout_start_s: -1.0      # F/T dropout start (s); < 0: off
     ft_dropout_duration_s: 0.05   # (s)
@@ -78,6 +98,7 @@ task:
     ramp_s: 0.3                   # cubic ramp to it (s)
     detect_N: 0.5                 # compensated force that counts as contact (N)
     timeout_s: 5.0                # no contact by then: safe stop (s)
+    integral_limit_m_s2: 0.8      # force-integral clamp until contact (m/s^2): pushes through model error
     settle_s: 1.0                 # hold after contact (s)
   drag:
     force_N: 3.0                  # pressing force while dragging (N)
@@ -95,11 +116,16 @@ task:
 
 controller:
   impedance:                      # position/attitude laws of eq. 8, per DoF x y z psi theta phi (the report's ratios)
-    stiffness: [450, 450, 450, 450, 450, 450]   # K (1/s^2), FACTS.md section 5
+    stiffness: [450, 450, 450, 450, 450, 450]   # K (1/s^2), authors' ROS package
     damping: [30, 30, 30, 30, 30, 30]           # B (1/s)
-  force:                          # z force law of eq. 8: a_z = -B_f zdot + K_f (F_des - F)
-    K_f: 2.5                      # (1/kg); the report's 2.5 / 45 limit-cycles on a 1500 N/m pad (README)
-    B_f: 85.0                     # (1/s)
+  force:                          # --controller hybrid: a_z = -B_f zdot + K_f (F_des - F) + a_I (docs/control.md)
+    K_f: 1.0                      # (1/kg); chosen with the loop model, margins over 300..10000 N/m (README)
+    B_f: 30.0                     # (1/s)
+    K_i: 3.0                      # a_I = K_i * integral of (F_des - F) dt, from contact on (1/(kg s))
+    integral_limit_m_s2: 2.0      # anti-windup clamp on |a_I| (m/s^2): about 2.4 N at Lambda_z = 1.2 kg
+  report:                         # --controller report: eq. 8 exactly with the report's ruler gains (6.2-6.4)
+    K_f: 2.5                      # (1/kg)
+    B_f: 45.0                     # (1/s)
   force_feedback_xy: false        # -F term of eq. 8 in the x/y laws (README: off, as in the authors' final code)
   internal_motion:                # null-space command of section 3.2.1
     k_p_z: 500.0                  # link-4 height stiffness (N/m)
