@@ -83,6 +83,8 @@ std::string gnuplot_script(const std::filesystem::path& csv_path, const FigureSp
      << "set rmargin at screen 0.76\n"  // same plot width on every panel whatever the legend widths
      << "set multiplot layout " << std::max<std::size_t>(1, spec.panels.size()) << ",1 title " << quoted(spec.title)
      << "\n";
+  // One time axis for every panel, so that the phase bands line up.
+  if (!spec.shaded.empty()) gp << "set xrange [" << spec.shaded.front().t0_s << ":" << spec.shaded.back().t1_s << "]\n";
   for (std::size_t p = 0; p < spec.panels.size(); ++p) {
     const PlotPanel& panel = spec.panels[p];
     const std::size_t x = column_number(header, panel.x_column, csv_path);
@@ -107,7 +109,9 @@ std::string gnuplot_script(const std::filesystem::path& csv_path, const FigureSp
       gp << (s > 0 ? ", \\\n     " : "") << quoted(csv_path.string()) << " using " << x << ":" << y
          << " with lines linewidth 1.5 title " << quoted(series.title.empty() ? series.column : series.title);
     }
-    gp << "\n";
+    // A zero line: a reference, and valid points for a panel whose data has none (e.g. no force error before an
+    // early safe stop), which gnuplot would otherwise refuse to scale.
+    gp << ", \\\n     0 with lines dashtype 2 linecolor rgb 'gray' notitle\n";
   }
   gp << "unset multiplot\nset output\n";
   return gp.str();
