@@ -66,8 +66,6 @@ void FaultConfig::validate(double control_period_s) const {
 FaultInjector::FaultInjector(const FaultConfig& config, double control_period_s)
     : config_(config), control_period_s_(control_period_s) {}
 
-double FaultInjector::uniform(std::mt19937_64& rng) { return static_cast<double>(rng() >> 11) * 0x1.0p-53; }
-
 void FaultInjector::reset(std::uint64_t seed, const Wrench& ft_clean_s) {
   spike_rng_.seed(stream_seed(seed, 0));
   glitch_rng_.seed(stream_seed(seed, 1));
@@ -87,7 +85,7 @@ void FaultInjector::reset(std::uint64_t seed, const Wrench& ft_clean_s) {
 
 bool FaultInjector::skip_command() {
   events_.command_skipped =
-      active_ && config_.skip_cycle_probability > 0.0 && uniform(skip_rng_) < config_.skip_cycle_probability;
+      active_ && config_.skip_cycle_probability > 0.0 && uniform01(skip_rng_) < config_.skip_cycle_probability;
   if (events_.command_skipped) ++events_.skipped_count;
   return events_.command_skipped;
 }
@@ -105,21 +103,22 @@ void FaultInjector::next_measurement(double t_s, const Wrench& ft_clean_s) {
   // Single-sample spikes: never two in a row (two would be indistinguishable from a step at two samples).
   const bool previous_spike = events_.ft_spike;
   events_.ft_spike = config_.ft_spike_rate_Hz > 0.0 &&
-                     uniform(spike_rng_) < config_.ft_spike_rate_Hz * control_period_s_ && !previous_spike;
+                     uniform01(spike_rng_) < config_.ft_spike_rate_Hz * control_period_s_ && !previous_spike;
   if (events_.ft_spike) {
-    const int axis = std::min(2, static_cast<int>(3.0 * uniform(spike_rng_)));
-    spike_s_[axis] = uniform(spike_rng_) < 0.5 ? -config_.ft_spike_force_N : config_.ft_spike_force_N;
+    const int axis = std::min(2, static_cast<int>(3.0 * uniform01(spike_rng_)));
+    spike_s_[axis] = uniform01(spike_rng_) < 0.5 ? -config_.ft_spike_force_N : config_.ft_spike_force_N;
     ++events_.spike_count;
   }
   const bool previous_glitch = events_.encoder_glitch_joint >= 0;
   events_.encoder_glitch_joint = -1;
   if (config_.encoder_glitch_rate_Hz > 0.0 &&
-      uniform(glitch_rng_) < config_.encoder_glitch_rate_Hz * control_period_s_ && !previous_glitch) {
-    events_.encoder_glitch_joint = std::min(kNumJoints - 1, static_cast<int>(kNumJoints * uniform(glitch_rng_)));
-    glitch_rad_ = uniform(glitch_rng_) < 0.5 ? -config_.encoder_glitch_rad : config_.encoder_glitch_rad;
+      uniform01(glitch_rng_) < config_.encoder_glitch_rate_Hz * control_period_s_ && !previous_glitch) {
+    events_.encoder_glitch_joint = std::min(kNumJoints - 1, static_cast<int>(kNumJoints * uniform01(glitch_rng_)));
+    glitch_rad_ = uniform01(glitch_rng_) < 0.5 ? -config_.encoder_glitch_rad : config_.encoder_glitch_rad;
     ++events_.glitch_count;
   }
-  jitter_s_ = config_.timestamp_jitter_s > 0.0 ? config_.timestamp_jitter_s * (2.0 * uniform(jitter_rng_) - 1.0) : 0.0;
+  jitter_s_ =
+      config_.timestamp_jitter_s > 0.0 ? config_.timestamp_jitter_s * (2.0 * uniform01(jitter_rng_) - 1.0) : 0.0;
   events_.ft_dropout = in_dropout(t_s_);
   if (!events_.ft_dropout) held_reading_s_ = faulty_reading(ft_clean_s);
 }

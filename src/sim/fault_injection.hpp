@@ -15,6 +15,9 @@
 
 namespace hfpc::sim {
 
+/// Uniform in [0, 1) from 53 random bits (the same on every platform): every random draw of the simulated robot.
+inline double uniform01(std::mt19937_64& rng) { return static_cast<double>(rng() >> 11) * 0x1.0p-53; }
+
 /// What the F/T reading shows during a dropout: the last reading repeated bit for bit, or NaN.
 enum class FtDropoutMode { stale, nan };
 
@@ -104,8 +107,6 @@ class FaultInjector {
   const FaultConfig& config() const { return config_; }
 
  private:
-  /// Uniform in [0, 1) from 53 random bits (the same on every platform).
-  static double uniform(std::mt19937_64& rng);
   bool in_dropout(double t_s) const;
   Vector3 drift_ramp_N(double t_s) const;
   Wrench faulty_reading(const Wrench& ft_clean_s) const;

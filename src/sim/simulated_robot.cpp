@@ -180,8 +180,6 @@ void SimulatedRobot::set_slip_friction(bool slipped) {
   }
 }
 
-double SimulatedRobot::uniform() { return static_cast<double>(plant_rng_() >> 11) * 0x1.0p-53; }
-
 void SimulatedRobot::update_friction() {
   if (!has_friction_) return;
   // Coulomb friction with stiction: break-away stiction_factor x Coulomb at rest, Coulomb above v_s.
@@ -222,7 +220,7 @@ void SimulatedRobot::step_cycle() {
   const PlantConfig& plant = config_.plant;
   // FRI transport: a lost datagram leaves the robot with the last command that arrived; what arrives now acts
   // command_delay_cycles later.
-  const bool lost = plant.lost_datagram_probability > 0.0 && uniform() < plant.lost_datagram_probability;
+  const bool lost = plant.lost_datagram_probability > 0.0 && uniform01(plant_rng_) < plant.lost_datagram_probability;
   if (!lost) last_arrived_Nm_ = tau_add_pending_Nm_;
   constexpr int kSlots = PlantConfig::kMaxCommandDelayCycles + 1;
   command_head_ = (command_head_ + 1) % kSlots;
@@ -232,7 +230,8 @@ void SimulatedRobot::step_cycle() {
   if (!faults_.skip_command()) tau_add_Nm_ = due;
   for (int k = 0; k < substeps_; ++k) physics_step();
   ++cycle_;
-  if (plant.timestamp_jitter_s > 0.0) time_stamp_jitter_s_ = plant.timestamp_jitter_s * (2.0 * uniform() - 1.0);
+  if (plant.timestamp_jitter_s > 0.0)
+    time_stamp_jitter_s_ = plant.timestamp_jitter_s * (2.0 * uniform01(plant_rng_) - 1.0);
   if (plant.joint_torque_noise_sigma_Nm > 0.0)
     for (int i = 0; i < kNumJoints; ++i)
       tau_msr_noise_Nm_[i] = plant.joint_torque_noise_sigma_Nm * plant_normal_(plant_rng_);

@@ -101,8 +101,6 @@ class SimulatedRobot {
   Wrench true_ft_reading_s() const;
   bool on_joint_limit() const;
 
-  /// Uniform in [0, 1) from 53 random bits.
-  double uniform();
   void update_friction();
 
   WorldConfig config_;
