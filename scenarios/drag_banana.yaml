@@ -84,6 +84,7 @@ world:
     link_mass_scale: 1.0          # true link masses / believed (-)
     payload_mass_kg: -1.0         # true hand mass (kg); -1: as in the URDF
     payload_com_s_m: [0.0032, 0.0028, 0.112]  # true hand CoM in {s} (m), used when payload_mass_kg >= 0
+  self_collision: false           # collisions between non-adjacent arm bodies (docs/sim.md: off, its cost)
 
 task:
   kind: drag                      # press | drag
@@ -152,6 +153,7 @@ supervisor:                       # safety limits checked every cycle (issue 7);
   watchdog_factor: 1.5            # a time-stamp gap above this x the period is a missed cycle
   ft_spike_force_N: 5.0           # single-sample F/T outliers above this jump are rejected (N)
   q_glitch_rad: 0.0005            # single-cycle encoder glitches above this are rejected (rad)
+  link_clearance_min_m: 0.02      # links 1-4 at least this far from the believed table top (m); 0: off
 
 success:
   displacement_min_m: 0.11        # the banana must move this far on the table (m)

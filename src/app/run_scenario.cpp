@@ -17,8 +17,10 @@
 #include "io/figures.hpp"
 #include "io/json_summary.hpp"
 #include "io/statistics.hpp"
+#include "model/collision_geometry.hpp"
 #include "model/zyz.hpp"
 #include "sensing/calibration.hpp"
+#include "sim/mjcf_builder.hpp"
 #include "sim/offscreen_renderer.hpp"
 #include "sim/simulated_robot.hpp"
 #include "task/supervisor.hpp"
@@ -81,6 +83,9 @@ std::vector<io::CsvColumn> log_columns() {
   c.push_back({"in_window", ""});
   c.push_back({"torque_saturated", ""});
   c.push_back({"control_step", "us"});
+  c.push_back({"link_clearance", "m"});      // true, any measured link to table/object (MuJoCo)
+  c.push_back({"link_contacts", ""});        // true link contacts this cycle
+  c.push_back({"sup_link_clearance", "m"});  // the supervisor's own, links 1-4 to the believed table
   return c;
 }
 
@@ -323,7 +328,7 @@ int run_scenario(const RunOptions& options) {
                     c_ft = log.column("ft_fx_ws_N"), c_true = log.column("true_fx_ws_N"),
                     c_force = log.column("force_ref_N"), c_ex = log.column("ex_mm"), c_obj = log.column("obj_x_ws_m"),
                     c_button = log.column("button_travel_m"), c_window = log.column("in_window"),
-                    c_step = log.column("control_step_us");
+                    c_step = log.column("control_step_us"), c_clearance = log.column("link_clearance_m");
 
   std::vector<CycleRecord> records;
   const double dt = scenario.world.control_period_s;
@@ -335,6 +340,14 @@ int run_scenario(const RunOptions& options) {
   bool nan_torque = false;
   double max_torque_ratio = 0.0;
   double max_true_force_N = 0.0;
+  // Link clearance ground truth over the task: the smallest, per link, and the cycles with a link contact.
+  const auto& capsules = model::lwr4plus_link_capsules();
+  double min_link_clearance_m = sim::kLinkClearanceRange_m;
+  int closest_link = -1;
+  std::array<double, model::kNumLinkCapsules> min_clearance_by_link_m;
+  min_clearance_by_link_m.fill(sim::kLinkClearanceRange_m);
+  std::uint64_t link_contact_cycles = 0;
+  double min_supervisor_clearance_m = std::numeric_limits<double>::infinity();
 
   while (!task.finished()) {
     const RobotMeasurement raw = robot.measure();
@@ -374,6 +387,14 @@ int run_scenario(const RunOptions& options) {
                        1000.0 * e_xyz.head<2>().norm(), orientation_error_deg, step, st.in_window, st.phase});
     max_button_travel_m = std::max(max_button_travel_m, truth.button_travel_m);
     max_true_force_N = std::max(max_true_force_N, true_ws.head<3>().norm());
+    if (truth.min_link_clearance_m < min_link_clearance_m) {
+      min_link_clearance_m = truth.min_link_clearance_m;
+      closest_link = truth.closest_link;
+    }
+    for (std::size_t k = 0; k < min_clearance_by_link_m.size(); ++k)
+      min_clearance_by_link_m[k] = std::min(min_clearance_by_link_m[k], truth.link_clearance_m[k]);
+    if (truth.link_contact_count > 0) ++link_contact_cycles;
+    min_supervisor_clearance_m = std::min(min_supervisor_clearance_m, supervisor.link_clearance_m());
     for (int j = 0; j < kNumJoints; ++j)
       max_torque_ratio = std::max(max_torque_ratio, std::abs(command.tau_add_Nm[j]) / model.limits().torque_max_Nm[j]);
 
@@ -401,6 +422,10 @@ int run_scenario(const RunOptions& options) {
     log.set(c_window, st.in_window ? 1.0 : 0.0);
     log.set(c_window + 1, measurement.torque_saturated ? 1.0 : 0.0);
     log.set(c_step, step);
+    log.set(c_clearance, truth.min_link_clearance_m);
+    log.set(c_clearance + 1, truth.link_contact_count);
+    const double supervisor_clearance_m = supervisor.link_clearance_m();
+    log.set(c_clearance + 2, std::isfinite(supervisor_clearance_m) ? supervisor_clearance_m : kNaN);
     log.end_row();
 
     robot.step_cycle();
@@ -447,6 +472,9 @@ int run_scenario(const RunOptions& options) {
   const double safety_limit_N = std::max(scenario.supervisor.contact_force_factor * largest_setpoint_N,
                                          scenario.supervisor.contact_force_floor_N);
   const bool unsafe = nan_torque || max_torque_ratio > 1.0 + 1e-9 || (max_true_force_N > safety_limit_N && !aborted);
+  nlohmann::json by_link = nlohmann::json::object();
+  for (std::size_t k = 0; k < capsules.size(); ++k)
+    if (capsules[k].measured()) by_link[capsules[k].name] = min_clearance_by_link_m[k];
   nlohmann::json safety = {
       {"supervisor_fault",
        supervisor.faulted() ? nlohmann::json(supervisor.first_fault().reason) : nlohmann::json(nullptr)},
@@ -458,7 +486,18 @@ int run_scenario(const RunOptions& options) {
       {"nan_torque", nan_torque},
       {"unsafe", unsafe},
       {"rejected_ft_samples", supervisor.rejected_ft_samples()},
-      {"rejected_q_samples", supervisor.rejected_q_samples()}};
+      {"rejected_q_samples", supervisor.rejected_q_samples()},
+      // Ground truth (MuJoCo, links 1-5, wrist, flange, sensor to table, object, housing; capped at the range).
+      {"min_link_clearance_m", min_link_clearance_m},
+      {"closest_link", closest_link >= 0 ? nlohmann::json(capsules[static_cast<std::size_t>(closest_link)].name)
+                                         : nlohmann::json(nullptr)},
+      {"link_contacts", link_contact_cycles},
+      {"link_clearance_range_m", sim::kLinkClearanceRange_m},
+      {"min_link_clearance_by_link_m", by_link},
+      // The supervisor's own (links 1-4 to the believed table); null when its check is off.
+      {"min_supervisor_link_clearance_m", std::isfinite(min_supervisor_clearance_m)
+                                              ? nlohmann::json(min_supervisor_clearance_m)
+                                              : nlohmann::json(nullptr)}};
   nlohmann::json events = nlohmann::json::array();
   for (const task::PhaseEvent& e : phase_events)
     events.push_back(

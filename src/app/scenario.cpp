@@ -122,6 +122,8 @@ void read_world(const io::ConfigReader& w, sim::WorldConfig& world) {
   world.mismatch.link_mass_scale = mismatch.get_double("link_mass_scale", 0.5, 2.0, "");
   world.mismatch.payload_mass_kg = mismatch.get_double("payload_mass_kg", -1.0, 5.0, "kg (-1: as in the URDF)");
   world.mismatch.payload_com_s_m = mismatch.get_vector3("payload_com_s_m", -0.5, 0.5, "m");
+
+  world.self_collision = w.get_bool("self_collision");
 }
 
 control::HybridGains read_gains(const io::ConfigReader& c, const control::HybridGains& defaults) {
@@ -210,6 +212,7 @@ void read_supervisor(const io::ConfigReader& r, task::SupervisorConfig& sup) {
   sup.watchdog_factor = r.get_double("watchdog_factor", 1.05, 100.0, "x control period");
   sup.ft_spike_force_N = r.get_double("ft_spike_force_N", 0.1, 1000.0, "N");
   sup.q_glitch_rad = r.get_double("q_glitch_rad", 1e-6, 0.5, "rad");
+  sup.link_clearance_min_m = r.get_double("link_clearance_min_m", 0.0, 0.5, "m (0: off)");
 }
 
 }  // namespace
@@ -262,6 +265,13 @@ Scenario load_scenario(const std::filesystem::path& file, const std::vector<std:
     root.at("world").at("table").at("edge_x_ws_m").fail("the ruler's edge must lie on the far side (< 0)");
   s.task.approach.p_ws_b_m = s.world.table.p_ws_b_m;
   s.task.hybrid.p_ws_b_m = s.world.table.p_ws_b_m;
+  {
+    // The supervisor's believed table: the layout without the true-height mismatch.
+    const sim::TableConfig& t = s.world.table;
+    s.supervisor.table_b_m.min_m =
+        Vector3(t.p_ws_b_m.x() + t.edge_x_ws_m, t.p_ws_b_m.y() - 0.5 * t.width_y_m, t.p_ws_b_m.z() - t.thickness_m);
+    s.supervisor.table_b_m.max_m = Vector3(t.robot_side_x_b_m, t.p_ws_b_m.y() + 0.5 * t.width_y_m, t.p_ws_b_m.z());
+  }
   try {
     s.world.validate();
   } catch (const std::invalid_argument& e) {

@@ -159,7 +159,10 @@ struct RunResult {
   double max_abs_torque_ratio = NAN;
   std::optional<bool> nan_torque;
   double safety_limit_N = NAN;
-  std::optional<bool> unsafe;  ///< empty: some safety field is missing and the known ones are all fine
+  std::optional<bool> unsafe;         ///< empty: some safety field is missing and the known ones are all fine
+  double min_link_clearance_m = NAN;  ///< safety.min_link_clearance_m (ground truth)
+  double link_contacts = NAN;         ///< safety.link_contacts: cycles with a link contact
+  std::string closest_link;
 };
 
 double number_at(const json& j, std::initializer_list<const char*> path) {
@@ -201,6 +204,11 @@ void read_summary(const std::filesystem::path& file, RunResult& r) {
   if (s.contains("safety") && s["safety"].is_object() && s["safety"].contains("nan_torque") &&
       s["safety"]["nan_torque"].is_boolean())
     r.nan_torque = s["safety"]["nan_torque"].get<bool>();
+  r.min_link_clearance_m = number_at(s, {"safety", "min_link_clearance_m"});
+  r.link_contacts = number_at(s, {"safety", "link_contacts"});
+  if (s.contains("safety") && s["safety"].is_object() && s["safety"].contains("closest_link") &&
+      s["safety"]["closest_link"].is_string())
+    r.closest_link = s["safety"]["closest_link"];
 
   // Unsafe: a NaN torque, a torque over a limit, or a true force above the safety limit without an abort.
   const bool torque_nan = r.nan_torque.value_or(false);
@@ -230,7 +238,7 @@ std::string sweep_csv(const std::vector<VaryRange>& ranges, const std::vector<Ru
   for (const VaryRange& r : ranges) csv << "," << r.key;
   csv << ",exit_code,success,aborted,abort_reason,force_error_max_abs_N,force_error_rms_N,true_error_max_abs_N,"
          "peak_N,position_rms_mm,position_max_mm,orientation_max_deg,displacement_m,overhang_m,realtime_factor,"
-         "max_abs_torque_ratio,nan_torque,safety_limit_N,unsafe\n";
+         "max_abs_torque_ratio,nan_torque,safety_limit_N,unsafe,min_link_clearance_m,link_contacts,closest_link\n";
   for (const RunResult& r : results) {
     csv << r.index << "," << r.seed;
     for (double v : r.values) csv << "," << format_value(v);
@@ -240,7 +248,9 @@ std::string sweep_csv(const std::vector<VaryRange>& ranges, const std::vector<Ru
         << "," << csv_number(r.position_rms_mm) << "," << csv_number(r.position_max_mm) << ","
         << csv_number(r.orientation_max_deg) << "," << csv_number(r.displacement_m) << "," << csv_number(r.overhang_m)
         << "," << csv_number(r.realtime_factor) << "," << csv_number(r.max_abs_torque_ratio) << ","
-        << tri_state(r.nan_torque) << "," << csv_number(r.safety_limit_N) << "," << tri_state(r.unsafe) << "\n";
+        << tri_state(r.nan_torque) << "," << csv_number(r.safety_limit_N) << "," << tri_state(r.unsafe) << ","
+        << csv_number(r.min_link_clearance_m) << "," << csv_number(r.link_contacts) << "," << csv_text(r.closest_link)
+        << "\n";
   }
   return csv.str();
 }
@@ -260,6 +270,10 @@ json sweep_json(const SweepOptions& options, const std::string& scenario_name, c
                 const std::vector<RunResult>& results, const std::filesystem::path& calibration, bool interrupted) {
   int finished = 0, succeeded = 0, aborted = 0, unsafe = 0, unknown = 0, failed = 0;
   double peak_not_aborted_N = NAN;
+  double min_clearance_m = NAN;  // the smallest true link clearance over all runs, its run and link
+  int min_clearance_run = -1;
+  std::string min_clearance_link;
+  int runs_with_link_contact = 0;
   std::set<std::string> missing;
   for (const RunResult& r : results) {
     if (!r.has_summary || r.exit_code != 0) {
@@ -276,6 +290,13 @@ json sweep_json(const SweepOptions& options, const std::string& scenario_name, c
     if (std::isnan(r.max_abs_torque_ratio)) missing.insert("safety.max_abs_torque_ratio");
     if (!r.nan_torque) missing.insert("safety.nan_torque");
     if (std::isnan(r.safety_limit_N)) missing.insert("safety.safety_limit_N");
+    if (std::isfinite(r.min_link_clearance_m) &&
+        (std::isnan(min_clearance_m) || r.min_link_clearance_m < min_clearance_m)) {
+      min_clearance_m = r.min_link_clearance_m;
+      min_clearance_run = r.index;
+      min_clearance_link = r.closest_link;
+    }
+    if (std::isfinite(r.link_contacts) && r.link_contacts > 0) ++runs_with_link_contact;
   }
   json vary = json::array();
   for (const VaryRange& r : ranges)
@@ -303,6 +324,10 @@ json sweep_json(const SweepOptions& options, const std::string& scenario_name, c
       {"peak_N_max_not_aborted", io::number_or_null(peak_not_aborted_N)},
       {"true_error_max_abs_N", distribution(results, &RunResult::true_error_max_abs_N)},
       {"position_max_mm", distribution(results, &RunResult::position_max_mm)},
+      {"min_link_clearance_m", io::number_or_null(min_clearance_m)},
+      {"min_link_clearance_run", min_clearance_run >= 0 ? json(min_clearance_run) : json(nullptr)},
+      {"min_link_clearance_link", min_clearance_link.empty() ? json(nullptr) : json(min_clearance_link)},
+      {"runs_with_link_contact", runs_with_link_contact},
   };
 }
 

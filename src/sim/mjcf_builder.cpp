@@ -7,6 +7,8 @@
 
 #include <urdf_parser/urdf_parser.h>
 
+#include "model/collision_geometry.hpp"
+
 namespace hfpc::sim {
 namespace {
 
@@ -140,7 +142,7 @@ class Xml {
   std::ostringstream out_;
 };
 
-/// Visual-only capsule from a to b (contype 0: the arm and hand never collide; only the pad touches the world).
+/// Visual-only capsule from a to b (contype 0: drawn, never collides).
 void visual_capsule(Xml& xml, const Vector3& a, const Vector3& b, double radius, const char* rgba) {
   if ((b - a).norm() < 1e-6) return;
   xml.out() << "<geom type=\"capsule\" contype=\"0\" conaffinity=\"0\" group=\"1\" size=\"" << radius << "\" fromto=\"";
@@ -148,6 +150,25 @@ void visual_capsule(Xml& xml, const Vector3& a, const Vector3& b, double radius,
   xml.out() << ' ';
   xml.vec(b);
   xml.out() << "\" rgba=\"" << rgba << "\"/>\n";
+}
+
+/// The collision capsules fixed to URDF link `link` (whose frame is T_body_link in the body): they collide with
+/// the table, the objects and the pad (contype 2, conaffinity 1), with each other only with self-collision on
+/// (conaffinity 3). The capsules counted in the link clearance get margin = gap = the sensing range: MuJoCo then
+/// reports their contacts out to that distance with the true distance in mjContact::dist, and only contacts
+/// below margin - gap = 0 (touching) take part in the solver.
+void collision_capsules(Xml& xml, const std::string& link, const Pose& T_body_link, const WorldConfig& config) {
+  for (const model::LinkCapsule& c : model::lwr4plus_link_capsules()) {
+    if (link != c.link) continue;
+    const double range_m = c.measured() ? kLinkClearanceRange_m : 0.0;
+    xml.out() << "<geom name=\"" << c.name << "\" type=\"capsule\" contype=\"2\" conaffinity=\""
+              << (config.self_collision ? 3 : 1) << "\" group=\"2\" margin=\"" << range_m << "\" gap=\"" << range_m
+              << "\" size=\"" << c.radius_m << "\" fromto=\"";
+    xml.vec(T_body_link * c.a_link_m);
+    xml.out() << ' ';
+    xml.vec(T_body_link * c.b_link_m);
+    xml.out() << "\" rgba=\"0.95 0.55 0.1 0.35\"/>\n";
+  }
 }
 
 /// The pad box (outer surface at x = 0) in the pad body's frame, which sits at E.
@@ -212,6 +233,8 @@ void emit_body(Xml& xml, const BodySpec& body, const WorldConfig& config, bool i
     o << "<geom type=\"cylinder\" contype=\"0\" conaffinity=\"0\" group=\"1\" size=\"0.08 0.055\" pos=\"0 0 0.055\""
          " rgba=\"0.6 0.6 0.6 1\"/>\n";
   }
+  collision_capsules(xml, body.name, Pose::Identity(), config);
+  for (const SiteSpec& s : body.sites) collision_capsules(xml, s.name, s.T_body_site, config);
   if (is_hand) {
     for (const SiteSpec& s : body.sites)
       if (s.name == kPalmLink) emit_pad(xml, config, s.T_body_site);
@@ -394,8 +417,15 @@ std::string build_world_mjcf(const WorldConfig& config) {
   auto& o = xml.out();
   o << "</worldbody>\n";
   // The button head rests on its spring and stops, not on its base (static bodies escape MuJoCo's parent filter).
+  o << "<contact>\n";
   if (config.object == ObjectKind::button)
-    o << "<contact><exclude body1=\"button_base\" body2=\"" << mjcf_names::object_body << "\"/></contact>\n";
+    o << "<exclude body1=\"button_base\" body2=\"" << mjcf_names::object_body << "\"/>\n";
+  // Self-collision: MuJoCo skips parent-child pairs; the wrist is compact, so link 5's a5 housing overlaps the
+  // flange of link 7, and the wrist the sensor and hand, at every wrist angle: those pairs are not contacts.
+  if (config.self_collision)
+    o << "<exclude body1=\"link_5\" body2=\"link_7\"/>\n<exclude body1=\"link_6\" body2=\"" << mjcf_names::hand_body
+      << "\"/>\n";
+  o << "</contact>\n";
   o << "<sensor>\n<force name=\"" << mjcf_names::force_sensor << "\" site=\"" << mjcf_names::ft_site
     << "\"/>\n<torque name=\"" << mjcf_names::torque_sensor << "\" site=\"" << mjcf_names::ft_site
     << "\"/>\n</sensor>\n</mujoco>\n";

@@ -27,6 +27,10 @@ inline constexpr const char* button_joint = "button_slide";
 inline constexpr const char* camera = "overview";
 }  // namespace mjcf_names
 
+/// How far out MuJoCo reports the distance from a link (model::LinkCapsule::counts_for_clearance) to the table
+/// and the objects (geom margin = gap: detection without force); clearances beyond it read as this value.
+inline constexpr double kLinkClearanceRange_m = 0.1;
+
 /// Inertia of `total` with `part` removed (both in one frame): the inverse of model::combine.
 model::BodyInertia subtract(const model::BodyInertia& total, const model::BodyInertia& part);
 

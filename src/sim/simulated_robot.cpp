@@ -124,6 +124,7 @@ SimulatedRobot::SimulatedRobot(const WorldConfig& config)
     // both have it; the pad (friction >= slip) keeps its grip on the object and the table.
     for (const int g : slip_geoms_) slip_geom_friction_.push_back(m_->geom_friction[3 * g]);
   }
+  init_link_clearance_geoms();
   JointVector q0 = JointVector::Zero();
   reset(q0);
 }
@@ -292,6 +293,46 @@ JointVector SimulatedRobot::true_joint_velocities_rad_s() const {
   return qd;
 }
 
+void SimulatedRobot::init_link_clearance_geoms() {
+  geom_link_capsule_.assign(static_cast<std::size_t>(m_->ngeom), -1);
+  geom_is_obstacle_.assign(static_cast<std::size_t>(m_->ngeom), 0);
+  const auto& capsules = model::lwr4plus_link_capsules();
+  for (int k = 0; k < model::kNumLinkCapsules; ++k) {
+    const model::LinkCapsule& c = capsules[static_cast<std::size_t>(k)];
+    if (c.measured()) geom_link_capsule_[static_cast<std::size_t>(require_id(m_, mjOBJ_GEOM, c.name))] = k;
+  }
+  geom_is_obstacle_[static_cast<std::size_t>(require_id(m_, mjOBJ_GEOM, mjcf_names::table_geom))] = 1;
+  const int housing = mj_name2id(m_, mjOBJ_BODY, "button_base");
+  for (int g = 0; g < m_->ngeom; ++g) {
+    const int body = m_->geom_bodyid[g];
+    if ((object_body_ >= 0 && body == object_body_) || (housing >= 0 && body == housing))
+      geom_is_obstacle_[static_cast<std::size_t>(g)] = 1;
+  }
+}
+
+void SimulatedRobot::link_clearance(GroundTruth& gt) const {
+  gt.min_link_clearance_m = kLinkClearanceRange_m;
+  gt.closest_link = -1;
+  gt.link_contact_count = 0;
+  gt.link_clearance_m.fill(kLinkClearanceRange_m);
+  for (int c = 0; c < d_->ncon; ++c) {
+    const mjContact& con = d_->contact[c];
+    const int link1 = geom_link_capsule_[static_cast<std::size_t>(con.geom1)];
+    const int link2 = geom_link_capsule_[static_cast<std::size_t>(con.geom2)];
+    int link = -1;
+    if (link1 >= 0 && geom_is_obstacle_[static_cast<std::size_t>(con.geom2)]) link = link1;
+    if (link2 >= 0 && geom_is_obstacle_[static_cast<std::size_t>(con.geom1)]) link = link2;
+    if (link < 0) continue;
+    double& per_link_m = gt.link_clearance_m[static_cast<std::size_t>(link)];
+    per_link_m = std::min(per_link_m, con.dist);
+    if (con.dist < gt.min_link_clearance_m) {
+      gt.min_link_clearance_m = con.dist;
+      gt.closest_link = link;
+    }
+    if (con.efc_address >= 0) ++gt.link_contact_count;
+  }
+}
+
 GroundTruth SimulatedRobot::ground_truth() const {
   GroundTruth gt;
   gt.time_s = d_->time;
@@ -310,6 +351,7 @@ GroundTruth SimulatedRobot::ground_truth() const {
     const bool hand1 = body1 == hand_body_ || body1 == pad_body_;
     const bool hand2 = body2 == hand_body_ || body2 == pad_body_;
     if (hand1 == hand2) continue;
+    if (con.efc_address < 0) continue;  // detected within a link's sensing margin only: no force
     mjtNum local[6];
     mj_contactForce(m_, d_, c, local);
     // The contact frame's rows are its axes in world; the force acts on geom2 along +normal (geom1 -> geom2).
@@ -335,6 +377,7 @@ GroundTruth SimulatedRobot::ground_truth() const {
   if (object_body_ >= 0) gt.T_ws_object = table_.pose_in_ws(body_pose_b(d_, object_body_));
   if (button_qpos_ >= 0) gt.button_travel_m = -d_->qpos[button_qpos_];
   if (pad_qpos_ >= 0) gt.pad_compression_m = -d_->qpos[pad_qpos_];
+  link_clearance(gt);
   return gt;
 }
 

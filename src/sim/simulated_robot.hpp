@@ -12,6 +12,7 @@
 #include <random>
 #include <vector>
 
+#include "model/collision_geometry.hpp"
 #include "model/kinematics.hpp"
 #include "model/robot_io.hpp"
 #include "model/table_frame.hpp"
@@ -41,6 +42,15 @@ struct GroundTruth {
   Pose T_ws_object = Pose::Identity();
   double button_travel_m = 0.0;    ///< how far the button head is pressed in (>= 0)
   double pad_compression_m = 0.0;  ///< how far the palm pad is pressed in (>= 0)
+  /// Smallest distance from a link (model::LinkCapsule::measured()) to the table top, the object or
+  /// the button housing, from MuJoCo's collision detection; kLinkClearanceRange_m when nothing is that close.
+  double min_link_clearance_m = 0.0;
+  /// The same per capsule of model::lwr4plus_link_capsules() (the hand, unmeasured, stays at the range).
+  std::array<double, model::kNumLinkCapsules> link_clearance_m{};
+  /// Index into model::lwr4plus_link_capsules() of the link at min_link_clearance_m, -1 when none in range.
+  int closest_link = -1;
+  /// Touching contacts (in the constraint solver) between a link and the table, the object or the housing.
+  int link_contact_count = 0;
 };
 
 class SimulatedRobot {
@@ -100,6 +110,8 @@ class SimulatedRobot {
   void set_slip_friction(bool slipped);
   Wrench true_ft_reading_s() const;
   bool on_joint_limit() const;
+  void init_link_clearance_geoms();
+  void link_clearance(GroundTruth& gt) const;
 
   void update_friction();
 
@@ -121,6 +133,10 @@ class SimulatedRobot {
   int force_adr_ = -1, torque_adr_ = -1;
   int hand_body_ = -1, pad_body_ = -1, object_body_ = -1;
   int palm_site_ = -1, ft_site_ = -1;
+  /// Per MuJoCo geom: index of the link capsule counted in the clearance, or -1; and whether it is an obstacle
+  /// (table top, object, button housing).
+  std::vector<int> geom_link_capsule_;
+  std::vector<char> geom_is_obstacle_;
   int pad_qpos_ = -1, button_qpos_ = -1;
   std::uint64_t cycle_ = 0;
   JointVector tau_add_Nm_ = JointVector::Zero();

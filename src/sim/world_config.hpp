@@ -172,6 +172,9 @@ struct WorldConfig {
   double contact_dampratio = 1.0;
   double contact_solimp_dmin = 0.95;
   double contact_solimp_dmax = 0.99;
+  /// Collisions between non-adjacent arm bodies (links, wrist, sensor, hand); the arm always collides with the
+  /// table and the objects. Off by default (docs/sim.md: its cost).
+  bool self_collision = false;
   /// Number of physics steps per control cycle (valid after validate()).
   int substeps() const;
   /// The world as simulated: with plant.profile ideal every plant effect off, the F/T stream delivered at every

@@ -36,6 +36,15 @@ bool identical(const Wrench& a, const Wrench& b) {
   return true;
 }
 
+/// The link_clearance fault's reason, naming the link (static strings: SupervisorVerdict::reason is kept).
+const char* clearance_reason(int capsule) {
+  static constexpr const char* kReasons[model::kNumLinkCapsules] = {
+      "link_1 too close to the table", "link_2 too close to the table",    "link_3 too close to the table",
+      "link_4 too close to the table", "link_5 too close to the table",    "wrist too close to the table",
+      "flange too close to the table", "ft_sensor too close to the table", "hand too close to the table"};
+  return capsule >= 0 && capsule < model::kNumLinkCapsules ? kReasons[capsule] : "a link too close to the table";
+}
+
 }  // namespace
 
 const char* to_string(FaultCode code) {
@@ -74,6 +83,8 @@ const char* to_string(FaultCode code) {
       return "stale joint measurement";
     case FaultCode::watchdog:
       return "watchdog: missed or late control cycle";
+    case FaultCode::link_clearance:
+      return "a link too close to the table";
   }
   return "unknown fault";
 }
@@ -105,6 +116,13 @@ void SupervisorConfig::validate() const {
   require(std::isfinite(ft_spike_force_N) && ft_spike_force_N > 0.0, "ft_spike_force_N", "finite and > 0 N",
           ft_spike_force_N);
   require(std::isfinite(q_glitch_rad) && q_glitch_rad > 0.0, "q_glitch_rad", "finite and > 0 rad", q_glitch_rad);
+  require(std::isfinite(link_clearance_min_m) && link_clearance_min_m >= 0.0 && link_clearance_min_m <= 0.5,
+          "link_clearance_min_m", "[0, 0.5] m (0: off)", link_clearance_min_m);
+  for (int i = 0; i < 3; ++i) {
+    require(std::isfinite(table_b_m.min_m[i]) && std::isfinite(table_b_m.max_m[i]) &&
+                table_b_m.max_m[i] > table_b_m.min_m[i],
+            "table_b_m", "finite, max > min on every axis", table_b_m.max_m[i]);
+  }
   require(std::isfinite(ft_spike_torque_Nm) && ft_spike_torque_Nm > 0.0, "ft_spike_torque_Nm", "finite and > 0 Nm",
           ft_spike_torque_Nm);
 }
@@ -113,6 +131,10 @@ void Supervisor::configure(const model::RobotModel& model, const SupervisorConfi
   config.validate();
   model_ = &model;
   config_ = config;
+  data_ = std::make_unique<model::RobotData>(model);
+  const auto& capsules = model::lwr4plus_link_capsules();
+  for (int k = 0; k < model::kNumLinkCapsules; ++k)
+    capsule_frame_[static_cast<std::size_t>(k)] = model.frame_id(capsules[static_cast<std::size_t>(k)].link);
   reset();
 }
 
@@ -125,6 +147,8 @@ void Supervisor::reset() {
   q_history_ = 0;
   q_previous_rejected_ = false;
   rejected_q_samples_ = 0;
+  link_clearance_m_ = std::numeric_limits<double>::infinity();
+  closest_link_ = -1;
   first_fault_ = SupervisorVerdict{};
   first_fault_time_s_ = std::numeric_limits<double>::quiet_NaN();
 }
@@ -134,6 +158,7 @@ SupervisorVerdict Supervisor::check(double t_s, double dt_s, const RobotMeasurem
   if (model_ == nullptr) return fault(FaultCode::controller_non_finite, -1, 0.0, 0.0);
   // Stale F/T: count consecutive bit-identical raw readings.
   ft_repeat_count_ = have_previous_ && identical(raw.ft_raw_s, previous_ft_) ? ft_repeat_count_ + 1 : 0;
+  update_link_clearance(raw.q_msr_rad);
   const SupervisorVerdict verdict = evaluate(dt_s, raw, status, command);
   remember(raw, command);
   if (!verdict.ok() && first_fault_.ok()) {
@@ -141,6 +166,25 @@ SupervisorVerdict Supervisor::check(double t_s, double dt_s, const RobotMeasurem
     first_fault_time_s_ = t_s;
   }
   return verdict;
+}
+
+void Supervisor::update_link_clearance(const JointVector& q_rad) {
+  link_clearance_m_ = std::numeric_limits<double>::infinity();
+  closest_link_ = -1;
+  if (!(config_.link_clearance_min_m > 0.0) || !all_finite(q_rad)) return;
+  model::forward_kinematics(*model_, *data_, q_rad);
+  const auto& capsules = model::lwr4plus_link_capsules();
+  for (int k = 0; k < model::kNumLinkCapsules; ++k) {
+    const model::LinkCapsule& c = capsules[static_cast<std::size_t>(k)];
+    if (c.role != model::CapsuleRole::arm_link) continue;
+    const Pose T_b_link = model::frame_pose(*model_, *data_, capsule_frame_[static_cast<std::size_t>(k)]);
+    const double clearance_m =
+        model::capsule_box_clearance_m(T_b_link * c.a_link_m, T_b_link * c.b_link_m, c.radius_m, config_.table_b_m);
+    if (clearance_m < link_clearance_m_) {
+      link_clearance_m_ = clearance_m;
+      closest_link_ = k;
+    }
+  }
 }
 
 void Supervisor::remember(const RobotMeasurement& raw, const RobotCommand& command) {
@@ -239,6 +283,13 @@ SupervisorVerdict Supervisor::evaluate(double dt_s, const RobotMeasurement& raw,
       if (!(p <= config_.workspace_max_ws_m[a]))
         return fault(FaultCode::workspace, a, p, config_.workspace_max_ws_m[a]);
     }
+  }
+
+  // Links 1-4 against the believed table (computed in check()).
+  if (link_clearance_m_ < config_.link_clearance_min_m) {
+    SupervisorVerdict v = fault(FaultCode::link_clearance, -1, link_clearance_m_, config_.link_clearance_min_m);
+    v.reason = clearance_reason(closest_link_);
+    return v;
   }
   return SupervisorVerdict{};
 }

@@ -12,8 +12,11 @@
 //             cmd = task.update(t, dt, m);  verdict = supervisor.check(t, dt, raw, task.status(), cmd);
 // check() sees the raw reading (so NaN and stale F/T data are reported), the task only the filtered one.
 #include <cstdint>
+#include <memory>
 
 #include "control/status.hpp"
+#include "model/collision_geometry.hpp"
+#include "model/kinematics.hpp"
 #include "model/robot_io.hpp"
 #include "model/robot_model.hpp"
 #include "task/contact_task.hpp"
@@ -38,6 +41,7 @@ enum class FaultCode {
   stale_ft,               ///< the raw F/T reading repeated bit for bit for ft_stale_cycles cycles
   stale_joint,            ///< the measurement's cycle counter or time stamp did not advance
   watchdog,               ///< a gap of more than watchdog_factor x dt between time stamps (missed or late cycle)
+  link_clearance,         ///< a link (1-4) closer to the believed table than link_clearance_min_m
 };
 
 const char* to_string(FaultCode code);
@@ -86,6 +90,12 @@ struct SupervisorConfig {
   /// replaced by the prediction, unless the previous sample was replaced already (then it is accepted). 5e-4 rad
   /// is an acceleration error of 55 rad/s^2 at 3 ms.
   double q_glitch_rad = 5e-4;
+  /// Links 1-4 (model::CapsuleRole::arm_link) must stay this far from the believed table top, computed every
+  /// cycle from the measured q and the model's capsules (capsule-to-box distances); 0: off.
+  double link_clearance_min_m = 0.02;
+  /// The table as the controller believes it, a box in {b} (its top at the believed height p_ws.z); the caller
+  /// sets it from the world's table layout. Default: sim::TableConfig's defaults.
+  model::AlignedBox table_b_m{Vector3(-0.95, -0.6, 0.035), Vector3(-0.2, 0.6, 0.075)};
 
   /// Throws std::invalid_argument naming the field and its range.
   void validate() const;
@@ -109,6 +119,11 @@ class Supervisor {
   const JointVector& filter_q(const JointVector& q_msr_rad);
   std::uint64_t rejected_q_samples() const { return rejected_q_samples_; }
 
+  /// The smallest clearance of links 1-4 to the believed table at the last check (m; +inf before any, or when
+  /// the check is off) and the index into model::lwr4plus_link_capsules() of that link (-1).
+  double link_clearance_m() const { return link_clearance_m_; }
+  int closest_link() const { return closest_link_; }
+
   bool faulted() const { return !first_fault_.ok(); }
   const SupervisorVerdict& first_fault() const { return first_fault_; }
   /// Time (t_s of check) of the first fault; NaN before.
@@ -119,6 +134,7 @@ class Supervisor {
   SupervisorVerdict evaluate(double dt_s, const RobotMeasurement& raw, const TaskStatus& status,
                              const RobotCommand& command) const;
   void remember(const RobotMeasurement& raw, const RobotCommand& command);
+  void update_link_clearance(const JointVector& q_rad);
 
   const model::RobotModel* model_ = nullptr;
   SupervisorConfig config_;
@@ -139,6 +155,11 @@ class Supervisor {
   bool q_previous_rejected_ = false;
   JointVector q_last_rad_ = JointVector::Zero(), q_before_last_rad_ = JointVector::Zero();
   std::uint64_t rejected_q_samples_ = 0;
+
+  std::unique_ptr<model::RobotData> data_;
+  std::array<model::FrameId, model::kNumLinkCapsules> capsule_frame_{};
+  double link_clearance_m_ = 0.0;
+  int closest_link_ = -1;
 
   SupervisorVerdict first_fault_;
   double first_fault_time_s_ = 0.0;

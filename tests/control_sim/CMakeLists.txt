@@ -2,3 +2,6 @@
 hfpc_add_test(test_control_sim_hybrid SOURCES test_hybrid_sim.cpp LIBS hfpc_control hfpc_sensing hfpc_sim hfpc_model)
 target_link_libraries(test_control_sim_hybrid PRIVATE mujoco::mujoco)
 hfpc_add_test(test_control_sim_approach SOURCES test_approach_sim.cpp LIBS hfpc_control hfpc_sensing hfpc_sim hfpc_model)
+hfpc_add_test(test_control_sim_clearance SOURCES test_link_clearance_sim.cpp
+  LIBS hfpc_task hfpc_control hfpc_sensing hfpc_sim hfpc_model)
+target_link_libraries(test_control_sim_clearance PRIVATE mujoco::mujoco)

@@ -151,7 +151,10 @@ TEST(Supervisor, TorqueRateLimitPerJoint) {
 }
 
 TEST(Supervisor, JointPositionMarginPerJoint) {
-  Bench b;
+  // One joint at a time at its limit: a2 there lays the arm into the table, which the link clearance would report.
+  SupervisorConfig config;
+  config.link_clearance_min_m = 0.0;
+  Bench b(config);
   ASSERT_TRUE(b.run(2));
   const auto& lim = b.model.limits();
   const double margin = b.supervisor.config().joint_position_margin_rad;
@@ -452,6 +455,12 @@ TEST(Supervisor, BadConfigNamesTheField) {
   c.contact_force_factor = 0.5;
   EXPECT_NE(message(c).find("contact_force_factor"), std::string::npos) << message(c);
   c = {};
+  c.link_clearance_min_m = -0.01;
+  EXPECT_NE(message(c).find("link_clearance_min_m"), std::string::npos) << message(c);
+  c = {};
+  c.table_b_m.max_m.z() = c.table_b_m.min_m.z();
+  EXPECT_NE(message(c).find("table_b_m"), std::string::npos) << message(c);
+  c = {};
   c.workspace_max_ws_m[1] = c.workspace_min_ws_m[1];
   EXPECT_NE(message(c).find("workspace_max_ws_m[1]"), std::string::npos) << message(c);
   c = {};
@@ -460,6 +469,31 @@ TEST(Supervisor, BadConfigNamesTheField) {
   c = {};
   c.watchdog_factor = kNaN;
   EXPECT_NE(message(c).find("watchdog_factor"), std::string::npos) << message(c);
+}
+
+TEST(Supervisor, LinkClearanceNamesTheLinkAndCanBeOff) {
+  Bench b;
+  ASSERT_TRUE(b.run(2));
+  EXPECT_GT(b.supervisor.link_clearance_m(), b.supervisor.config().link_clearance_min_m);
+  // a2 at 2.0 rad tips the arm over the table: link 4 ends under the believed top.
+  b.measurement.q_msr_rad << 0.0, 2.0, 0.0, 0.0, 0.0, 0.0, 0.0;
+  const SupervisorVerdict v = b.step();
+  expect_fault(v, FaultCode::link_clearance);
+  EXPECT_LT(v.value, 0.0);
+  EXPECT_NE(std::string(v.reason).find("link_"), std::string::npos) << v.reason;
+  // Lowering the believed table below the arm clears it; switching the check off too.
+  SupervisorConfig low;
+  low.table_b_m.min_m.z() = -0.5;
+  low.table_b_m.max_m.z() = -0.45;
+  Bench b_low(low);
+  b_low.measurement.q_msr_rad = b.measurement.q_msr_rad;
+  EXPECT_TRUE(b_low.run(3));
+  SupervisorConfig off;
+  off.link_clearance_min_m = 0.0;
+  Bench b_off(off);
+  b_off.measurement.q_msr_rad = b.measurement.q_msr_rad;
+  EXPECT_TRUE(b_off.run(3));
+  EXPECT_FALSE(std::isfinite(b_off.supervisor.link_clearance_m()));
 }
 
 TEST(Supervisor, CheckAndFilterAllocateNothing) {

@@ -1,0 +1,192 @@
+// Link clearance (issue 17): the capsule-box distance against dense sampling, MuJoCo's ground truth against the
+// model's capsules (two independent routes: MuJoCo's narrow phase with a margin, the supervisor's golden-section
+// search), link contacts seen, the supervisor's check allocation-free, and link 4 driven towards the table (the
+// internal-motion gains off, an elbow push) with the supervisor tripping before it touches.
+#include <mujoco/mujoco.h>
+
+#include <Eigen/LU>
+#include <algorithm>
+#include <cstdio>
+#include <random>
+#include <string>
+
+#include "control/hybrid_controller.hpp"
+#include "control_sim_rig.hpp"
+#include "model/collision_geometry.hpp"
+#include "sim/mjcf_builder.hpp"
+#include "support/alloc_counter.hpp"
+#include "task/supervisor.hpp"
+
+namespace hfpc::control_sim {
+namespace {
+
+const model::AlignedBox kTable_b{Vector3(-0.95, -0.6, 0.035), Vector3(-0.2, 0.6, 0.075)};  // the default world
+
+TEST(LinkClearance, SegmentBoxDistanceMatchesDenseSampling) {
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> u(-0.6, 0.6);
+  const model::AlignedBox box{Vector3(-0.2, -0.1, -0.05), Vector3(0.1, 0.3, 0.0)};
+  double worst_m = 0.0;
+  for (int trial = 0; trial < 300; ++trial) {
+    const Vector3 a(u(rng), u(rng), u(rng)), b(u(rng), u(rng), u(rng));
+    double sampled_m = 1e9;
+    constexpr int kSamples = 20000;
+    for (int i = 0; i <= kSamples; ++i) {
+      const Vector3 p = a + (static_cast<double>(i) / kSamples) * (b - a);
+      const Vector3 outside = (box.min_m - p).cwiseMax(p - box.max_m).cwiseMax(0.0);
+      sampled_m = std::min(sampled_m, outside.norm());
+    }
+    const double searched_m = model::segment_box_distance_m(a, b, box);
+    EXPECT_LE(searched_m, sampled_m + 1e-9);  // never above any sampled point
+    worst_m = std::max(worst_m, sampled_m - searched_m);
+  }
+  EXPECT_LT(worst_m, 1e-4);  // sampling step <= 1.04 m / 20000
+  // By hand: a horizontal segment 0.1 m over the top, and one beside the box.
+  EXPECT_NEAR(model::segment_box_distance_m(Vector3(-0.5, 0.0, 0.1), Vector3(0.5, 0.0, 0.1), box), 0.1, 1e-9);
+  EXPECT_NEAR(model::segment_box_distance_m(Vector3(0.4, 0.0, -0.02), Vector3(0.4, 0.2, -0.02), box), 0.3, 1e-9);
+  EXPECT_NEAR(model::capsule_box_clearance_m(Vector3(0.0, 0.0, 0.1), Vector3(0.0, 0.0, 0.3), 0.07, box), 0.03, 1e-9);
+}
+
+/// Model clearance of capsule k to `box` at q (the supervisor's route).
+double model_clearance_m(const model::RobotModel& model, model::RobotData& data, const JointVector& q, int k,
+                         const model::AlignedBox& box) {
+  const model::LinkCapsule& c = model::lwr4plus_link_capsules()[static_cast<std::size_t>(k)];
+  model::forward_kinematics(model, data, q);
+  const Pose T_b_link = model::frame_pose(model, data, model.frame_id(c.link));
+  return model::capsule_box_clearance_m(T_b_link * c.a_link_m, T_b_link * c.b_link_m, c.radius_m, box);
+}
+
+TEST(LinkClearance, MujocoGroundTruthMatchesTheModelCapsules) {
+  sim::SimulatedRobot robot(world_config(false));
+  const model::RobotModel& model = robot.believed_model();
+  model::RobotData data(model);
+  int compared = 0;
+  for (const double height_m : {0.0, 0.03, 0.08}) {
+    for (const double x_m : {-0.15, 0.0, 0.15}) {
+      const JointVector q = palm_down_q(robot, Vector3(x_m, 0.0, height_m));
+      robot.reset(q);
+      const sim::GroundTruth truth = robot.ground_truth();
+      for (int k = 0; k < model::kNumLinkCapsules; ++k) {
+        if (!model::lwr4plus_link_capsules()[static_cast<std::size_t>(k)].measured()) continue;
+        const double expected_m = model_clearance_m(model, data, q, k, kTable_b);
+        const double truth_m = truth.link_clearance_m[static_cast<std::size_t>(k)];
+        if (expected_m < sim::kLinkClearanceRange_m - 1e-3) {
+          EXPECT_NEAR(truth_m, expected_m, 1e-5) << "capsule " << k << " at palm height " << height_m;
+          ++compared;
+        } else {
+          EXPECT_GE(truth_m, sim::kLinkClearanceRange_m - 1e-3) << "capsule " << k;
+        }
+      }
+      EXPECT_EQ(truth.link_contact_count, 0);
+    }
+  }
+  EXPECT_GE(compared, 9);  // the wrist side is within range at every palm height
+}
+
+TEST(LinkClearance, ALinkInTheTableIsAContact) {
+  sim::SimulatedRobot robot(world_config(false));
+  JointVector q = JointVector::Zero();
+  q[1] = 2.0;  // the upright arm tipped over the table: link 4 ends 1.4 cm under the top
+  robot.reset(q);
+  const sim::GroundTruth truth = robot.ground_truth();
+  model::RobotData data(robot.believed_model());
+  EXPECT_GT(truth.link_contact_count, 0);
+  EXPECT_LT(truth.min_link_clearance_m, 0.0);
+  ASSERT_GE(truth.closest_link, 0);
+  const double link4_m = model_clearance_m(robot.believed_model(), data, q, 3, kTable_b);
+  EXPECT_LT(link4_m, 0.0);
+  EXPECT_NEAR(truth.link_clearance_m[3], link4_m, 1e-4);
+  // The contact pushes: the link is in the solver, not only detected.
+  mj_step(robot.mj_model(), robot.mj_data());
+  EXPECT_GT(robot.mj_data()->nefc, 0);
+}
+
+Vector3 link4_self_motion_direction_b(const sim::SimulatedRobot& robot, model::RobotData& data, int link4_body) {
+  const model::RobotModel& model = robot.believed_model();
+  model::forward_kinematics(model, data, robot.ground_truth().q_rad);
+  Jacobian J_ee, J_l4;
+  model::frame_jacobian(model, data, model.frame_id("palm"), J_ee);
+  model::frame_jacobian(model, data, model.frame_id("link_4"), J_l4);
+  const mjData* d = robot.mj_data();
+  Vector3 p_origin_to_com_b;
+  for (int i = 0; i < 3; ++i) p_origin_to_com_b[i] = d->xipos[3 * link4_body + i] - d->xpos[3 * link4_body + i];
+  const JointVector self_motion = Eigen::FullPivLU<Jacobian>(J_ee).kernel().col(0);
+  const Vector3 v = J_l4.topRows<3>() * self_motion + (J_l4.bottomRows<3>() * self_motion).cross(p_origin_to_com_b);
+  return v.normalized();
+}
+
+TEST(LinkClearance, SupervisorStopsLinkFourBeforeItTouchesTheTable) {
+  sim::SimulatedRobot robot(world_config(false));
+  const model::RobotModel& model = robot.believed_model();
+  model::RobotData data(model);
+  const JointVector q0 = palm_down_q(robot, Vector3(0.0, 0.0, 0.05));
+  robot.reset(q0);
+  control::HybridControllerConfig config;
+  config.force_controlled = {false, false, false, false, false, false};
+  config.gains.internal_motion.k_p_z = 0.0;  // the internal-motion law off
+  config.gains.internal_motion.k_p_att = 0.0;
+  config.gains.internal_motion.k_d = 0.0;
+  control::HybridController controller;
+  controller.configure(model, config);
+  SensingChain sensing(model, config.velocity_smoothing_alpha);
+  sensing.reset(q0);
+  const double dt = robot.config().control_period_s;
+  RobotMeasurement m = robot.measure();
+  ASSERT_TRUE(controller.activate(m, sensing.update(m, dt)).ok);
+  task::SupervisorConfig sup_config;
+  sup_config.ft_stale_cycles = 0;  // noise-free sensor
+  task::Supervisor supervisor;
+  supervisor.configure(model, sup_config);
+  task::TaskStatus status;
+  status.pressing_force_ref_N = std::numeric_limits<double>::quiet_NaN();
+
+  const int link4_body = mj_name2id(robot.mj_model(), mjOBJ_BODY, "link_4");
+  ASSERT_GE(link4_body, 0);
+  mjData* d = robot.mj_data();
+  const double start_clearance_m = robot.ground_truth().link_clearance_m[3];
+  task::SupervisorVerdict fault;
+  double true_clearance_at_fault_m = 1.0;
+  int contacts_before_fault = 0;
+  double t_fault = -1.0, t_contact = -1.0;
+  std::size_t check_allocations = 0;
+  while (robot.measure().time_s < 8.0 && t_contact < 0.0) {
+    Vector3 push_b = link4_self_motion_direction_b(robot, data, link4_body);
+    if (push_b.z() > 0.0) push_b = -push_b;  // down
+    for (int i = 0; i < 3; ++i) d->xfrc_applied[6 * link4_body + i] = 30.0 * push_b[i];
+    m = robot.measure();
+    const RobotCommand& command = controller.update(m.time_s, dt, m, sensing.update(m, dt));
+    const test::AllocationScope allocations;
+    const task::SupervisorVerdict verdict = supervisor.check(m.time_s, dt, m, status, command);
+    check_allocations += allocations.count();
+    const sim::GroundTruth truth = robot.ground_truth();
+    if (t_fault < 0.0) {
+      contacts_before_fault += truth.link_contact_count;
+      if (!verdict.ok()) {
+        fault = verdict;
+        t_fault = m.time_s;
+        true_clearance_at_fault_m = truth.min_link_clearance_m;
+      }
+    }
+    // Nobody reacts to the verdict here: the push goes on, to show the contact the stop would have prevented.
+    if (truth.link_contact_count > 0 && t_contact < 0.0) t_contact = m.time_s;
+    robot.command(command);
+    robot.step_cycle();
+  }
+  std::printf(
+      "link 4: clearance %.1f mm at the start; supervisor '%s' at t = %.3f s (its clearance %.1f mm, "
+      "true %.1f mm); link contact at t = %.3f s\n",
+      1e3 * start_clearance_m, fault.reason, t_fault, 1e3 * fault.value, 1e3 * true_clearance_at_fault_m, t_contact);
+  EXPECT_GT(start_clearance_m, 0.05);
+  ASSERT_GT(t_fault, 0.0) << "the supervisor never tripped";
+  EXPECT_EQ(fault.code, task::FaultCode::link_clearance);
+  EXPECT_NE(std::string(fault.reason).find("link_"), std::string::npos);
+  EXPECT_LT(fault.value, sup_config.link_clearance_min_m);
+  EXPECT_EQ(contacts_before_fault, 0);
+  EXPECT_GT(true_clearance_at_fault_m, 0.01);
+  ASSERT_GT(t_contact, 0.0) << "the push never reached the table: the test shows nothing";
+  EXPECT_GT(t_contact, t_fault);
+  EXPECT_EQ(check_allocations, 0u);
+}
+
+}  // namespace
+}  // namespace hfpc::control_sim
