@@ -10,6 +10,7 @@
 #include <random>
 #include <string>
 
+#include "control/approach_controller.hpp"
 #include "control/hybrid_controller.hpp"
 #include "control_sim_rig.hpp"
 #include "model/collision_geometry.hpp"
@@ -77,7 +78,8 @@ TEST(LinkClearance, MujocoGroundTruthMatchesTheModelCapsules) {
           EXPECT_GE(truth_m, sim::kLinkClearanceRange_m - 1e-3) << "capsule " << k;
         }
       }
-      EXPECT_EQ(truth.link_contact_count, 0);
+      // A contact exactly where a measured link is in the table (with the palm on it, link 5's a5 end is).
+      EXPECT_EQ(truth.link_contact_count > 0, truth.min_link_clearance_m < 0.0) << "palm height " << height_m;
     }
   }
   EXPECT_GE(compared, 9);  // the wrist side is within range at every palm height
@@ -115,7 +117,20 @@ Vector3 link4_self_motion_direction_b(const sim::SimulatedRobot& robot, model::R
   return v.normalized();
 }
 
-TEST(LinkClearance, SupervisorStopsLinkFourBeforeItTouchesTheTable) {
+struct ElbowPushRun {
+  double start_clearance_m = 0.0;
+  task::SupervisorVerdict fault;
+  double t_fault = -1.0, t_contact = -1.0;
+  double true_clearance_at_fault_m = 1.0;
+  double min_true_clearance_m = 1.0;  ///< links 1-4, over the run
+  int contacts_before_fault = 0;
+  std::size_t check_allocations = 0;
+};
+
+/// The palm held by the hybrid controller, the internal-motion law off, link 4 pushed down along the self-motion.
+/// react: on the supervisor's first fault stop pushing and hold the measured q (what a safe stop does first);
+/// otherwise the push goes on.
+ElbowPushRun push_elbow_down(bool react) {
   sim::SimulatedRobot robot(world_config(false));
   const model::RobotModel& model = robot.believed_model();
   model::RobotData data(model);
@@ -128,11 +143,13 @@ TEST(LinkClearance, SupervisorStopsLinkFourBeforeItTouchesTheTable) {
   config.gains.internal_motion.k_d = 0.0;
   control::HybridController controller;
   controller.configure(model, config);
+  control::ApproachController hold;
+  hold.configure(model, control::ApproachControllerConfig{});
   SensingChain sensing(model, config.velocity_smoothing_alpha);
   sensing.reset(q0);
   const double dt = robot.config().control_period_s;
   RobotMeasurement m = robot.measure();
-  ASSERT_TRUE(controller.activate(m, sensing.update(m, dt)).ok);
+  EXPECT_TRUE(controller.activate(m, sensing.update(m, dt)).ok);
   task::SupervisorConfig sup_config;
   sup_config.ft_stale_cycles = 0;  // noise-free sensor
   task::Supervisor supervisor;
@@ -141,51 +158,63 @@ TEST(LinkClearance, SupervisorStopsLinkFourBeforeItTouchesTheTable) {
   status.pressing_force_ref_N = std::numeric_limits<double>::quiet_NaN();
 
   const int link4_body = mj_name2id(robot.mj_model(), mjOBJ_BODY, "link_4");
-  ASSERT_GE(link4_body, 0);
   mjData* d = robot.mj_data();
-  const double start_clearance_m = robot.ground_truth().link_clearance_m[3];
-  task::SupervisorVerdict fault;
-  double true_clearance_at_fault_m = 1.0;
-  int contacts_before_fault = 0;
-  double t_fault = -1.0, t_contact = -1.0;
-  std::size_t check_allocations = 0;
-  while (robot.measure().time_s < 8.0 && t_contact < 0.0) {
+  ElbowPushRun r;
+  r.start_clearance_m = robot.ground_truth().link_clearance_m[3];
+  bool holding = false;
+  while (robot.measure().time_s < 6.0 && r.t_contact < 0.0) {
     Vector3 push_b = link4_self_motion_direction_b(robot, data, link4_body);
     if (push_b.z() > 0.0) push_b = -push_b;  // down
-    for (int i = 0; i < 3; ++i) d->xfrc_applied[6 * link4_body + i] = 30.0 * push_b[i];
+    for (int i = 0; i < 3; ++i) d->xfrc_applied[6 * link4_body + i] = holding ? 0.0 : 6.0 * push_b[i];
     m = robot.measure();
-    const RobotCommand& command = controller.update(m.time_s, dt, m, sensing.update(m, dt));
+    const Wrench& w_s = sensing.update(m, dt);
+    const RobotCommand& command = holding ? hold.update(m.time_s, dt, m) : controller.update(m.time_s, dt, m, w_s);
     const test::AllocationScope allocations;
     const task::SupervisorVerdict verdict = supervisor.check(m.time_s, dt, m, status, command);
-    check_allocations += allocations.count();
+    r.check_allocations += allocations.count();
     const sim::GroundTruth truth = robot.ground_truth();
-    if (t_fault < 0.0) {
-      contacts_before_fault += truth.link_contact_count;
+    for (int k = 0; k < 4; ++k) r.min_true_clearance_m = std::min(r.min_true_clearance_m, truth.link_clearance_m[k]);
+    if (r.t_fault < 0.0) {
+      r.contacts_before_fault += truth.link_contact_count;
       if (!verdict.ok()) {
-        fault = verdict;
-        t_fault = m.time_s;
-        true_clearance_at_fault_m = truth.min_link_clearance_m;
+        r.fault = verdict;
+        r.t_fault = m.time_s;
+        r.true_clearance_at_fault_m = truth.min_link_clearance_m;
+        if (react) {
+          holding = true;
+          EXPECT_TRUE(hold.activate(m, command.tau_add_Nm).ok);
+        }
       }
     }
-    // Nobody reacts to the verdict here: the push goes on, to show the contact the stop would have prevented.
-    if (truth.link_contact_count > 0 && t_contact < 0.0) t_contact = m.time_s;
-    robot.command(command);
+    if (truth.link_contact_count > 0 && r.t_contact < 0.0) r.t_contact = m.time_s;
+    robot.command(holding ? hold.update(m.time_s, dt, m) : command);
     robot.step_cycle();
   }
   std::printf(
-      "link 4: clearance %.1f mm at the start; supervisor '%s' at t = %.3f s (its clearance %.1f mm, "
-      "true %.1f mm); link contact at t = %.3f s\n",
-      1e3 * start_clearance_m, fault.reason, t_fault, 1e3 * fault.value, 1e3 * true_clearance_at_fault_m, t_contact);
-  EXPECT_GT(start_clearance_m, 0.05);
-  ASSERT_GT(t_fault, 0.0) << "the supervisor never tripped";
-  EXPECT_EQ(fault.code, task::FaultCode::link_clearance);
-  EXPECT_NE(std::string(fault.reason).find("link_"), std::string::npos);
-  EXPECT_LT(fault.value, sup_config.link_clearance_min_m);
-  EXPECT_EQ(contacts_before_fault, 0);
-  EXPECT_GT(true_clearance_at_fault_m, 0.01);
-  ASSERT_GT(t_contact, 0.0) << "the push never reached the table: the test shows nothing";
-  EXPECT_GT(t_contact, t_fault);
-  EXPECT_EQ(check_allocations, 0u);
+      "elbow push, %s: link 4 %.1f mm clear at the start; supervisor '%s' at t = %.3f s (its %.1f mm, "
+      "true %.1f mm); links 1-4 min %.1f mm; link contact at t = %.3f s\n",
+      react ? "stop on the fault" : "no reaction", 1e3 * r.start_clearance_m, r.fault.reason, r.t_fault,
+      1e3 * r.fault.value, 1e3 * r.true_clearance_at_fault_m, 1e3 * r.min_true_clearance_m, r.t_contact);
+  return r;
+}
+
+TEST(LinkClearance, SupervisorStopsLinkFourBeforeItTouchesTheTable) {
+  const ElbowPushRun pushed = push_elbow_down(false);
+  // Without a reaction the push reaches the table: the test can see a contact.
+  ASSERT_GT(pushed.t_contact, 0.0) << "the push never reached the table: the test shows nothing";
+  ASSERT_GT(pushed.t_fault, 0.0) << "the supervisor never tripped";
+  EXPECT_GT(pushed.t_contact, pushed.t_fault + 0.05);
+
+  const ElbowPushRun stopped = push_elbow_down(true);
+  EXPECT_GT(stopped.start_clearance_m, 0.05);
+  ASSERT_GT(stopped.t_fault, 0.0);
+  EXPECT_EQ(stopped.fault.code, task::FaultCode::link_clearance);
+  EXPECT_NE(std::string(stopped.fault.reason).find("link_"), std::string::npos) << stopped.fault.reason;
+  EXPECT_LT(stopped.fault.value, task::SupervisorConfig{}.link_clearance_min_m);
+  EXPECT_EQ(stopped.contacts_before_fault, 0);
+  EXPECT_LT(stopped.t_contact, 0.0) << "a link touched the table after the stop";
+  EXPECT_GT(stopped.min_true_clearance_m, 0.005);
+  EXPECT_EQ(stopped.check_allocations, 0u);
 }
 
 }  // namespace
