@@ -138,9 +138,9 @@ ElbowPushRun push_elbow_down(bool react) {
   robot.reset(q0);
   control::HybridControllerConfig config;
   config.force_controlled = {false, false, false, false, false, false};
-  config.gains.internal_motion.k_p_z = 0.0;  // the internal-motion law off
-  config.gains.internal_motion.k_p_att = 0.0;
-  config.gains.internal_motion.k_d = 0.0;
+  config.gains.internal_motion.k_p_z = 0.0;    // the internal-motion stiffnesses off; its damping (the
+  config.gains.internal_motion.k_p_att = 0.0;  // scenarios' k_d = 10) stays, so the elbow drifts, not falls
+  config.gains.internal_motion.k_d = 10.0;
   control::HybridController controller;
   controller.configure(model, config);
   control::ApproachController hold;
@@ -165,7 +165,7 @@ ElbowPushRun push_elbow_down(bool react) {
   while (robot.measure().time_s < 6.0 && r.t_contact < 0.0) {
     Vector3 push_b = link4_self_motion_direction_b(robot, data, link4_body);
     if (push_b.z() > 0.0) push_b = -push_b;  // down
-    for (int i = 0; i < 3; ++i) d->xfrc_applied[6 * link4_body + i] = holding ? 0.0 : 6.0 * push_b[i];
+    for (int i = 0; i < 3; ++i) d->xfrc_applied[6 * link4_body + i] = holding ? 0.0 : 20.0 * push_b[i];
     m = robot.measure();
     const Wrench& w_s = sensing.update(m, dt);
     const RobotCommand& command = holding ? hold.update(m.time_s, dt, m) : controller.update(m.time_s, dt, m, w_s);

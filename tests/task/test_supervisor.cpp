@@ -478,7 +478,8 @@ TEST(Supervisor, LinkClearanceNamesTheLinkAndCanBeOff) {
   // a2 at 2.0 rad tips the arm over the table: link 4 ends under the believed top.
   b.measurement.q_msr_rad << 0.0, 2.0, 0.0, 0.0, 0.0, 0.0, 0.0;
   const SupervisorVerdict v = b.step();
-  expect_fault(v, FaultCode::link_clearance);
+  EXPECT_EQ(v.code, FaultCode::link_clearance);
+  EXPECT_STREQ(v.reason, "link_4 too close to the table");
   EXPECT_LT(v.value, 0.0);
   EXPECT_NE(std::string(v.reason).find("link_"), std::string::npos) << v.reason;
   // Lowering the believed table below the arm clears it; switching the check off too.
