@@ -1,9 +1,11 @@
 // Bare MuJoCo stepping of the pressing scene versus one full interface cycle (physics + gravity compensation +
 // F/T sensor model + bookkeeping), and 10 simulated seconds of pressing at 3 N (real-time factor) on the ideal
-// and on the realistic plant.
+// and on the realistic plant, each with and without the arm's collision capsules (issue 17: the link geometry
+// may cost at most 1.2x). The hand is pitched tip-down by the scenarios' task.hand_pitch_rad, as in the tasks.
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
+#include <cmath>
 #include <vector>
 
 #include <mujoco/mujoco.h>
@@ -27,20 +29,24 @@ struct PressingScene {
   std::vector<double> settled_qpos, settled_qvel;
 
   explicit PressingScene(sim::ObjectKind object = sim::ObjectKind::none,
-                         sim::PlantProfile profile = sim::PlantProfile::ideal)
-      : robot([object, profile] {
+                         sim::PlantProfile profile = sim::PlantProfile::ideal, bool link_geometry = true)
+      : robot([object, profile, link_geometry] {
           sim::WorldConfig config;
           config.urdf_path = std::string(HFPC_SOURCE_DIR) + "/models/lwr4plus.urdf";
           config.object = object;
           config.plant.profile = profile;
+          config.link_geometry = link_geometry;
           return config;
         }()),
         model(robot.believed_model()),
         data(model),
         sensor(model.frame_id("ft_sensor")),
         palm(model.frame_id("palm")) {
-    const auto q0 =
-        sim::palm_down_configuration(model, robot.table_frame(), Vector3(0.0, 0.0, 0.0005), 0.0, sim::palm_down_seed());
+    // The pad's distal edge (0.045 m ahead of E) 0.5 mm above the table.
+    constexpr double kPitch_rad = 0.21;  // the scenarios' task.hand_pitch_rad
+    const auto q0 = sim::palm_down_configuration(model, robot.table_frame(),
+                                                 Vector3(0.0, 0.0, 0.0005 + 0.045 * std::sin(kPitch_rad)), 0.0,
+                                                 sim::palm_down_seed(), kPitch_rad);
     robot.reset(*q0);
     model::forward_kinematics(model, data, *q0);
     damping_Nms = model::compute_mass_matrix(model, data) / 0.03;
@@ -106,21 +112,24 @@ BENCHMARK(BM_InterfaceCycle);
 void BM_TenSecondsPressing(benchmark::State& state) {
   const auto object = static_cast<sim::ObjectKind>(state.range(0));
   const auto profile = static_cast<sim::PlantProfile>(state.range(1));
-  PressingScene scene(object, profile);
+  const bool link_geometry = state.range(2) != 0;
+  PressingScene scene(object, profile, link_geometry);
   const int cycles = static_cast<int>(10.0 / scene.robot.config().control_period_s);
   for (auto _ : state) {
     for (int k = 0; k < cycles; ++k) scene.cycle();
   }
-  state.SetLabel(std::string(sim::to_string(object)) + ", " + sim::to_string(profile) + " plant");
+  state.SetLabel(std::string(sim::to_string(object)) + ", " + sim::to_string(profile) + " plant, " +
+                 (link_geometry ? "link geometry" : "no link geometry"));
+  state.counters["link_clearance_m"] = scene.robot.ground_truth().min_link_clearance_m;
   state.counters["contact_force_N"] = scene.robot.ground_truth().contact_wrench_ws_at_palm[2];
   state.counters["realtime_factor"] = benchmark::Counter(10.0, benchmark::Counter::kIsIterationInvariantRate);
 }
-// The ideal and the realistic plant side by side (issue 10: the realistic one may cost at most 1.3x).
+// The ideal and the realistic plant side by side (issue 10: the realistic one may cost at most 1.3x), each without
+// and with the link geometry (issue 17: at most 1.2x). Args: object, plant profile, link geometry.
 BENCHMARK(BM_TenSecondsPressing)
-    ->Args({static_cast<int>(sim::ObjectKind::none), static_cast<int>(sim::PlantProfile::ideal)})
-    ->Args({static_cast<int>(sim::ObjectKind::none), static_cast<int>(sim::PlantProfile::realistic)})
-    ->Args({static_cast<int>(sim::ObjectKind::ruler), static_cast<int>(sim::PlantProfile::ideal)})
-    ->Args({static_cast<int>(sim::ObjectKind::ruler), static_cast<int>(sim::PlantProfile::realistic)})
+    ->ArgsProduct({{static_cast<int>(sim::ObjectKind::none), static_cast<int>(sim::ObjectKind::ruler)},
+                   {static_cast<int>(sim::PlantProfile::ideal), static_cast<int>(sim::PlantProfile::realistic)},
+                   {0, 1}})
     ->Unit(benchmark::kMillisecond)
     ->Iterations(3);
 

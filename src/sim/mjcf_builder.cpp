@@ -152,18 +152,24 @@ void visual_capsule(Xml& xml, const Vector3& a, const Vector3& b, double radius,
   xml.out() << "\" rgba=\"" << rgba << "\"/>\n";
 }
 
-/// The collision capsules fixed to URDF link `link` (whose frame is T_body_link in the body): they collide with
-/// the table, the objects and the pad (contype 2, conaffinity 1), with each other only with self-collision on
-/// (conaffinity 3). The capsules counted in the link clearance get margin = gap = the sensing range: MuJoCo then
-/// reports their contacts out to that distance with the true distance in mjContact::dist, and only contacts
-/// below margin - gap = 0 (touching) take part in the solver.
+/// Collision bits. Bit 0: the ordinary world (pad, table, objects, floor). Bit 1: the arm's collision capsules,
+/// which only the obstacles (table, objects, button housing: conaffinity 3) accept, so MuJoCo never pairs a
+/// capsule with the pad, the floor or another capsule. Bit 2: self-collision (capsules accept capsules).
+constexpr const char* kObstacleCollision = " contype=\"1\" conaffinity=\"3\"";
+
+/// The collision capsules fixed to URDF link `link` (whose frame is T_body_link in the body): contype 2 (6 with
+/// self-collision), conaffinity 0 (4 with self-collision). The capsules counted in the link clearance get
+/// margin = gap = kLinkClearanceRange_m: MuJoCo then reports their contacts with an obstacle out to that
+/// distance with the true distance in mjContact::dist, and only contacts below margin - gap = 0 (touching) take
+/// part in the solver. The hand (unmeasured) has no margin.
 void collision_capsules(Xml& xml, const std::string& link, const Pose& T_body_link, const WorldConfig& config) {
+  if (!config.link_geometry) return;
   for (const model::LinkCapsule& c : model::lwr4plus_link_capsules()) {
     if (link != c.link) continue;
     const double range_m = c.measured() ? kLinkClearanceRange_m : 0.0;
-    xml.out() << "<geom name=\"" << c.name << "\" type=\"capsule\" contype=\"2\" conaffinity=\""
-              << (config.self_collision ? 3 : 1) << "\" group=\"2\" margin=\"" << range_m << "\" gap=\"" << range_m
-              << "\" size=\"" << c.radius_m << "\" fromto=\"";
+    xml.out() << "<geom name=\"" << c.name << "\" type=\"capsule\" contype=\"" << (config.self_collision ? 6 : 2)
+              << "\" conaffinity=\"" << (config.self_collision ? 4 : 0) << "\" group=\"2\" margin=\"" << range_m
+              << "\" gap=\"" << range_m << "\" size=\"" << c.radius_m << "\" fromto=\"";
     xml.vec(T_body_link * c.a_link_m);
     xml.out() << ' ';
     xml.vec(T_body_link * c.b_link_m);
@@ -286,9 +292,9 @@ void emit_header(Xml& xml, const WorldConfig& config) {
   const double far_x = t.p_ws_b_m.x() + t.edge_x_ws_m;
   const double near_x = t.robot_side_x_b_m;
   o << "<geom name=\"" << mjcf_names::table_geom << "\" type=\"box\" size=\"" << 0.5 * (near_x - far_x) << ' '
-    << 0.5 * t.width_y_m << ' ' << 0.5 * t.thickness_m << "\" pos=\"" << 0.5 * (near_x + far_x) << ' ' << t.p_ws_b_m.y()
-    << ' ' << top_z - 0.5 * t.thickness_m << "\" friction=\"" << t.friction
-    << " 0.005 0.0001\" rgba=\"0.75 0.65 0.5 1\"/>\n";
+    << 0.5 * t.width_y_m << ' ' << 0.5 * t.thickness_m << "\"" << kObstacleCollision << " pos=\""
+    << 0.5 * (near_x + far_x) << ' ' << t.p_ws_b_m.y() << ' ' << top_z - 0.5 * t.thickness_m << "\" friction=\""
+    << t.friction << " 0.005 0.0001\" rgba=\"0.75 0.65 0.5 1\"/>\n";
 }
 
 Vector3 on_table_b(const WorldConfig& config, const TablePose& pose, double height_above_top_m) {
@@ -307,16 +313,18 @@ void emit_object(Xml& xml, const WorldConfig& config) {
       o << "<body name=\"button_base\" pos=\"";
       xml.vec(on_table_b(config, b.pose, 0.0));
       o << "\" euler=\"0 0 " << b.pose.yaw_rad << "\">\n"
-        << "<geom type=\"cylinder\" size=\"" << b.base_radius_m << ' ' << 0.5 * b.base_height_m << "\" pos=\"0 0 "
-        << 0.5 * b.base_height_m << "\" rgba=\"0.9 0.8 0.1 1\" friction=\"" << b.friction << " 0.005 0.0001\"/>\n"
+        << "<geom type=\"cylinder\"" << kObstacleCollision << " size=\"" << b.base_radius_m << ' '
+        << 0.5 * b.base_height_m << "\" pos=\"0 0 " << 0.5 * b.base_height_m << "\" rgba=\"0.9 0.8 0.1 1\" friction=\""
+        << b.friction << " 0.005 0.0001\"/>\n"
         << "<body name=\"" << mjcf_names::object_body << "\" pos=\"0 0 " << b.base_height_m + 0.5 * b.head_height_m
         << "\">\n"
         // Slide along z; q in [-travel, 0]; the spring rests above the top stop, giving the preload.
         << "<joint name=\"" << mjcf_names::button_joint << "\" type=\"slide\" axis=\"0 0 1\" limited=\"true\" range=\""
         << -b.travel_m << " 0\" stiffness=\"" << b.spring_stiffness_N_m << "\" springref=\""
         << b.spring_preload_N / b.spring_stiffness_N_m << "\" damping=\"" << b.damping_N_s_m << "\"/>\n"
-        << "<geom type=\"cylinder\" size=\"" << b.head_radius_m << ' ' << 0.5 * b.head_height_m << "\" mass=\""
-        << b.head_mass_kg << "\" rgba=\"0.85 0.1 0.1 1\" friction=\"" << b.friction << " 0.005 0.0001\"/>\n"
+        << "<geom type=\"cylinder\"" << kObstacleCollision << " size=\"" << b.head_radius_m << ' '
+        << 0.5 * b.head_height_m << "\" mass=\"" << b.head_mass_kg << "\" rgba=\"0.85 0.1 0.1 1\" friction=\""
+        << b.friction << " 0.005 0.0001\"/>\n"
         << "</body>\n</body>\n";
       return;
     }
@@ -332,7 +340,7 @@ void emit_object(Xml& xml, const WorldConfig& config) {
       const Vector3 pts[4] = {p0, p1, p2, p3};
       const Vector3 centroid = (p0 + p1 + p2 + p3) / 4.0;
       for (int i = 0; i < 3; ++i) {
-        o << "<geom type=\"capsule\" size=\"" << b.radius_m << "\" fromto=\"";
+        o << "<geom type=\"capsule\"" << kObstacleCollision << " size=\"" << b.radius_m << "\" fromto=\"";
         xml.vec(pts[i] - centroid);
         o << ' ';
         xml.vec(pts[i + 1] - centroid);
@@ -347,8 +355,8 @@ void emit_object(Xml& xml, const WorldConfig& config) {
       o << "<body name=\"" << mjcf_names::object_body << "\" pos=\"";
       xml.vec(on_table_b(config, r.pose, 0.5 * r.thickness_m));
       o << "\" euler=\"0 0 " << r.pose.yaw_rad << "\">\n<freejoint name=\"object_free\"/>\n"
-        << "<geom type=\"box\" size=\"" << 0.5 * r.length_m << ' ' << 0.5 * r.width_m << ' ' << 0.5 * r.thickness_m
-        << "\" mass=\"" << r.mass_kg << "\" friction=\"" << r.friction
+        << "<geom type=\"box\"" << kObstacleCollision << " size=\"" << 0.5 * r.length_m << ' ' << 0.5 * r.width_m << ' '
+        << 0.5 * r.thickness_m << "\" mass=\"" << r.mass_kg << "\" friction=\"" << r.friction
         << " 0.005 0.0001\" rgba=\"0.2 0.5 0.9 1\"/>\n</body>\n";
       return;
     }

@@ -27,9 +27,11 @@ inline constexpr const char* button_joint = "button_slide";
 inline constexpr const char* camera = "overview";
 }  // namespace mjcf_names
 
-/// How far out MuJoCo reports the distance from a link (model::LinkCapsule::counts_for_clearance) to the table
-/// and the objects (geom margin = gap: detection without force); clearances beyond it read as this value.
-inline constexpr double kLinkClearanceRange_m = 0.1;
+/// How far out MuJoCo reports the distance from a link (model::LinkCapsule::measured()) to the table, the objects
+/// and the button housing (geom margin = gap: detection without force); clearances beyond it read as this value.
+/// 4 cm: the checks need clearances below 3-4 cm exactly; a wider margin makes MuJoCo find, and pass through its
+/// narrow phase, every capsule-obstacle pair within it each physics step (0.1 m cost 5x the step time).
+inline constexpr double kLinkClearanceRange_m = 0.04;
 
 /// Inertia of `total` with `part` removed (both in one frame): the inverse of model::combine.
 model::BodyInertia subtract(const model::BodyInertia& total, const model::BodyInertia& part);

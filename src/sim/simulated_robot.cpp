@@ -296,6 +296,7 @@ JointVector SimulatedRobot::true_joint_velocities_rad_s() const {
 void SimulatedRobot::init_link_clearance_geoms() {
   geom_link_capsule_.assign(static_cast<std::size_t>(m_->ngeom), -1);
   geom_is_obstacle_.assign(static_cast<std::size_t>(m_->ngeom), 0);
+  if (!config_.link_geometry) return;
   const auto& capsules = model::lwr4plus_link_capsules();
   for (int k = 0; k < model::kNumLinkCapsules; ++k) {
     const model::LinkCapsule& c = capsules[static_cast<std::size_t>(k)];

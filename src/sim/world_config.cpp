@@ -102,6 +102,7 @@ void WorldConfig::validate() const {
   require(std::isfinite(control_period_s) && control_period_s >= physics_timestep_s && control_period_s <= 0.1,
           "control_period_s", "[physics_timestep_s, 0.1] s", control_period_s);
   const double ratio = control_period_s / physics_timestep_s;
+  require(link_geometry || !self_collision, "self_collision", "false without link_geometry (nothing to collide)", 1.0);
   require(std::abs(ratio - std::round(ratio)) < 1e-9 * ratio, "control_period_s",
           "a whole multiple of physics_timestep_s", control_period_s);
   in_range7("plant.joint_coulomb_Nm", plant.joint_coulomb_Nm, 0.0, 20.0, "[0, 20] Nm");

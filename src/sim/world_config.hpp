@@ -175,6 +175,9 @@ struct WorldConfig {
   /// Collisions between non-adjacent arm bodies (links, wrist, sensor, hand); the arm always collides with the
   /// table and the objects. Off by default (docs/sim.md: its cost).
   bool self_collision = false;
+  /// The arm's collision capsules (issue 17). false: the arm is visual only, as before issue 17, and the link
+  /// clearance reads kLinkClearanceRange_m; bench/sim times both side by side.
+  bool link_geometry = true;
   /// Number of physics steps per control cycle (valid after validate()).
   int substeps() const;
   /// The world as simulated: with plant.profile ideal every plant effect off, the F/T stream delivered at every
