@@ -85,7 +85,7 @@ std::vector<io::CsvColumn> log_columns() {
   c.push_back({"control_step", "us"});
   c.push_back({"link_clearance", "m"});      // true, any measured link to table/object (MuJoCo)
   c.push_back({"link_contacts", ""});        // true link contacts this cycle
-  c.push_back({"sup_link_clearance", "m"});  // the supervisor's own, links 1-4 to the believed table
+  c.push_back({"sup_link_clearance", "m"});  // the supervisor's own, links 1-7, wrist, sensor to the believed table
   return c;
 }
 
@@ -494,7 +494,7 @@ int run_scenario(const RunOptions& options) {
       {"link_contacts", link_contact_cycles},
       {"link_clearance_range_m", sim::kLinkClearanceRange_m},
       {"min_link_clearance_by_link_m", by_link},
-      // The supervisor's own (links 1-4 to the believed table); null when its check is off.
+      // The supervisor's own (links 1-7, wrist, sensor to the believed table); null when its check is off.
       {"min_supervisor_link_clearance_m", std::isfinite(min_supervisor_clearance_m)
                                               ? nlohmann::json(min_supervisor_clearance_m)
                                               : nlohmann::json(nullptr)}};

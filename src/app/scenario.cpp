@@ -123,6 +123,7 @@ void read_world(const io::ConfigReader& w, sim::WorldConfig& world) {
   world.mismatch.payload_mass_kg = mismatch.get_double("payload_mass_kg", -1.0, 5.0, "kg (-1: as in the URDF)");
   world.mismatch.payload_com_s_m = mismatch.get_vector3("payload_com_s_m", -0.5, 0.5, "m");
 
+  world.link_geometry = w.get_bool("link_geometry");
   world.self_collision = w.get_bool("self_collision");
 }
 
@@ -165,6 +166,7 @@ void read_task(const io::ConfigReader& t, task::ContactTaskConfig& task) {
   task.kind = t.get_choice("kind", {"press", "drag"}) == "press" ? task::TaskKind::press : task::TaskKind::drag;
   task.contact_point_ws_m = t.get_vector3("contact_point_ws_m", -1.0, 1.0, "m");
   task.hand_heading_rad = t.get_double("hand_heading_rad", -3.1416, 3.1416, "rad");
+  task.hand_pitch_rad = t.get_double("hand_pitch_rad", 0.0, 0.5, "rad");
   task.hover_height_m = t.get_double("hover_height_m", 0.005, 0.3, "m");
   task.approach_duration_s = t.get_double("approach_duration_s", 0.5, 60.0, "s");
   task.approach_settle_s = t.get_double("approach_settle_s", 0.0, 10.0, "s");
@@ -265,6 +267,7 @@ Scenario load_scenario(const std::filesystem::path& file, const std::vector<std:
     root.at("world").at("table").at("edge_x_ws_m").fail("the ruler's edge must lie on the far side (< 0)");
   s.task.approach.p_ws_b_m = s.world.table.p_ws_b_m;
   s.task.hybrid.p_ws_b_m = s.world.table.p_ws_b_m;
+  s.task.palm_half_length_m = s.world.pad.half_length_m;  // the hand's geometry, as known as its URDF
   {
     // The supervisor's believed table: the layout without the true-height mismatch.
     const sim::TableConfig& t = s.world.table;

@@ -8,20 +8,20 @@ namespace hfpc::model {
 const std::array<LinkCapsule, kNumLinkCapsules>& lwr4plus_link_capsules() {
   // Link frames as in models/lwr4plus.urdf (each at its joint); the public kuka-lwr URDF uses the same frames.
   static const std::array<LinkCapsule, kNumLinkCapsules> capsules = {{
-      {"link_1", "link_1", Vector3(0.0, 0.0, 0.0), Vector3(0.0, 0.06, 0.2), 0.07, CapsuleRole::arm_link},
-      {"link_2", "link_2", Vector3(0.0, -0.06, 0.0), Vector3(0.0, 0.0, 0.2), 0.07, CapsuleRole::arm_link},
-      {"link_3", "link_3", Vector3(0.0, 0.0, 0.0), Vector3(0.0, -0.06, 0.2), 0.07, CapsuleRole::arm_link},
-      {"link_4", "link_4", Vector3(0.0, 0.06, 0.0), Vector3(0.0, 0.0, 0.2), 0.07, CapsuleRole::arm_link},
-      {"link_5", "link_5", Vector3(0.0, 0.0, 0.0), Vector3(0.0, 0.04, 0.19), 0.07, CapsuleRole::wrist_side},
+      {"link_1", "link_1", Vector3(0.0, 0.0, 0.0), Vector3(0.0, 0.06, 0.2), 0.07, CapsuleRole::arm},
+      {"link_2", "link_2", Vector3(0.0, -0.06, 0.0), Vector3(0.0, 0.0, 0.2), 0.07, CapsuleRole::arm},
+      {"link_3", "link_3", Vector3(0.0, 0.0, 0.0), Vector3(0.0, -0.06, 0.2), 0.07, CapsuleRole::arm},
+      {"link_4", "link_4", Vector3(0.0, 0.06, 0.0), Vector3(0.0, 0.0, 0.2), 0.07, CapsuleRole::arm},
+      {"link_5", "link_5", Vector3(0.0, 0.0, 0.0), Vector3(0.0, 0.04, 0.19), 0.07, CapsuleRole::arm},
       // Wrist: from the a5 axis towards the flange (link_7 starts 0.078 m past a5, at the flange).
-      {"wrist", "link_6", Vector3(0.0, 0.0, 0.0), Vector3(0.0, 0.0, 0.038), 0.04, CapsuleRole::wrist_side},
+      {"wrist", "link_6", Vector3(0.0, 0.0, 0.0), Vector3(0.0, 0.0, 0.038), 0.04, CapsuleRole::arm},
       // Link 7: the public URDF's cylinder r 0.04 over z -0.025..0.025 about the flange, as a capsule.
-      {"flange", "link_7", Vector3(0.0, 0.0, -0.015), Vector3(0.0, 0.0, 0.015), 0.04, CapsuleRole::wrist_side},
+      {"flange", "link_7", Vector3(0.0, 0.0, -0.015), Vector3(0.0, 0.0, 0.015), 0.04, CapsuleRole::arm},
       // ATI Mini45 (r 0.0225) and its support, from the flange to S (0.041 m).
-      {"ft_sensor", "ft_sensor", Vector3(0.0, 0.0, -0.0185), Vector3(0.0, 0.0, -0.0225), 0.0225,
-       CapsuleRole::wrist_side},
-      // The hand past S, to its tip 0.235 m from S.
-      {"hand", "ft_sensor", Vector3(0.0, 0.0, 0.035), Vector3(0.0, 0.0, 0.2), 0.035, CapsuleRole::hand},
+      {"ft_sensor", "ft_sensor", Vector3(0.0, 0.0, -0.0185), Vector3(0.0, 0.0, -0.0225), 0.0225, CapsuleRole::arm},
+      // The hand past S, its cap ending at the palm's distal edge: E is 0.129 m past S, the pad 0.045 m long
+      // either side of E (sim::PadConfig::half_length_m), so the segment ends at 0.129 + 0.045 - 0.035.
+      {"hand", "ft_sensor", Vector3(0.0, 0.0, 0.035), Vector3(0.0, 0.0, 0.139), 0.035, CapsuleRole::hand},
   }};
   return capsules;
 }

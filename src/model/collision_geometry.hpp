@@ -9,8 +9,9 @@
 // flange. Its wrist (link 6) is a convex mesh; here a capsule of the flange radius along the wrist. The F/T sensor
 // is the ATI Mini45 (datasheet: 45 mm diameter) on its support, 0.041 m from flange to S (models/lwr4plus.urdf).
 // The hand is the report's cylinder (section 4.3.1: r = 0.0475 m about the hand axis) narrowed to 0.035 m so that
-// its surface stays 12.5 mm behind the outer face of the palm pad at E (0.0475 m off the axis): the pad alone
-// touches what the palm presses on.
+// its surface stays 12.5 mm behind the outer face of the palm pad at E (0.0475 m off the axis), and ending at the
+// palm's distal edge (E + 0.045 m, the pad's half length), not past it: the fingers are not modelled (issue 17),
+// and the pad alone touches what the palm presses on, also with the hand pitched tip-down.
 #include <array>
 
 #include "model/types.hpp"
@@ -19,14 +20,13 @@ namespace hfpc::model {
 
 /// What a capsule is to the clearance checks.
 enum class CapsuleRole {
-  /// Links 1-4, which the internal motions move (report section 3.2.1: link 4 height): the supervisor keeps
-  /// them supervisor.link_clearance_min_m clear of the believed table; the ground truth measures them.
-  arm_link,
-  /// Link 5 (its a5 end), the wrist, the flange and the F/T sensor: on or next to the palm's own axis, whose
-  /// height the task sets (4.75 cm above the pressed surface), so no clearance limit can hold them off the table
-  /// during a contact. The ground truth measures them and counts their contacts.
-  wrist_side,
-  /// The hand body: it carries the pad and is the tool, like the pad and the fingers; it collides, unmeasured.
+  /// Links 1-5, the wrist, the flange and the F/T sensor: the simulator measures their clearance to the table,
+  /// the objects and the button housing (issue 17: >= 3 cm in the scenarios, no contact), and the supervisor
+  /// keeps them supervisor.link_clearance_min_m clear of the believed table. The working attitude's pitch
+  /// (task.hand_pitch_rad) lifts the wrist side off the pressed surface.
+  arm,
+  /// The hand body: it carries the pad and is the tool, like the pad and the fingers (both excluded by the
+  /// issue); 12.5 mm behind the pad's face by construction, so it collides but is not measured.
   hand,
 };
 
@@ -38,8 +38,8 @@ struct LinkCapsule {
   Vector3 b_link_m;
   double radius_m;
   CapsuleRole role;
-  /// Measured by the simulator's ground truth (every capsule but the hand).
-  bool measured() const { return role != CapsuleRole::hand; }
+  /// Measured by the simulator's ground truth and checked by the supervisor (every capsule but the hand).
+  bool measured() const { return role == CapsuleRole::arm; }
 };
 
 inline constexpr int kNumLinkCapsules = 9;

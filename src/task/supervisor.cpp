@@ -176,7 +176,7 @@ void Supervisor::update_link_clearance(const JointVector& q_rad) {
   const auto& capsules = model::lwr4plus_link_capsules();
   for (int k = 0; k < model::kNumLinkCapsules; ++k) {
     const model::LinkCapsule& c = capsules[static_cast<std::size_t>(k)];
-    if (c.role != model::CapsuleRole::arm_link) continue;
+    if (!c.measured()) continue;  // the hand: the tool, 12.5 mm behind the pad by construction
     const Pose T_b_link = model::frame_pose(*model_, *data_, capsule_frame_[static_cast<std::size_t>(k)]);
     const double clearance_m =
         model::capsule_box_clearance_m(T_b_link * c.a_link_m, T_b_link * c.b_link_m, c.radius_m, config_.table_b_m);
@@ -285,7 +285,7 @@ SupervisorVerdict Supervisor::evaluate(double dt_s, const RobotMeasurement& raw,
     }
   }
 
-  // Links 1-4 against the believed table (computed in check()).
+  // Links 1-7, the wrist and the F/T sensor against the believed table (computed in check()).
   if (link_clearance_m_ < config_.link_clearance_min_m) {
     SupervisorVerdict v = fault(FaultCode::link_clearance, -1, link_clearance_m_, config_.link_clearance_min_m);
     v.reason = clearance_reason(closest_link_);

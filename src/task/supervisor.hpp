@@ -41,7 +41,7 @@ enum class FaultCode {
   stale_ft,               ///< the raw F/T reading repeated bit for bit for ft_stale_cycles cycles
   stale_joint,            ///< the measurement's cycle counter or time stamp did not advance
   watchdog,               ///< a gap of more than watchdog_factor x dt between time stamps (missed or late cycle)
-  link_clearance,         ///< a link (1-4) closer to the believed table than link_clearance_min_m
+  link_clearance,         ///< a link, the wrist or the sensor closer to the believed table than link_clearance_min_m
 };
 
 const char* to_string(FaultCode code);
@@ -90,8 +90,9 @@ struct SupervisorConfig {
   /// replaced by the prediction, unless the previous sample was replaced already (then it is accepted). 5e-4 rad
   /// is an acceleration error of 55 rad/s^2 at 3 ms.
   double q_glitch_rad = 5e-4;
-  /// Links 1-4 (model::CapsuleRole::arm_link) must stay this far from the believed table top, computed every
-  /// cycle from the measured q and the model's capsules (capsule-to-box distances); 0: off.
+  /// Links 1-5, the wrist, the flange and the F/T sensor (model::LinkCapsule::measured(); the hand, the tool, is
+  /// not checked) must stay this far from the believed table, computed every cycle from the measured q and the
+  /// model's capsules (capsule-to-box distances); 0: off.
   double link_clearance_min_m = 0.02;
   /// The table as the controller believes it, a box in {b} (its top at the believed height p_ws.z); the caller
   /// sets it from the world's table layout. Default: sim::TableConfig's defaults.
@@ -119,8 +120,8 @@ class Supervisor {
   const JointVector& filter_q(const JointVector& q_msr_rad);
   std::uint64_t rejected_q_samples() const { return rejected_q_samples_; }
 
-  /// The smallest clearance of links 1-4 to the believed table at the last check (m; +inf before any, or when
-  /// the check is off) and the index into model::lwr4plus_link_capsules() of that link (-1).
+  /// The smallest clearance of the checked capsules to the believed table at the last check (m; +inf before any, or
+  /// when the check is off) and the index into model::lwr4plus_link_capsules() of that link (-1).
   double link_clearance_m() const { return link_clearance_m_; }
   int closest_link() const { return closest_link_; }
 

@@ -7,6 +7,7 @@
 #include <Eigen/LU>
 #include <algorithm>
 #include <cstdio>
+#include <numbers>
 #include <random>
 #include <string>
 
@@ -14,8 +15,10 @@
 #include "control/hybrid_controller.hpp"
 #include "control_sim_rig.hpp"
 #include "model/collision_geometry.hpp"
+#include "model/zyz.hpp"
 #include "sim/mjcf_builder.hpp"
 #include "support/alloc_counter.hpp"
+#include "task/contact_task.hpp"
 #include "task/supervisor.hpp"
 
 namespace hfpc::control_sim {
@@ -101,6 +104,59 @@ TEST(LinkClearance, ALinkInTheTableIsAContact) {
   // The contact pushes: the link is in the solver, not only detected.
   mj_step(robot.mj_model(), robot.mj_data());
   EXPECT_GT(robot.mj_data()->nefc, 0);
+}
+
+TEST(LinkClearance, PitchedPalmDownAttitudeIsTheTasksZyzTarget) {
+  // sim::palm_down_rotation_ws(yaw, pitch) (closed form) against the task's ZYZ target (psi, pi/2 + pitch, 0)
+  // with psi = yaw + pi (model::zyz_to_rotation), and the pre-contact pose built from the task config.
+  for (const double yaw : {-1.0, 0.0, 2.0}) {
+    for (const double pitch : {0.0, 0.1, 0.25, 0.5}) {
+      const Matrix3 R = sim::palm_down_rotation_ws(yaw, pitch);
+      const Matrix3 R_zyz = model::zyz_to_rotation(Vector3(yaw + std::numbers::pi, std::numbers::pi / 2 + pitch, 0.0));
+      EXPECT_LT((R - R_zyz).norm(), 1e-12) << "yaw " << yaw << " pitch " << pitch;
+      // The hand's tip goes down: z_ee has a -sin(pitch) vertical component; the palm normal stays down.
+      EXPECT_NEAR(R(2, 2), -std::sin(pitch), 1e-12);
+      EXPECT_NEAR(R(2, 0), -std::cos(pitch), 1e-12);
+    }
+  }
+  task::ContactTaskConfig config;
+  config.hand_heading_rad = 2.1416;
+  config.hand_pitch_rad = 0.25;
+  const Vector6 x = task::pre_contact_pose_ws(config);
+  EXPECT_LT((model::zyz_to_rotation(x.tail<3>()) - sim::palm_down_rotation_ws(2.1416 - std::numbers::pi, 0.25)).norm(),
+            1e-12);
+}
+
+TEST(LinkClearance, PitchLiftsTheWristSideAsTheClosedFormSays) {
+  // The hand's axis at distance d behind E (flange d = 0.17 m, a5 d = 0.248 m) is 0.0475 cos(p) + d sin(p)
+  // above E's plane: the closed form against the model's kinematics, and at the scenarios' pitch with the pad's
+  // distal edge on the believed table every checked part >= 3.5 cm clear (MuJoCo's distances agree).
+  sim::SimulatedRobot robot(world_config(false));
+  const model::RobotModel& model = robot.believed_model();
+  model::RobotData data(model);
+  const double pitch = task::ContactTaskConfig{}.hand_pitch_rad;
+  const double lift = task::ContactTaskConfig{}.palm_edge_lift_m();
+  const Vector3 E_ws(0.0, 0.0, lift);
+  const auto q = sim::palm_down_configuration(model, robot.table_frame(), E_ws, kWorkingYaw_rad, working_seed(), pitch);
+  ASSERT_TRUE(q.has_value());
+  model::forward_kinematics(model, data, *q);
+  const double top_b = robot.table_frame().point_in_b(Vector3::Zero()).z();
+  const double flange_z = model::frame_pose(model, data, model.frame_id("link_7")).translation().z() - top_b;
+  const double a5_z = model::frame_pose(model, data, model.frame_id("link_6")).translation().z() - top_b;
+  EXPECT_NEAR(flange_z, lift + 0.0475 * std::cos(pitch) + 0.17 * std::sin(pitch), 1e-9);
+  EXPECT_NEAR(a5_z, lift + 0.0475 * std::cos(pitch) + 0.248 * std::sin(pitch), 1e-9);
+  // The closed form with the edge lift and 2 mm of pad compression (3 N at 1500 N/m): link 5's a5 sphere
+  // (r 0.07) >= 3.5 cm above the pressed surface.
+  EXPECT_GE(lift - 0.002 + 0.0475 * std::cos(pitch) + 0.248 * std::sin(pitch) - 0.07, 0.035);
+  robot.reset(*q);
+  const sim::GroundTruth truth = robot.ground_truth();
+  for (int k = 0; k < model::kNumLinkCapsules; ++k) {
+    if (!model::lwr4plus_link_capsules()[static_cast<std::size_t>(k)].measured()) continue;
+    const double m = model_clearance_m(model, data, *q, k, kTable_b);
+    EXPECT_GE(m, 0.035) << model::lwr4plus_link_capsules()[static_cast<std::size_t>(k)].name;
+    EXPECT_NEAR(truth.link_clearance_m[static_cast<std::size_t>(k)], std::min(m, sim::kLinkClearanceRange_m), 1e-5);
+  }
+  EXPECT_EQ(truth.link_contact_count, 0);
 }
 
 Vector3 link4_self_motion_direction_b(const sim::SimulatedRobot& robot, model::RobotData& data, int link4_body) {
@@ -206,7 +262,7 @@ TEST(LinkClearance, SupervisorStopsLinkFourBeforeItTouchesTheTable) {
   EXPECT_GT(pushed.t_contact, pushed.t_fault + 0.05);
 
   const ElbowPushRun stopped = push_elbow_down(true);
-  EXPECT_GT(stopped.start_clearance_m, 0.05);
+  EXPECT_GE(stopped.start_clearance_m, sim::kLinkClearanceRange_m);  // link 4 beyond the 4 cm range at the start
   ASSERT_GT(stopped.t_fault, 0.0);
   EXPECT_EQ(stopped.fault.code, task::FaultCode::link_clearance);
   EXPECT_NE(std::string(stopped.fault.reason).find("link_"), std::string::npos) << stopped.fault.reason;

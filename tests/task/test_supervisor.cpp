@@ -4,9 +4,12 @@
 
 #include <cmath>
 #include <limits>
+#include <map>
 #include <random>
+#include <set>
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 #include "model/robot_model.hpp"
 #include "support/alloc_counter.hpp"
@@ -471,17 +474,71 @@ TEST(Supervisor, BadConfigNamesTheField) {
   EXPECT_NE(message(c).find("watchdog_factor"), std::string::npos) << message(c);
 }
 
+/// The independent route: the clearance of every checked capsule at q by dense sampling of its axis (point-box
+/// distances), by capsule name.
+std::map<std::string, double> sampled_clearances(const model::RobotModel& model, const JointVector& q,
+                                                 const model::AlignedBox& box) {
+  model::RobotData data(model);
+  model::forward_kinematics(model, data, q);
+  std::map<std::string, double> out;
+  for (const model::LinkCapsule& c : model::lwr4plus_link_capsules()) {
+    if (!c.measured()) continue;
+    const Pose T = model::frame_pose(model, data, model.frame_id(c.link));
+    const Vector3 a = T * c.a_link_m, b = T * c.b_link_m;
+    double best_m = 1e9;
+    for (int i = 0; i <= 4000; ++i) {
+      const Vector3 p = a + (i / 4000.0) * (b - a);
+      best_m = std::min(best_m, (box.min_m - p).cwiseMax(p - box.max_m).cwiseMax(0.0).norm() - c.radius_m);
+    }
+    out[c.name] = best_m;
+  }
+  return out;
+}
+
 TEST(Supervisor, LinkClearanceNamesTheLinkAndCanBeOff) {
   Bench b;
   ASSERT_TRUE(b.run(2));
   EXPECT_GT(b.supervisor.link_clearance_m(), b.supervisor.config().link_clearance_min_m);
-  // a2 at 2.0 rad tips the arm over the table: link 4 ends under the believed top.
+  // A grid of arm postures over the table (a2 tips the arm, a4 and a6 bend the elbow and the wrist): wherever the
+  // sampling finds a checked part under 2 cm the supervisor trips naming the closest (to the sampling step), and
+  // nowhere else; the wrist side (link 5, wrist, flange, sensor) is named too, not links 1-4 only.
+  const model::AlignedBox& table = b.supervisor.config().table_b_m;
+  std::set<std::string> named;
+  int trips = 0;
+  for (const double a2 : {1.2, 1.4, 1.6, 1.8, 2.0}) {
+    for (const double a4 : {-1.2, -0.6, 0.0, 0.6, 1.2}) {
+      for (const double a6 : {-1.2, 0.0, 1.2}) {
+        JointVector q;
+        q << 0.0, a2, 0.0, a4, 0.0, a6, 0.0;
+        Bench bq;
+        bq.measurement.q_msr_rad = q;
+        const SupervisorVerdict v = bq.step();
+        const std::map<std::string, double> sampled = sampled_clearances(bq.model, q, table);
+        double min_m = 1e9;
+        for (const auto& [name, clearance_m] : sampled) min_m = std::min(min_m, clearance_m);
+        if (min_m > 0.0201) {
+          EXPECT_TRUE(v.ok()) << q.transpose() << ": " << v.reason;
+          continue;
+        }
+        if (min_m > 0.0199) continue;  // at the limit, within the sampling step
+        ++trips;
+        ASSERT_EQ(v.code, FaultCode::link_clearance) << q.transpose();
+        EXPECT_NEAR(v.value, min_m, 1e-4) << q.transpose();  // sampling step <= 0.2 m / 4000
+        const std::string reason(v.reason);
+        const std::string name = reason.substr(0, reason.find(' '));
+        EXPECT_EQ(reason, name + " too close to the table");
+        ASSERT_TRUE(sampled.count(name)) << reason;
+        EXPECT_NEAR(sampled.at(name), min_m, 2e-4) << q.transpose() << ": " << reason;
+        named.insert(name);
+      }
+    }
+  }
+  EXPECT_GE(trips, 10);
+  EXPECT_TRUE(named.count("link_4")) << "link 4 named in no posture";
+  EXPECT_TRUE(named.count("link_5") || named.count("wrist") || named.count("flange") || named.count("ft_sensor"))
+      << "no wrist-side part named";
   b.measurement.q_msr_rad << 0.0, 2.0, 0.0, 0.0, 0.0, 0.0, 0.0;
-  const SupervisorVerdict v = b.step();
-  EXPECT_EQ(v.code, FaultCode::link_clearance);
-  EXPECT_STREQ(v.reason, "link_4 too close to the table");
-  EXPECT_LT(v.value, 0.0);
-  EXPECT_NE(std::string(v.reason).find("link_"), std::string::npos) << v.reason;
+  EXPECT_EQ(b.step().code, FaultCode::link_clearance);
   // Lowering the believed table below the arm clears it; switching the check off too.
   SupervisorConfig low;
   low.table_b_m.min_m.z() = -0.5;
