@@ -174,6 +174,22 @@ TEST(RealisticPlant, PositionControlPressesFarTooHardOnAHigherTable) {
   EXPECT_LT(hybrid["force"]["peak_N"].get<double>(), 2.0 * 3.0);
 }
 
+TEST(RealisticPlant, EveryScenarioKeepsTheLinksThreeCentimetresClear) {
+  // Issue 17: links 1-7, the wrist and the F/T sensor (the hand, pad and fingers excluded) stay >= 3 cm from the
+  // table, the object and the button housing, by MuJoCo's distance queries, with no link contact in any cycle;
+  // the supervisor's own clearance (the believed table) stays above its 2 cm limit.
+  for (const char* scenario : {"drag_ruler", "drag_banana", "press_button"}) {
+    const nlohmann::json s = run(scenario, {"calibration.poses=8"});
+    const nlohmann::json& safety = s["safety"];
+    EXPECT_FALSE(s["aborted"].get<bool>()) << scenario;               // success: the scenarios' own tests above
+    EXPECT_GE(safety["link_clearance_range_m"].get<double>(), 0.03);  // clearances up to it are exact
+    EXPECT_GE(safety["min_link_clearance_m"].get<double>(), 0.03)
+        << scenario << ": closest " << safety["closest_link"].dump();
+    EXPECT_EQ(safety["link_contacts"].get<int>(), 0) << scenario;
+    EXPECT_GT(safety["min_supervisor_link_clearance_m"].get<double>(), 0.02) << scenario;
+  }
+}
+
 int run_binary(const std::string& args) {
   const int status = std::system((std::string(HFPC_BINARY) + " " + args + " > /dev/null 2>&1").c_str());
   return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
