@@ -42,11 +42,14 @@ struct PressingScene {
         data(model),
         sensor(model.frame_id("ft_sensor")),
         palm(model.frame_id("palm")) {
-    // The pad's distal edge (0.045 m ahead of E) 0.5 mm above the table.
-    constexpr double kPitch_rad = 0.21;  // the scenarios' task.hand_pitch_rad
+    // The scenarios' working attitude (heading psi = 2.1416, i.e. yaw = psi - pi; task.hand_pitch_rad) from their
+    // working posture, the pad's distal edge (0.045 m ahead of E) 0.5 mm above the table.
+    constexpr double kPitch_rad = 0.21, kYaw_rad = -1.0;
+    JointVector seed;
+    seed << 0.53, 1.13, -0.25, -1.41, -1.57, 1.30, -0.60;
     const auto q0 = sim::palm_down_configuration(model, robot.table_frame(),
-                                                 Vector3(0.0, 0.0, 0.0005 + 0.045 * std::sin(kPitch_rad)), 0.0,
-                                                 sim::palm_down_seed(), kPitch_rad);
+                                                 Vector3(0.0, 0.0, 0.0005 + 0.045 * std::sin(kPitch_rad)), kYaw_rad,
+                                                 seed, kPitch_rad);
     robot.reset(*q0);
     model::forward_kinematics(model, data, *q0);
     damping_Nms = model::compute_mass_matrix(model, data) / 0.03;

@@ -30,10 +30,13 @@ inline JointVector working_seed() {
   return q;
 }
 
-/// The default world; sensor noise off unless asked for.
-inline sim::WorldConfig world_config(bool sensor_noise) {
+/// The default world; sensor noise off unless asked for. The control-law tests press with the palm flat (the
+/// report's pose, ZYZ theta = pi/2), where link 5 reaches into the table: they run without the arm's collision
+/// capsules (link_geometry false); the link-clearance tests turn them on (issue 17, docs/safety.md).
+inline sim::WorldConfig world_config(bool sensor_noise, bool link_geometry = false) {
   sim::WorldConfig config;
   config.urdf_path = std::string(HFPC_SOURCE_DIR) + "/models/lwr4plus.urdf";
+  config.link_geometry = link_geometry;
   // The controllers' own closed-loop properties, on the perfect twin; scenario tests run them on the realistic
   // plant.
   config.plant.profile = sim::PlantProfile::ideal;

@@ -61,7 +61,7 @@ double model_clearance_m(const model::RobotModel& model, model::RobotData& data,
 }
 
 TEST(LinkClearance, MujocoGroundTruthMatchesTheModelCapsules) {
-  sim::SimulatedRobot robot(world_config(false));
+  sim::SimulatedRobot robot(world_config(false, true));
   const model::RobotModel& model = robot.believed_model();
   model::RobotData data(model);
   int compared = 0;
@@ -89,7 +89,7 @@ TEST(LinkClearance, MujocoGroundTruthMatchesTheModelCapsules) {
 }
 
 TEST(LinkClearance, ALinkInTheTableIsAContact) {
-  sim::SimulatedRobot robot(world_config(false));
+  sim::SimulatedRobot robot(world_config(false, true));
   JointVector q = JointVector::Zero();
   q[1] = 2.0;  // the upright arm tipped over the table: link 4 ends 1.4 cm under the top
   robot.reset(q);
@@ -131,7 +131,7 @@ TEST(LinkClearance, PitchLiftsTheWristSideAsTheClosedFormSays) {
   // The hand's axis at distance d behind E (flange d = 0.17 m, a5 d = 0.248 m) is 0.0475 cos(p) + d sin(p)
   // above E's plane: the closed form against the model's kinematics, and at the scenarios' pitch with the pad's
   // distal edge on the believed table every checked part >= 3.5 cm clear (MuJoCo's distances agree).
-  sim::SimulatedRobot robot(world_config(false));
+  sim::SimulatedRobot robot(world_config(false, true));
   const model::RobotModel& model = robot.believed_model();
   model::RobotData data(model);
   const double pitch = task::ContactTaskConfig{}.hand_pitch_rad;
@@ -187,7 +187,7 @@ struct ElbowPushRun {
 /// react: on the supervisor's first fault stop pushing and hold the measured q (what a safe stop does first);
 /// otherwise the push goes on.
 ElbowPushRun push_elbow_down(bool react) {
-  sim::SimulatedRobot robot(world_config(false));
+  sim::SimulatedRobot robot(world_config(false, true));
   const model::RobotModel& model = robot.believed_model();
   model::RobotData data(model);
   const JointVector q0 = palm_down_q(robot, Vector3(0.0, 0.0, 0.05));
