@@ -14,6 +14,9 @@ inline WorldConfig test_config() {
   // These tests check the world against the model library: the perfect twin. The realistic plant's effects
   // have their own tests (test_plant.cpp).
   config.plant.profile = PlantProfile::ideal;
+  // They press with the palm flat (ZYZ theta = pi/2), where link 5 reaches into the table: without the arm's
+  // collision capsules, which tests/control_sim/test_link_clearance_sim.cpp covers (issue 17).
+  config.link_geometry = false;
   return config;
 }
 
