@@ -84,11 +84,14 @@ world:
     link_mass_scale: 1.0          # true link masses / believed (-)
     payload_mass_kg: -1.0         # true hand mass (kg); -1: as in the URDF
     payload_com_s_m: [0.0032, 0.0028, 0.112]  # true hand CoM in {s} (m), used when payload_mass_kg >= 0
+  link_geometry: true             # the arm's collision capsules (issue 17; false: visual only, as before)
+  self_collision: false           # collisions between non-adjacent arm bodies (docs/sim.md: off, its cost)
 
 task:
   kind: press                     # press | drag
   contact_point_ws_m: [0.0, 0.0, 0.055]   # where the palm touches: the top of the button head (m)
-  hand_heading_rad: 2.1416        # ZYZ psi of the palm-down attitude (psi, pi/2, 0) (rad)
+  hand_heading_rad: 2.1416        # ZYZ psi of the working attitude (psi, pi/2 + pitch, 0) (rad)
+  hand_pitch_rad: 0.21            # tip-down pitch: lifts link 5, wrist, sensor >= 3.5 cm (docs/safety.md) (rad)
   hover_height_m: 0.03            # pre-contact pose above the contact point (m)
   approach_duration_s: 3.0        # joint-space quintic to the pre-contact pose (s)
   approach_settle_s: 0.5          # wait after it (s)
@@ -150,6 +153,7 @@ supervisor:                       # safety limits checked every cycle (issue 7);
   watchdog_factor: 1.5            # a time-stamp gap above this x the period is a missed cycle
   ft_spike_force_N: 5.0           # single-sample F/T outliers above this jump are rejected (N)
   q_glitch_rad: 0.0005            # single-cycle encoder glitches above this are rejected (rad)
+  link_clearance_min_m: 0.02      # links 1-7, wrist, F/T sensor at least this far from the believed table (m); 0: off
 
 success:
   button_travel_min_m: 0.001      # the head must go down at least this far (m)
