@@ -17,9 +17,11 @@
       cylinder r = 0.0475 m, h = 0.31 m about that CoM;
     - palm centre E ("palm"): 0.17 m past the flange along the flange axis, on the palm surface, 0.0475 m
       off the axis along +x_s. The hand is mounted like the SoftHand: its long axis continues the flange axis
-      and the palm faces sideways (+x of S and E, which share one orientation, report section 1.3). With the
-      palm pressed on the table the flange axis is horizontal and the ZYZ angle theta of R_ws_ee is near pi/2,
-      away from the ZYZ singularity.
+      and the palm faces sideways (+x_s, report section 1.3). The palm surface is a wedge: E's frame is S's
+      turned 0.25 rad about y_s, so the palm normal +x_ee leans towards the hand's tip. With the palm pressed
+      flat on the table (ZYZ theta of R_ws_ee near pi/2, away from the ZYZ singularity) the flange axis then
+      points 0.25 rad down towards the hand and the wrist side clears the table (issue 17, docs/safety.md:
+      with a palm parallel to the axis, link 5's collision sphere would be 2.5 cm inside the table).
 -->
 <robot name="lwr4plus">
   <link name="base_link">
@@ -167,11 +169,13 @@
       <inertia ixx="0.00587038" ixy="0" ixz="0" iyy="0.00587038" iyz="0" izz="0.00077254"/>
     </inertial>
   </link>
-  <!-- E: palm centre on the palm surface; palm normal +x -->
+  <!-- E: palm centre on the palm surface; palm normal +x_ee, tilted 0.25 rad about y_s towards the hand's tip
+       (the wedge palm: with the palm flat on a surface the hand's axis points 0.25 rad down, so link 5, the
+       wrist, the flange and the sensor stay >= 3 cm above that surface; docs/safety.md "Link clearance") -->
   <joint name="palm_fixed" type="fixed">
     <parent link="hand"/>
     <child link="palm"/>
-    <origin xyz="0.0475 0 0.129" rpy="0 0 0"/>
+    <origin xyz="0.0475 0 0.129" rpy="0 -0.25 0"/>
   </joint>
   <link name="palm"/>
 </robot>

@@ -164,11 +164,13 @@
       <inertia ixx="0.00587038" ixy="0" ixz="0" iyy="0.00587038" iyz="0" izz="0.00077254"/>
     </inertial>
   </link>
-  <!-- E: palm centre on the palm surface; palm normal +x -->
+  <!-- E: palm centre on the palm surface; palm normal +x_ee, tilted 0.25 rad about y_s towards the hand's tip
+       (the wedge palm: with the palm flat on a surface the hand's axis points 0.25 rad down, so link 5, the
+       wrist, the flange and the sensor stay >= 3 cm above that surface; docs/safety.md "Link clearance") -->
   <joint name="palm_fixed" type="fixed">
     <parent link="hand"/>
     <child link="palm"/>
-    <origin xyz="0.0475 0 0.129" rpy="0 0 0"/>
+    <origin xyz="0.0475 0 0.129" rpy="0 -0.25 0"/>
   </joint>
   <link name="palm"/>
 </robot>

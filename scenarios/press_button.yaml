@@ -90,8 +90,7 @@ world:
 task:
   kind: press                     # press | drag
   contact_point_ws_m: [0.0, 0.0, 0.055]   # where the palm touches: the top of the button head (m)
-  hand_heading_rad: 2.1416        # ZYZ psi of the working attitude (psi, pi/2 + pitch, 0) (rad)
-  hand_pitch_rad: 0.21            # tip-down pitch: lifts link 5, wrist, sensor >= 3.5 cm (docs/safety.md) (rad)
+  hand_heading_rad: 2.1416        # ZYZ psi of the palm-down attitude (psi, pi/2, 0) (rad)
   hover_height_m: 0.03            # pre-contact pose above the contact point (m)
   approach_duration_s: 3.0        # joint-space quintic to the pre-contact pose (s)
   approach_settle_s: 0.5          # wait after it (s)

@@ -1,11 +1,10 @@
 // Bare MuJoCo stepping of the pressing scene versus one full interface cycle (physics + gravity compensation +
 // F/T sensor model + bookkeeping), and 10 simulated seconds of pressing at 3 N (real-time factor) on the ideal
 // and on the realistic plant, each with and without the arm's collision capsules (issue 17: the link geometry
-// may cost at most 1.2x). The hand is pitched tip-down by the scenarios' task.hand_pitch_rad, as in the tasks.
+// may cost at most 1.2x), in the scenarios' working posture.
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
-#include <cmath>
 #include <vector>
 
 #include <mujoco/mujoco.h>
@@ -42,14 +41,12 @@ struct PressingScene {
         data(model),
         sensor(model.frame_id("ft_sensor")),
         palm(model.frame_id("palm")) {
-    // The scenarios' working attitude (heading psi = 2.1416, i.e. yaw = psi - pi; task.hand_pitch_rad) from their
-    // working posture, the pad's distal edge (0.045 m ahead of E) 0.5 mm above the table.
-    constexpr double kPitch_rad = 0.21, kYaw_rad = -1.0;
+    // The scenarios' working attitude (heading psi = 2.1416, i.e. yaw = psi - pi) from their working posture, the
+    // palm 0.5 mm above the table.
+    constexpr double kYaw_rad = -1.0;
     JointVector seed;
     seed << 0.53, 1.13, -0.25, -1.41, -1.57, 1.30, -0.60;
-    const auto q0 = sim::palm_down_configuration(model, robot.table_frame(),
-                                                 Vector3(0.0, 0.0, 0.0005 + 0.045 * std::sin(kPitch_rad)), kYaw_rad,
-                                                 seed, kPitch_rad);
+    const auto q0 = sim::palm_down_configuration(model, robot.table_frame(), Vector3(0.0, 0.0, 0.0005), kYaw_rad, seed);
     robot.reset(*q0);
     model::forward_kinematics(model, data, *q0);
     damping_Nms = model::compute_mass_matrix(model, data) / 0.03;

@@ -166,7 +166,6 @@ void read_task(const io::ConfigReader& t, task::ContactTaskConfig& task) {
   task.kind = t.get_choice("kind", {"press", "drag"}) == "press" ? task::TaskKind::press : task::TaskKind::drag;
   task.contact_point_ws_m = t.get_vector3("contact_point_ws_m", -1.0, 1.0, "m");
   task.hand_heading_rad = t.get_double("hand_heading_rad", -3.1416, 3.1416, "rad");
-  task.hand_pitch_rad = t.get_double("hand_pitch_rad", 0.0, 0.5, "rad");
   task.hover_height_m = t.get_double("hover_height_m", 0.005, 0.3, "m");
   task.approach_duration_s = t.get_double("approach_duration_s", 0.5, 60.0, "s");
   task.approach_settle_s = t.get_double("approach_settle_s", 0.0, 10.0, "s");
@@ -267,7 +266,6 @@ Scenario load_scenario(const std::filesystem::path& file, const std::vector<std:
     root.at("world").at("table").at("edge_x_ws_m").fail("the ruler's edge must lie on the far side (< 0)");
   s.task.approach.p_ws_b_m = s.world.table.p_ws_b_m;
   s.task.hybrid.p_ws_b_m = s.world.table.p_ws_b_m;
-  s.task.palm_half_length_m = s.world.pad.half_length_m;  // the hand's geometry, as known as its URDF
   {
     // The supervisor's believed table: the layout without the true-height mismatch.
     const sim::TableConfig& t = s.world.table;

@@ -19,9 +19,9 @@ const std::array<LinkCapsule, kNumLinkCapsules>& lwr4plus_link_capsules() {
       {"flange", "link_7", Vector3(0.0, 0.0, -0.015), Vector3(0.0, 0.0, 0.015), 0.04, CapsuleRole::arm},
       // ATI Mini45 (r 0.0225) and its support, from the flange to S (0.041 m).
       {"ft_sensor", "ft_sensor", Vector3(0.0, 0.0, -0.0185), Vector3(0.0, 0.0, -0.0225), 0.0225, CapsuleRole::arm},
-      // The hand past S, its cap ending at the palm's distal edge: E is 0.129 m past S, the pad 0.045 m long
-      // either side of E (sim::PadConfig::half_length_m), so the segment ends at 0.129 + 0.045 - 0.035.
-      {"hand", "ft_sensor", Vector3(0.0, 0.0, 0.035), Vector3(0.0, 0.0, 0.139), 0.035, CapsuleRole::hand},
+      // The hand past S up to 0.01 m before E (0.129 m past S): behind the wedge palm, whose surface leans
+      // towards the tip (models/lwr4plus.urdf), the cap stays >= 13 mm behind the palm's plane.
+      {"hand", "ft_sensor", Vector3(0.0, 0.0, 0.035), Vector3(0.0, 0.0, 0.119), 0.035, CapsuleRole::hand},
   }};
   return capsules;
 }

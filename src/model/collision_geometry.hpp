@@ -8,10 +8,10 @@
 // tilted cylinder of the same radius, i.e. a capsule; on link 7 a cylinder r = 0.04 m, 0.05 m long, about the
 // flange. Its wrist (link 6) is a convex mesh; here a capsule of the flange radius along the wrist. The F/T sensor
 // is the ATI Mini45 (datasheet: 45 mm diameter) on its support, 0.041 m from flange to S (models/lwr4plus.urdf).
-// The hand is the report's cylinder (section 4.3.1: r = 0.0475 m about the hand axis) narrowed to 0.035 m so that
-// its surface stays 12.5 mm behind the outer face of the palm pad at E (0.0475 m off the axis), and ending at the
-// palm's distal edge (E + 0.045 m, the pad's half length), not past it: the fingers are not modelled (issue 17),
-// and the pad alone touches what the palm presses on, also with the hand pitched tip-down.
+// The hand is the report's cylinder (section 4.3.1: r = 0.0475 m about the hand axis) narrowed to 0.035 m and
+// ending 0.01 m before E, so that it stays >= 13 mm behind the palm's plane (E's plane, tilted 0.25 rad towards the
+// tip: models/lwr4plus.urdf), more than a 300 N/m pad compresses at 3 N: the fingers are not modelled (issue 17),
+// and the pad alone touches what the palm presses on.
 #include <array>
 
 #include "model/types.hpp"
@@ -22,11 +22,11 @@ namespace hfpc::model {
 enum class CapsuleRole {
   /// Links 1-5, the wrist, the flange and the F/T sensor: the simulator measures their clearance to the table,
   /// the objects and the button housing (issue 17: >= 3 cm in the scenarios, no contact), and the supervisor
-  /// keeps them supervisor.link_clearance_min_m clear of the believed table. The working attitude's pitch
-  /// (task.hand_pitch_rad) lifts the wrist side off the pressed surface.
+  /// keeps them supervisor.link_clearance_min_m clear of the believed table. The wedge palm
+  /// (models/lwr4plus.urdf) lifts the wrist side off the pressed surface.
   arm,
   /// The hand body: it carries the pad and is the tool, like the pad and the fingers (both excluded by the
-  /// issue); 12.5 mm behind the pad's face by construction, so it collides but is not measured.
+  /// issue); >= 13 mm behind the palm's plane by construction, so it collides but is not measured.
   hand,
 };
 

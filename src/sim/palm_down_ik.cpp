@@ -6,10 +6,9 @@
 
 namespace hfpc::sim {
 
-Matrix3 palm_down_rotation_ws(double yaw_rad, double pitch_rad) {
-  const double c = std::cos(pitch_rad), s = std::sin(pitch_rad);
-  const Vector3 x_ee(s * std::cos(yaw_rad), s * std::sin(yaw_rad), -c);
-  const Vector3 z_ee(-c * std::cos(yaw_rad), -c * std::sin(yaw_rad), -s);
+Matrix3 palm_down_rotation_ws(double yaw_rad) {
+  const Vector3 x_ee(0.0, 0.0, -1.0);
+  const Vector3 z_ee(-std::cos(yaw_rad), -std::sin(yaw_rad), 0.0);
   Matrix3 R;
   R << x_ee, z_ee.cross(x_ee), z_ee;
   return R;
@@ -22,12 +21,11 @@ JointVector palm_down_seed() {
 }
 
 std::optional<JointVector> palm_down_configuration(const model::RobotModel& model, const model::TableFrame& table,
-                                                   const Vector3& p_ee_ws, double yaw_rad, const JointVector& q_seed,
-                                                   double pitch_rad) {
+                                                   const Vector3& p_ee_ws, double yaw_rad, const JointVector& q_seed) {
   const model::FrameId palm = model.frame_id("palm");
   model::RobotData data(model);
   const Vector3 p_target_b = table.point_in_b(p_ee_ws);
-  const Matrix3 R_target_b = table.T_b_ws().linear() * palm_down_rotation_ws(yaw_rad, pitch_rad);
+  const Matrix3 R_target_b = table.T_b_ws().linear() * palm_down_rotation_ws(yaw_rad);
   const auto& lim = model.limits();
   JointVector q = q_seed;
   Jacobian J;

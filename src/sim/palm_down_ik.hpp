@@ -8,17 +8,13 @@
 
 namespace hfpc::sim {
 
-/// Target orientation: with pitch 0, x_ee = -z_ws, z_ee = -(cos yaw, sin yaw, 0) (the hand's long axis
-/// horizontal). pitch_rad tips the hand's tip down about y_ee, so the wrist behind E rises:
-/// z_ee = -(cos p cos yaw, cos p sin yaw, sin p), x_ee = (sin p cos yaw, sin p sin yaw, -cos p); in ZYZ
-/// (yaw + pi, pi/2 + pitch, 0), the task's working attitude (task.hand_pitch_rad).
-Matrix3 palm_down_rotation_ws(double yaw_rad, double pitch_rad = 0.0);
+/// Target orientation: x_ee = -z_ws, z_ee = (cos yaw, sin yaw, 0) rotated from -x_ws (pointing away from the robot).
+Matrix3 palm_down_rotation_ws(double yaw_rad);
 
-/// Solve for E at p_ee_ws with palm_down_rotation_ws(yaw_rad, pitch_rad), starting at q_seed; nullopt when it does
-/// not converge to 1e-9 m / 1e-9 rad inside the joint limits.
+/// Solve for E at p_ee_ws with palm_down_rotation_ws(yaw_rad), starting at q_seed; nullopt when it does not
+/// converge to 1e-9 m / 1e-9 rad inside the joint limits.
 std::optional<JointVector> palm_down_configuration(const model::RobotModel& model, const model::TableFrame& table,
-                                                   const Vector3& p_ee_ws, double yaw_rad, const JointVector& q_seed,
-                                                   double pitch_rad = 0.0);
+                                                   const Vector3& p_ee_ws, double yaw_rad, const JointVector& q_seed);
 
 /// A seed that converges for palm-down poses over the table near {ws} (x_ws, y_ws within about +-0.15 m, z_ws up
 /// to 0.2 m): elbow up, wrist bent down. With yaw 0 the pose needs a6 near -2.5 rad (a6 = pi is out of range).

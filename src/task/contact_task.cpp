@@ -45,14 +45,9 @@ ControlMode control_mode_from_string(const std::string& name) {
 }
 
 Vector6 pre_contact_pose_ws(const ContactTaskConfig& config) {
-  // With the hand pitched, the palm's distal edge (palm_half_length_m ahead of E along z_ee) touches first: E
-  // sits behind and above the contact point so that this edge's centre lands on it. z_ee of the ZYZ attitude
-  // (psi, pi/2 + pitch, 0) is (cos psi cos pitch, sin psi cos pitch, -sin pitch).
-  const double psi = config.hand_heading_rad, pitch = config.hand_pitch_rad;
-  const Vector3 z_ee(std::cos(psi) * std::cos(pitch), std::sin(psi) * std::cos(pitch), -std::sin(pitch));
-  const Vector3 p = config.contact_point_ws_m - config.palm_half_length_m * z_ee;
+  const Vector3& cp = config.contact_point_ws_m;
   Vector6 x;
-  x << p.x(), p.y(), p.z() + config.hover_height_m, psi, std::numbers::pi / 2.0 + pitch, 0.0;
+  x << cp.x(), cp.y(), cp.z() + config.hover_height_m, config.hand_heading_rad, std::numbers::pi / 2.0, 0.0;
   return x;
 }
 
@@ -64,13 +59,9 @@ Pose pre_contact_pose_b(const ContactTaskConfig& config) {
   return model::TableFrame::from_offset(config.hybrid.p_ws_b_m).T_b_ws() * T_ws_ee;
 }
 
-double ContactTaskConfig::palm_edge_lift_m() const { return palm_half_length_m * std::sin(hand_pitch_rad); }
-
 void ContactTaskConfig::validate() const {
   require(contact_point_ws_m.allFinite(), "contact_point_ws_m", "finite");
   require(std::isfinite(hand_heading_rad), "hand_heading_rad", "finite");
-  require(std::isfinite(hand_pitch_rad) && hand_pitch_rad >= 0.0 && hand_pitch_rad <= 0.5, "hand_pitch_rad",
-          "in [0, 0.5] rad");
   require(positive(hover_height_m) && hover_height_m <= 0.3, "hover_height_m", "in (0, 0.3] m");
   require(positive(approach_duration_s), "approach_duration_s", "> 0 s");
   require(non_negative(approach_settle_s), "approach_settle_s", ">= 0 s");
@@ -105,7 +96,6 @@ void ContactTaskConfig::validate() const {
   require(positive(retreat_duration_s), "retreat_duration_s", "> 0 s");
   require(non_negative(safe_stop_hold_s), "safe_stop_hold_s", ">= 0 s");
   require(positive(baseline_hand_stiffness_N_m), "baseline_hand_stiffness_N_m", "> 0 N/m");
-  require(non_negative(palm_half_length_m) && palm_half_length_m <= 0.2, "palm_half_length_m", "in [0, 0.2] m");
   require(positive(baseline_press_duration_s), "baseline_press_duration_s", "> 0 s");
   require(non_negative(report_force_gain), "report_force_gain", ">= 0 (1/kg)");
   require(non_negative(report_force_damping), "report_force_damping", ">= 0 (1/s)");
@@ -154,6 +144,7 @@ control::Outcome ContactTask::start(double t_s, const RobotMeasurement& measurem
                                     const JointVector& tau_previous_Nm) {
   if (!model_) return {false, control::ControlReason::not_configured, "ContactTask: start() before configure()"};
   hover_ws_ = pre_contact_pose_ws(config_);
+  status_.surface_height_error_m = 0.0;
   control::Outcome outcome = approach_.activate(measurement, tau_previous_Nm);
   if (!outcome.ok) return outcome;
   outcome = approach_.plan_to(t_s, pre_contact_pose_b(config_), config_.approach_duration_s);
@@ -201,8 +192,7 @@ void ContactTask::begin_contact(double t_s, const RobotMeasurement& measurement)
   } else {
     // Baseline: drive z to the depth that would give the contact force on the believed surface and hand.
     Vector6 goal = hover_ws_;
-    goal(2) = config_.contact_point_ws_m.z() + config_.palm_edge_lift_m() -
-              config_.contact_force_N / config_.baseline_hand_stiffness_N_m;
+    goal(2) = config_.contact_point_ws_m.z() - config_.contact_force_N / config_.baseline_hand_stiffness_N_m;
     hybrid_.set_pose_target(t_s, goal, config_.baseline_press_duration_s);
   }
 }
@@ -214,8 +204,7 @@ void ContactTask::press(double t_s, double force_N, double ramp_s) {
   } else {
     // Baseline: the depth that would give this force on the believed surface and hand.
     Vector6 goal = hybrid_.status().x_ref_ws;
-    goal(2) =
-        config_.contact_point_ws_m.z() + config_.palm_edge_lift_m() - force_N / config_.baseline_hand_stiffness_N_m;
+    goal(2) = config_.contact_point_ws_m.z() - force_N / config_.baseline_hand_stiffness_N_m;
     hybrid_.set_pose_target(t_s, goal, std::max(ramp_s, 0.1));
   }
 }
@@ -379,6 +368,7 @@ const RobotCommand& ContactTask::update(double t_s, double dt_s, const RobotMeas
       } else if (contact_cycles_ >= config_.contact_detect_cycles && stage_ == 0) {
         stage_ = 1;
         stage_start_s_ = t_s;
+        status_.surface_height_error_m = status_.x_ws(2) - config_.contact_point_ws_m.z();
         hybrid_.set_force_integral_limit(config_.hybrid.force_integral_limit_m_s2);  // the full clamp in contact
       } else if (stage_ == 1 && t_s - stage_start_s_ >= config_.contact_settle_s) {
         begin_task(t_s);

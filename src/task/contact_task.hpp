@@ -46,14 +46,8 @@ struct ContactTaskConfig {
 
   /// Where the palm touches the object, in {ws}: x, y on the object and the believed height of its top.
   Vector3 contact_point_ws_m = Vector3::Zero();
-  /// ZYZ psi of the working attitude (psi, pi/2 + hand_pitch_rad, 0): the heading of the hand's long axis.
+  /// ZYZ psi of the palm-down attitude (psi, pi/2, 0): the heading of the hand's long axis on the table.
   double hand_heading_rad = -1.5707963267948966;
-  /// Tip-down pitch of the hand in the working attitude (ZYZ theta = pi/2 + pitch; [0, 0.5] rad): the hand's
-  /// axis at distance d behind E rises by d sin(pitch), lifting link 5, the wrist, the flange and the sensor
-  /// off the pressed surface (issue 17); the pad then touches with its distal edge. docs/safety.md: 0.21 rad.
-  double hand_pitch_rad = 0.21;
-  /// Height of E above the palm's lowest point (its distal edge) in the working attitude.
-  double palm_edge_lift_m() const;
   double hover_height_m = 0.03;  ///< pre-contact pose: palm this far above the contact point
   double approach_duration_s = 3.0;
   double approach_settle_s = 0.5;
@@ -84,14 +78,10 @@ struct ContactTaskConfig {
   double safe_stop_hold_s = 0.3;  ///< hold (position control, damping) before the safe-stop retreat
 
   double baseline_hand_stiffness_N_m = 1500.0;  ///< position mode: stiffness the controller believes
-  /// How far ahead of E (along z_ee) the palm's distal edge is: the pad's half length (app sets it from the
-  /// hand, world.pad). With the hand pitched that edge touches first, palm_edge_lift_m() below E: the
-  /// pre-contact pose puts its centre over contact_point_ws_m, and the position baseline aims E that much higher.
-  double palm_half_length_m = 0.045;
-  double baseline_press_duration_s = 2.0;  ///< position mode: quintic from hover to the pressing depth
-  control::HybridGains baseline_gains{};   ///< position mode: gains of all six DoFs
-  double report_force_gain = 2.5;          ///< report mode: K_f of eq. 8 (1/kg), report 6.2-6.4
-  double report_force_damping = 45.0;      ///< report mode: B_f of eq. 8 (1/s)
+  double baseline_press_duration_s = 2.0;       ///< position mode: quintic from hover to the pressing depth
+  control::HybridGains baseline_gains{};        ///< position mode: gains of all six DoFs
+  double report_force_gain = 2.5;               ///< report mode: K_f of eq. 8 (1/kg), report 6.2-6.4
+  double report_force_damping = 45.0;           ///< report mode: B_f of eq. 8 (1/s)
 
   double velocity_smoothing_alpha = 0.2;  ///< joint rate estimates for compensation (report 6.1.2)
   control::HybridControllerConfig hybrid{};
@@ -101,9 +91,8 @@ struct ContactTaskConfig {
   void validate() const;
 };
 
-/// The pre-contact pose of E in the working attitude (ZYZ (heading, pi/2 + pitch, 0)), placed so that the palm's
-/// distal edge centre (palm_half_length_m ahead of E) is hover_height_m above the contact point, as [r; ZYZ] in
-/// {ws}, and as a pose in {b} (table frame at config.hybrid.p_ws_b_m).
+/// The pre-contact pose of E: hover_height_m above the contact point, palm down (ZYZ (heading, pi/2, 0)), as
+/// [r; ZYZ] in {ws}, and as a pose in {b} (table frame at config.hybrid.p_ws_b_m).
 Vector6 pre_contact_pose_ws(const ContactTaskConfig& config);
 Pose pre_contact_pose_b(const ContactTaskConfig& config);
 
@@ -124,6 +113,9 @@ struct TaskStatus {
   double pressing_force_ref_N = std::numeric_limits<double>::quiet_NaN();  ///< NaN where force is not controlled
   JointVector qd_estimate_rad_s = JointVector::Zero();
   bool in_window = false;  ///< inside a metric window
+  /// Height of the surface the palm touched minus the believed one (task.contact_point_ws_m z), from E at
+  /// contact detection; 0 before it (and under position control). The supervisor's believed table follows it.
+  double surface_height_error_m = 0.0;
   bool torque_saturated = false;
   control::ControlReason control_reason = control::ControlReason::ok;
 };

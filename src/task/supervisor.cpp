@@ -158,7 +158,7 @@ SupervisorVerdict Supervisor::check(double t_s, double dt_s, const RobotMeasurem
   if (model_ == nullptr) return fault(FaultCode::controller_non_finite, -1, 0.0, 0.0);
   // Stale F/T: count consecutive bit-identical raw readings.
   ft_repeat_count_ = have_previous_ && identical(raw.ft_raw_s, previous_ft_) ? ft_repeat_count_ + 1 : 0;
-  update_link_clearance(raw.q_msr_rad);
+  update_link_clearance(raw.q_msr_rad, status.surface_height_error_m);
   const SupervisorVerdict verdict = evaluate(dt_s, raw, status, command);
   remember(raw, command);
   if (!verdict.ok() && first_fault_.ok()) {
@@ -168,18 +168,24 @@ SupervisorVerdict Supervisor::check(double t_s, double dt_s, const RobotMeasurem
   return verdict;
 }
 
-void Supervisor::update_link_clearance(const JointVector& q_rad) {
+void Supervisor::update_link_clearance(const JointVector& q_rad, double table_height_error_m) {
   link_clearance_m_ = std::numeric_limits<double>::infinity();
   closest_link_ = -1;
   if (!(config_.link_clearance_min_m > 0.0) || !all_finite(q_rad)) return;
+  // The believed table, moved by the height error the palm found at contact ({ws} is {b} translated).
+  model::AlignedBox table_b = config_.table_b_m;
+  if (std::isfinite(table_height_error_m)) {
+    table_b.min_m.z() += table_height_error_m;
+    table_b.max_m.z() += table_height_error_m;
+  }
   model::forward_kinematics(*model_, *data_, q_rad);
   const auto& capsules = model::lwr4plus_link_capsules();
   for (int k = 0; k < model::kNumLinkCapsules; ++k) {
     const model::LinkCapsule& c = capsules[static_cast<std::size_t>(k)];
-    if (!c.measured()) continue;  // the hand: the tool, 12.5 mm behind the pad by construction
+    if (!c.measured()) continue;  // the hand: the tool, >= 13 mm behind the palm's plane by construction
     const Pose T_b_link = model::frame_pose(*model_, *data_, capsule_frame_[static_cast<std::size_t>(k)]);
     const double clearance_m =
-        model::capsule_box_clearance_m(T_b_link * c.a_link_m, T_b_link * c.b_link_m, c.radius_m, config_.table_b_m);
+        model::capsule_box_clearance_m(T_b_link * c.a_link_m, T_b_link * c.b_link_m, c.radius_m, table_b);
     if (clearance_m < link_clearance_m_) {
       link_clearance_m_ = clearance_m;
       closest_link_ = k;

@@ -135,7 +135,7 @@ class Supervisor {
   SupervisorVerdict evaluate(double dt_s, const RobotMeasurement& raw, const TaskStatus& status,
                              const RobotCommand& command) const;
   void remember(const RobotMeasurement& raw, const RobotCommand& command);
-  void update_link_clearance(const JointVector& q_rad);
+  void update_link_clearance(const JointVector& q_rad, double table_height_error_m);
 
   const model::RobotModel* model_ = nullptr;
   SupervisorConfig config_;

@@ -65,7 +65,9 @@ TEST(LinkClearance, MujocoGroundTruthMatchesTheModelCapsules) {
   const model::RobotModel& model = robot.believed_model();
   model::RobotData data(model);
   int compared = 0;
-  for (const double height_m : {0.0, 0.03, 0.08}) {
+  // Palm heights at and below the table's top (distances only: nothing is stepped), so that the wrist side comes
+  // within MuJoCo's 4 cm range and, at the lowest, into the table.
+  for (const double height_m : {-0.045, -0.025, 0.0}) {
     for (const double x_m : {-0.15, 0.0, 0.15}) {
       const JointVector q = palm_down_q(robot, Vector3(x_m, 0.0, height_m));
       robot.reset(q);
@@ -81,7 +83,7 @@ TEST(LinkClearance, MujocoGroundTruthMatchesTheModelCapsules) {
           EXPECT_GE(truth_m, sim::kLinkClearanceRange_m - 1e-3) << "capsule " << k;
         }
       }
-      // A contact exactly where a measured link is in the table (with the palm on it, link 5's a5 end is).
+      // A contact exactly where a measured link is in the table.
       EXPECT_EQ(truth.link_contact_count > 0, truth.min_link_clearance_m < 0.0) << "palm height " << height_m;
     }
   }
@@ -106,54 +108,40 @@ TEST(LinkClearance, ALinkInTheTableIsAContact) {
   EXPECT_GT(robot.mj_data()->nefc, 0);
 }
 
-TEST(LinkClearance, PitchedPalmDownAttitudeIsTheTasksZyzTarget) {
-  // sim::palm_down_rotation_ws(yaw, pitch) (closed form) against the task's ZYZ target (psi, pi/2 + pitch, 0)
-  // with psi = yaw + pi (model::zyz_to_rotation), and the pre-contact pose built from the task config.
-  for (const double yaw : {-1.0, 0.0, 2.0}) {
-    for (const double pitch : {0.0, 0.1, 0.25, 0.5}) {
-      const Matrix3 R = sim::palm_down_rotation_ws(yaw, pitch);
-      const Matrix3 R_zyz = model::zyz_to_rotation(Vector3(yaw + std::numbers::pi, std::numbers::pi / 2 + pitch, 0.0));
-      EXPECT_LT((R - R_zyz).norm(), 1e-12) << "yaw " << yaw << " pitch " << pitch;
-      // The hand's tip goes down: z_ee has a -sin(pitch) vertical component; the palm normal stays down.
-      EXPECT_NEAR(R(2, 2), -std::sin(pitch), 1e-12);
-      EXPECT_NEAR(R(2, 0), -std::cos(pitch), 1e-12);
-    }
-  }
-  task::ContactTaskConfig config;
-  config.hand_heading_rad = 2.1416;
-  config.hand_pitch_rad = 0.25;
-  const Vector6 x = task::pre_contact_pose_ws(config);
-  EXPECT_LT((model::zyz_to_rotation(x.tail<3>()) - sim::palm_down_rotation_ws(2.1416 - std::numbers::pi, 0.25)).norm(),
-            1e-12);
-}
-
-TEST(LinkClearance, PitchLiftsTheWristSideAsTheClosedFormSays) {
-  // The hand's axis at distance d behind E (flange d = 0.17 m, a5 d = 0.248 m) is 0.0475 cos(p) + d sin(p)
-  // above E's plane: the closed form against the model's kinematics, and at the scenarios' pitch with the pad's
-  // distal edge on the believed table every checked part >= 3.5 cm clear (MuJoCo's distances agree).
+TEST(LinkClearance, WedgePalmLiftsTheWristSideAsTheClosedFormSays) {
+  // The palm's frame E is S's turned by -0.25 rad about y_s (models/lwr4plus.urdf), so with the palm flat on a
+  // surface the hand's axis at distance d behind E's foot (flange d = 0.17 m, a5 d = 0.248 m) is
+  // 0.0475 cos(p) + d sin(p) above it: the closed form against the model's kinematics, and with the palm on the
+  // believed table every checked part >= 3.3 cm clear (MuJoCo's distances agree).
+  constexpr double kWedge_rad = 0.25;
   sim::SimulatedRobot robot(world_config(false, true));
   const model::RobotModel& model = robot.believed_model();
   model::RobotData data(model);
-  const double pitch = task::ContactTaskConfig{}.hand_pitch_rad;
-  const double lift = task::ContactTaskConfig{}.palm_edge_lift_m();
-  const Vector3 E_ws(0.0, 0.0, lift);
-  const auto q = sim::palm_down_configuration(model, robot.table_frame(), E_ws, kWorkingYaw_rad, working_seed(), pitch);
+  const auto q = sim::palm_down_configuration(model, robot.table_frame(), Vector3::Zero(), kWorkingYaw_rad,
+                                              working_seed());
   ASSERT_TRUE(q.has_value());
   model::forward_kinematics(model, data, *q);
+  const Pose T_b_s = model::frame_pose(model, data, model.frame_id("ft_sensor"));
+  const Pose T_b_ee = model::frame_pose(model, data, model.frame_id("palm"));
+  const Matrix3 R_s_ee = T_b_s.linear().transpose() * T_b_ee.linear();
+  EXPECT_LT((R_s_ee - Eigen::AngleAxisd(-kWedge_rad, Vector3::UnitY()).toRotationMatrix()).norm(), 1e-9);
+  // The hand's tip points down: z_s has a -sin(p) vertical component while the palm normal x_ee points down.
+  EXPECT_NEAR(T_b_ee.linear()(2, 0), -1.0, 1e-6);
+  EXPECT_NEAR(T_b_s.linear()(2, 2), -std::sin(kWedge_rad), 1e-6);
   const double top_b = robot.table_frame().point_in_b(Vector3::Zero()).z();
   const double flange_z = model::frame_pose(model, data, model.frame_id("link_7")).translation().z() - top_b;
   const double a5_z = model::frame_pose(model, data, model.frame_id("link_6")).translation().z() - top_b;
-  EXPECT_NEAR(flange_z, lift + 0.0475 * std::cos(pitch) + 0.17 * std::sin(pitch), 1e-9);
-  EXPECT_NEAR(a5_z, lift + 0.0475 * std::cos(pitch) + 0.248 * std::sin(pitch), 1e-9);
-  // The closed form with the edge lift and 2 mm of pad compression (3 N at 1500 N/m): link 5's a5 sphere
-  // (r 0.07) >= 3.5 cm above the pressed surface.
-  EXPECT_GE(lift - 0.002 + 0.0475 * std::cos(pitch) + 0.248 * std::sin(pitch) - 0.07, 0.035);
+  EXPECT_NEAR(flange_z, 0.0475 * std::cos(kWedge_rad) + 0.17 * std::sin(kWedge_rad), 1e-6);
+  EXPECT_NEAR(a5_z, 0.0475 * std::cos(kWedge_rad) + 0.248 * std::sin(kWedge_rad), 1e-6);
+  // The closed form with 2 mm of pad compression (3 N at 1500 N/m): link 5's a5 sphere (r 0.07) >= 3 cm above
+  // the pressed surface.
+  EXPECT_GE(-0.002 + 0.0475 * std::cos(kWedge_rad) + 0.248 * std::sin(kWedge_rad) - 0.07, 0.03);
   robot.reset(*q);
   const sim::GroundTruth truth = robot.ground_truth();
   for (int k = 0; k < model::kNumLinkCapsules; ++k) {
     if (!model::lwr4plus_link_capsules()[static_cast<std::size_t>(k)].measured()) continue;
     const double m = model_clearance_m(model, data, *q, k, kTable_b);
-    EXPECT_GE(m, 0.035) << model::lwr4plus_link_capsules()[static_cast<std::size_t>(k)].name;
+    EXPECT_GE(m, 0.033) << model::lwr4plus_link_capsules()[static_cast<std::size_t>(k)].name;
     EXPECT_NEAR(truth.link_clearance_m[static_cast<std::size_t>(k)], std::min(m, sim::kLinkClearanceRange_m), 1e-5);
   }
   EXPECT_EQ(truth.link_contact_count, 0);

@@ -554,6 +554,31 @@ TEST(Supervisor, LinkClearanceNamesTheLinkAndCanBeOff) {
   EXPECT_FALSE(std::isfinite(b_off.supervisor.link_clearance_m()));
 }
 
+TEST(Supervisor, LinkClearanceFollowsTheSurfaceFoundAtContact) {
+  // A posture whose closest part is above the table's top face: the surface the palm found 15 mm lower (or
+  // higher) than believed moves the believed table with it, so the clearance grows (shrinks) by exactly that.
+  JointVector q;
+  q << 0.0, 1.4, 0.0, -0.6, 0.0, 0.0, 0.0;  // link 4 over the table, 6 cm above its top
+  Bench nominal;
+  nominal.measurement.q_msr_rad = q;
+  nominal.step();
+  const double clearance_m = nominal.supervisor.link_clearance_m();
+  ASSERT_TRUE(std::isfinite(clearance_m));
+  ASSERT_GT(clearance_m, 0.02);
+  for (const double error_m : {-0.015, 0.015}) {
+    Bench shifted;
+    shifted.measurement.q_msr_rad = q;
+    shifted.status.surface_height_error_m = error_m;
+    shifted.step();
+    EXPECT_NEAR(shifted.supervisor.link_clearance_m(), clearance_m - error_m, 1e-9) << error_m;
+  }
+  // A surface found higher by that clearance less 1 cm puts the believed table within the limit: it stops.
+  Bench raised;
+  raised.measurement.q_msr_rad = q;
+  raised.status.surface_height_error_m = clearance_m - 0.01;
+  EXPECT_EQ(raised.step().code, FaultCode::link_clearance);
+}
+
 TEST(Supervisor, CheckAndFilterAllocateNothing) {
   Bench b;
   ASSERT_TRUE(b.run(2));
