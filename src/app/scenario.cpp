@@ -139,6 +139,8 @@ void read_controller(const io::ConfigReader& c, task::ContactTaskConfig& task) {
   h.gains.force_damping = Vector6::Constant(force.get_double("B_f", 0.0, 10000.0, "1/s"));
   h.gains.force_integral_gain = Vector6::Constant(force.get_double("K_i", 0.0, 1000.0, "1/(kg s)"));
   h.force_integral_limit_m_s2 = force.get_double("integral_limit_m_s2", 0.0, 100.0, "m/s^2");
+  h.stiffness_scheduling = force.get_bool("stiffness_scheduling");
+  h.design_stiffness_N_m = force.get_double("design_stiffness_N_m", 10.0, 1e6, "N/m");
   const io::ConfigReader report = c.section("report");
   task.report_force_gain = report.get_double("K_f", 0.0, 1000.0, "1/kg");
   task.report_force_damping = report.get_double("B_f", 0.0, 10000.0, "1/s");
@@ -150,6 +152,12 @@ void read_controller(const io::ConfigReader& c, task::ContactTaskConfig& task) {
   h.gains.internal_motion.k_d = im.get_double("k_d", 0.0, 1e4, "1/s");
   h.max_torque_rate_Nm_per_s = c.get_double("torque_rate_limit_Nm_per_s", 1.0, 1e6, "Nm/s");
   h.min_abs_sin_theta = c.get_double("min_abs_sin_theta", 0.0, 1.0, "");
+  const io::ConfigReader observer = c.section("disturbance_observer");
+  h.observer_gain_per_s = observer.get_double("K_o", 0.0, 1000.0, "1/s (0: off)");
+  h.compensation_limit_Nm = observer.get_double("limit_Nm", 0.0, 50.0, "Nm");
+  h.compensated_joints.fill(false);
+  for (const io::ConfigReader& joint : observer.at("joints").as_list(0, kNumJoints))
+    h.compensated_joints[static_cast<std::size_t>(joint.as_int(1, kNumJoints) - 1)] = true;
   const io::ConfigReader approach = c.section("approach");
   task.approach.k_p = approach.get_double("k_p", 0.0, 1e5, "1/s^2");
   task.approach.k_d = approach.get_double("k_d", 0.0, 1e4, "1/s");
@@ -262,6 +270,8 @@ Scenario load_scenario(const std::filesystem::path& file, const std::vector<std:
     root.at("world").at("table").at("edge_x_ws_m").fail("the ruler's edge must lie on the far side (< 0)");
   s.task.approach.p_ws_b_m = s.world.table.p_ws_b_m;
   s.task.hybrid.p_ws_b_m = s.world.table.p_ws_b_m;
+  s.task.hybrid.stiffness_estimator.sample_rate_Hz = 1.0 / s.world.control_period_s;
+  s.task.hybrid.stiffness_estimator.prior_N_m = s.task.hybrid.design_stiffness_N_m;
   try {
     s.world.validate();
   } catch (const std::invalid_argument& e) {

@@ -55,6 +55,11 @@ void HybridControllerConfig::validate() const {
   require(min_lambda_eigenvalue > 0.0, "min_lambda_eigenvalue", "> 0");
   require(max_torque_rate_Nm_per_s > 0.0, "max_torque_rate_Nm_per_s", "> 0 (Nm/s)");
   require(hold_damping_Nms_per_rad >= 0.0, "hold_damping_Nms_per_rad", ">= 0");
+  require(std::isfinite(observer_gain_per_s) && observer_gain_per_s >= 0.0, "observer_gain_per_s", ">= 0 (1/s)");
+  require(std::isfinite(compensation_limit_Nm) && compensation_limit_Nm >= 0.0, "compensation_limit_Nm", ">= 0 (Nm)");
+  require(std::isfinite(design_stiffness_N_m) && design_stiffness_N_m > 0.0, "design_stiffness_N_m", "> 0 N/m");
+  require(min_force_gain_scale > 0.0 && min_force_gain_scale <= 1.0, "min_force_gain_scale", "in (0, 1]");
+  stiffness_estimator.validate();
 }
 
 struct HybridController::Model {
@@ -83,6 +88,8 @@ void HybridController::configure(const model::RobotModel& model, const HybridCon
   force_weight_target_ = mask_to_vector(config.force_controlled);
   rates_.set_alpha(config.velocity_smoothing_alpha);
   limiter_.configure(model.limits().torque_max_Nm, config.max_torque_rate_Nm_per_s);
+  observer_.set_gain(config.observer_gain_per_s);
+  stiffness_.configure(config.stiffness_estimator);
   active_ = false;
   status_ = {};
   status_.reason = ControlReason::not_active;
@@ -147,6 +154,8 @@ Outcome HybridController::activate(const RobotMeasurement& measurement, const Wr
   l5_phi_des_rad_ = std::isnan(config_.link5_phi_des_rad) ? model::rotation_to_zyz(m_->terms.T_b_l5.linear())(2)
                                                           : config_.link5_phi_des_rad;
   limiter_.reset(tau_previous_Nm);
+  observer_.reset(m_->terms.mass_matrix, JointVector::Zero());
+  stiffness_.reset();
   command_.tau_add_Nm = tau_previous_Nm;
   last_t_s_ = measurement.time_s;
   active_ = true;
@@ -228,6 +237,15 @@ const RobotCommand& HybridController::update(double t_s, double dt_s, const Robo
   for (int i = 0; i < 6; ++i) {
     if (config_.position_force_feedback[static_cast<std::size_t>(i)]) a_position(i) -= force_ws(i);
   }
+  // Stiffness scheduling: K_f and K_i along z scaled by design / estimated stiffness (stiffer contacts only).
+  double force_gain_scale = 1.0;
+  if (config_.stiffness_scheduling && force_weight_(2) >= 1.0) {
+    const double k_N_m = stiffness_.update(op_.x_ws(2), -force_ws(2));
+    force_gain_scale = std::clamp(config_.design_stiffness_N_m / k_N_m, config_.min_force_gain_scale, 1.0);
+  }
+  Vector6 force_gain = gains_.force_gain, force_integral_gain = gains_.force_integral_gain;
+  force_gain(2) *= force_gain_scale;
+  force_integral_gain(2) *= force_gain_scale;
   // Integral action (docs/control.md, "Integral action"): a_I += K_i (F_des - F) dt on DoFs fully under force
   // control, frozen while the last output was saturated or rate limited, clamped to +-force_integral_limit_m_s2.
   const bool output_limited = status_.torque_saturated || status_.rate_limited;
@@ -237,20 +255,32 @@ const RobotCommand& HybridController::update(double t_s, double dt_s, const Robo
     } else if (!output_limited) {
       const double limit = force_integral_limit_m_s2_;
       force_integral_m_s2_(i) =
-          std::clamp(force_integral_m_s2_(i) + gains_.force_integral_gain(i) * force_error(i) * dt_s, -limit, limit);
+          std::clamp(force_integral_m_s2_(i) + force_integral_gain(i) * force_error(i) * dt_s, -limit, limit);
     }
   }
   // Eq. 8's force law plus the integral: a = -B_f xd + K_f (F_des - F) + a_I.
   const Vector6 a_force = -gains_.force_damping.cwiseProduct(op_.xdot_ws) +
-                          gains_.force_gain.cwiseProduct(force_error) + force_integral_m_s2_;
+                          force_gain.cwiseProduct(force_error) + force_integral_m_s2_;
   const Vector6 a_cmd =
       force_weight_.cwiseProduct(a_force) + (Vector6::Ones() - force_weight_).cwiseProduct(a_position);
 
   const double z_l4_des = m_->terms.T_b_ee.translation().z() + l4_offset_m_;
   const JointVector gamma_0 = internal_motion_torque(m_->terms, qd, z_l4_des, l5_phi_des_rad_, gains_.internal_motion,
                                                      config_.min_abs_sin_theta, im_);
+  // Disturbance compensation: last cycle's command and the sensed contact torque (environment on hand) are known.
+  JointVector tau_contact_Nm;
+  tau_contact_Nm.noalias() = -(m_->terms.J_s.transpose() * w_S_b);
+  const JointVector& disturbance_Nm =
+      observer_.update(m_->terms.mass_matrix, qd, command_.tau_add_Nm, tau_contact_Nm, m_->terms.coriolis, dt_s);
+  JointVector compensation_Nm = JointVector::Zero();
+  for (int j = 0; j < kNumJoints; ++j) {
+    if (config_.compensated_joints[static_cast<std::size_t>(j)])
+      compensation_Nm(j) =
+          -std::clamp(disturbance_Nm(j), -config_.compensation_limit_Nm, config_.compensation_limit_Nm);
+  }
   const JointVector tau =
-      inner_loop_torque(m_->terms.coriolis, m_->terms.J_s, matrices_, a_cmd, op_.J_A_dot_qd_ws, w_S_b, gamma_0);
+      inner_loop_torque(m_->terms.coriolis, m_->terms.J_s, matrices_, a_cmd, op_.J_A_dot_qd_ws, w_S_b, gamma_0) +
+      compensation_Nm;
   if (!tau.allFinite()) return hold(dt_s, qd, ControlReason::non_finite);
 
   OutputLimitFlags flags;
@@ -271,6 +301,10 @@ const RobotCommand& HybridController::update(double t_s, double dt_s, const Robo
   status_.z_l4_des_m = z_l4_des;
   status_.torque_saturated = flags.torque_saturated;
   status_.rate_limited = flags.rate_limited;
+  status_.disturbance_Nm = disturbance_Nm;
+  status_.compensation_Nm = compensation_Nm;
+  status_.contact_stiffness_N_m = stiffness_.stiffness_N_m();
+  status_.force_gain_scale = force_gain_scale;
   return command_;
 }
 

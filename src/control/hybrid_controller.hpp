@@ -12,6 +12,8 @@
 #include <limits>
 #include <memory>
 
+#include "control/contact_stiffness.hpp"
+#include "control/disturbance_observer.hpp"
 #include "control/filters.hpp"
 #include "control/operational_space.hpp"
 #include "control/output_limits.hpp"
@@ -58,6 +60,19 @@ struct HybridControllerConfig {
   double min_lambda_eigenvalue = 1e-3;       ///< on the eigenvalues of J_S B^-1 J_S'
   double max_torque_rate_Nm_per_s = 1000.0;  ///< 1 Nm per ms
   double hold_damping_Nms_per_rad = 5.0;     ///< joint damping while holding after a fault
+  /// Disturbance compensation (docs/control.md, "Residual friction"): the momentum observer's estimate of what
+  /// neither the command nor the F/T explains is cancelled on the joints in compensated_joints, each clamped to
+  /// +-compensation_limit_Nm. K_o = 0: off.
+  double observer_gain_per_s = 0.0;
+  std::array<bool, kNumJoints> compensated_joints = {false, false, false, false, true, true, true};
+  double compensation_limit_Nm = 1.0;
+  /// Stiffness scheduling (docs/control.md): on a contact stiffer than design_stiffness_N_m the z force gains K_f,
+  /// K_i are scaled by design / estimate (down to min_force_gain_scale), so that K_f k, the force loop's
+  /// bandwidth, stays what the gains were designed for. The estimate runs while z is fully force-controlled.
+  bool stiffness_scheduling = false;
+  double design_stiffness_N_m = 1500.0;
+  double min_force_gain_scale = 0.05;
+  ContactStiffnessConfig stiffness_estimator{};
   void validate() const;
 };
 
@@ -80,6 +95,10 @@ struct HybridStatus {
   double min_lambda_eigenvalue = 0.0;
   bool torque_saturated = false;
   bool rate_limited = false;
+  JointVector disturbance_Nm = JointVector::Zero();    ///< the observer's estimate
+  JointVector compensation_Nm = JointVector::Zero();  ///< what was added to the command
+  double contact_stiffness_N_m = 0.0;                 ///< the estimate along z (stiffness scheduling)
+  double force_gain_scale = 1.0;                      ///< applied to K_f and K_i along z
 };
 
 class HybridController {
@@ -151,6 +170,8 @@ class HybridController {
   InnerLoopMatrices matrices_;
   InternalMotionState im_;
   TorqueLimiter limiter_;
+  MomentumObserver observer_;
+  ContactStiffnessEstimator stiffness_;
   HybridStatus status_;
   RobotCommand command_;
   double last_t_s_ = 0.0;

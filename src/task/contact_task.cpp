@@ -123,12 +123,15 @@ void ContactTask::configure(const model::RobotModel& model, const ContactTaskCon
     hybrid.force_controlled = kNoForce;
     hybrid.gains = config.baseline_gains;
   } else if (config.mode == ControlMode::report) {
-    // The report's controller exactly: eq. 8 with its gains, no integral, no -F term on x/y.
+    // The report's controller exactly: eq. 8 with its gains, no integral, no -F term on x/y, no disturbance
+    // observer, no stiffness scheduling.
     hybrid.force_controlled = kNoForce;  // z joins force control at contact, bumplessly
     hybrid.gains.force_gain = Vector6::Constant(config.report_force_gain);
     hybrid.gains.force_damping = Vector6::Constant(config.report_force_damping);
     hybrid.gains.force_integral_gain.setZero();
     hybrid.position_force_feedback = kNoForce;
+    hybrid.observer_gain_per_s = 0.0;
+    hybrid.stiffness_scheduling = false;
   } else {
     hybrid.force_controlled = kNoForce;  // z joins force control at contact, bumplessly
   }

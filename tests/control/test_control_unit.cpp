@@ -393,7 +393,10 @@ TEST(Config, ValidateNamesTheField) {
 TEST(RealTime, NoHeapAllocationInUpdate) {
   const RobotMeasurement m0 = measurement_at(test::nominal_q());
   HybridController hybrid;
-  hybrid.configure(lwr_model(), HybridControllerConfig{});
+  HybridControllerConfig with_observer;  // the disturbance observer and the stiffness scheduling on too
+  with_observer.observer_gain_per_s = 100.0;
+  with_observer.stiffness_scheduling = true;
+  hybrid.configure(lwr_model(), with_observer);
   ASSERT_TRUE(hybrid.activate(m0).ok);
   hybrid.set_pressing_force(0.0, 2.0, 1.0);
   hybrid.set_force_integral(true);  // the integral's path runs every cycle until the selection change at k = 500

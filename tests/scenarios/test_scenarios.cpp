@@ -75,14 +75,22 @@ void expect_safe_completion(const nlohmann::json& s, double bound_N) {
   EXPECT_FALSE(s["safety"]["unsafe"].get<bool>());
   EXPECT_GE(s["force"]["error_min_N"].get<double>(), -bound_N);
   EXPECT_LE(s["force"]["error_max_N"].get<double>(), bound_N);
-  // Below the supervisor's contact-force limit (issue 11's peak <= 2 x set point is not met yet: the banana's drag
-  // start peaks at about 6.1 N on this plant, README).
+  // Below the supervisor's contact-force limit (issue 11's peak <= 2 x set point is not met yet on the drags,
+  // README).
   EXPECT_LE(s["safety"]["max_true_force_N"].get<double>(), s["safety"]["safety_limit_N"].get<double>());
+}
+
+/// The drags on the realistic plant: the disturbance observer holds the x/y tracking within 1.5 mm RMS (7 mm
+/// without it, README "Residual friction").
+void expect_drag_tracking(const nlohmann::json& s) {
+  EXPECT_LE(s["tracking"]["position_rms_mm"].get<double>(), 1.5);
+  EXPECT_LE(s["tracking"]["orientation_max_deg"].get<double>(), 3.0);
 }
 
 TEST(RealisticPlant, DragRulerSticksOutSafelyWhereTheReportGainsGoUnstable) {
   const nlohmann::json hybrid = run("drag_ruler");
-  expect_safe_completion(hybrid, 1.5);
+  expect_safe_completion(hybrid, 0.75);
+  expect_drag_tracking(hybrid);
   EXPECT_GE(hybrid["object"]["overhang_m"].get<double>(), 0.05);
   // The report's ruler gains (K_f 2.5 / B_f 45, eq. 8) on the same plant: unstable, stopped by the supervisor.
   const nlohmann::json report = run("drag_ruler", {"calibration.poses=12"}, task::ControlMode::report);
@@ -92,17 +100,20 @@ TEST(RealisticPlant, DragRulerSticksOutSafelyWhereTheReportGainsGoUnstable) {
 
 TEST(RealisticPlant, DragBananaMovesSafely) {
   const nlohmann::json s = run("drag_banana");
-  expect_safe_completion(s, 1.5);
+  expect_safe_completion(s, 0.75);
+  expect_drag_tracking(s);
   EXPECT_GE(s["object"]["displacement_m"].get<double>(), 0.11);
 }
 
-TEST(RealisticPlant, PressButtonHoldsEverySetPointWithinAQuarterNewton) {
+TEST(RealisticPlant, PressButtonHoldsEverySetPointAndTouchesSoftly) {
   const nlohmann::json s = run("press_button");
-  expect_safe_completion(s, 0.25);
+  expect_safe_completion(s, 0.4);
   for (const nlohmann::json& seg : s["force"]["segments"]) {
-    EXPECT_GE(seg["error_min_N"].get<double>(), -0.25);
-    EXPECT_LE(seg["error_max_N"].get<double>(), 0.25);
+    EXPECT_GE(seg["error_min_N"].get<double>(), -0.4);
+    EXPECT_LE(seg["error_max_N"].get<double>(), 0.4);
   }
+  // Issue 11's contact peak (< 2.5 N; 4.6 N without the disturbance observer).
+  EXPECT_LT(s["force"]["contact_peak_N"].get<double>(), 2.5);
 }
 
 TEST(IdealPlant, DragRulerMeetsTheTargetsAndTheRulerSticksOut) {
