@@ -141,6 +141,7 @@ controller:
     K_o: 100.0                    # observer bandwidth (1/s); 0: off
     joints: [5, 6, 7]             # joints whose estimate is cancelled (1-7)
     limit_Nm: 1.0                 # clamp of the cancelling torque per joint (Nm)
+    command_delay_cycles: 1       # a command acts this many cycles after the next (FRI: 1)
   approach:                       # joint-space computed torque of section 5
     k_p: 700.0                    # (1/s^2)
     k_d: 30.0                     # (1/s)

@@ -158,6 +158,7 @@ void read_controller(const io::ConfigReader& c, task::ContactTaskConfig& task) {
   const io::ConfigReader observer = c.section("disturbance_observer");
   h.observer_gain_per_s = observer.get_double("K_o", 0.0, 1000.0, "1/s (0: off)");
   h.compensation_limit_Nm = observer.get_double("limit_Nm", 0.0, 50.0, "Nm");
+  h.observer_command_delay_cycles = observer.get_int("command_delay_cycles", 0, 3);
   h.compensated_joints.fill(false);
   for (const io::ConfigReader& joint : observer.at("joints").as_list(0, kNumJoints))
     h.compensated_joints[static_cast<std::size_t>(joint.as_int(1, kNumJoints) - 1)] = true;

@@ -13,13 +13,13 @@
 namespace hfpc::control {
 
 struct ContactStiffnessConfig {
-  double prior_N_m = 1500.0;        ///< k before any data
-  double prior_std_N_m = 5000.0;    ///< its standard deviation
-  double forgetting = 0.998;        ///< per update (0.998 at 3 ms: about 1.5 s of memory)
-  double min_N_m = 100.0;           ///< the estimate is clamped to [min, max]
+  double prior_N_m = 1500.0;      ///< k before any data
+  double prior_std_N_m = 5000.0;  ///< its standard deviation
+  double forgetting = 0.998;      ///< per update (0.998 at 3 ms: about 1.5 s of memory)
+  double min_N_m = 100.0;         ///< the estimate is clamped to [min, max]
   double max_N_m = 100000.0;
-  double min_force_N = 0.3;         ///< no update below this pressing force (not in contact)
-  double filter_cutoff_Hz = 8.0;    ///< the sensor's low-pass, repeated on z (0: none)
+  double min_force_N = 0.3;       ///< no update below this pressing force (not in contact)
+  double filter_cutoff_Hz = 8.0;  ///< the sensor's low-pass, repeated on z (0: none)
   double sample_rate_Hz = 1.0 / 0.003;
   void validate() const;
 };

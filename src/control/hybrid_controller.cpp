@@ -57,6 +57,8 @@ void HybridControllerConfig::validate() const {
   require(hold_damping_Nms_per_rad >= 0.0, "hold_damping_Nms_per_rad", ">= 0");
   require(std::isfinite(observer_gain_per_s) && observer_gain_per_s >= 0.0, "observer_gain_per_s", ">= 0 (1/s)");
   require(std::isfinite(compensation_limit_Nm) && compensation_limit_Nm >= 0.0, "compensation_limit_Nm", ">= 0 (Nm)");
+  require(observer_command_delay_cycles >= 0 && observer_command_delay_cycles <= 3, "observer_command_delay_cycles",
+          "in [0, 3]");
   require(std::isfinite(design_stiffness_N_m) && design_stiffness_N_m > 0.0, "design_stiffness_N_m", "> 0 N/m");
   require(min_force_gain_scale > 0.0 && min_force_gain_scale <= 1.0, "min_force_gain_scale", "in (0, 1]");
   stiffness_estimator.validate();
@@ -155,6 +157,8 @@ Outcome HybridController::activate(const RobotMeasurement& measurement, const Wr
                                                           : config_.link5_phi_des_rad;
   limiter_.reset(tau_previous_Nm);
   observer_.reset(m_->terms.mass_matrix, JointVector::Zero());
+  recent_commands_Nm_.fill(tau_previous_Nm);
+  recent_head_ = 0;
   stiffness_.reset();
   command_.tau_add_Nm = tau_previous_Nm;
   last_t_s_ = measurement.time_s;
@@ -259,8 +263,8 @@ const RobotCommand& HybridController::update(double t_s, double dt_s, const Robo
     }
   }
   // Eq. 8's force law plus the integral: a = -B_f xd + K_f (F_des - F) + a_I.
-  const Vector6 a_force = -gains_.force_damping.cwiseProduct(op_.xdot_ws) +
-                          force_gain.cwiseProduct(force_error) + force_integral_m_s2_;
+  const Vector6 a_force =
+      -gains_.force_damping.cwiseProduct(op_.xdot_ws) + force_gain.cwiseProduct(force_error) + force_integral_m_s2_;
   const Vector6 a_cmd =
       force_weight_.cwiseProduct(a_force) + (Vector6::Ones() - force_weight_).cwiseProduct(a_position);
 
@@ -270,13 +274,19 @@ const RobotCommand& HybridController::update(double t_s, double dt_s, const Robo
   // Disturbance compensation: last cycle's command and the sensed contact torque (environment on hand) are known.
   JointVector tau_contact_Nm;
   tau_contact_Nm.noalias() = -(m_->terms.J_s.transpose() * w_S_b);
+  // The command that acted over the last cycle: the one sent observer_command_delay_cycles before the last.
+  const std::size_t n = recent_commands_Nm_.size();
+  const JointVector& tau_acting_Nm =
+      recent_commands_Nm_[(recent_head_ + n - static_cast<std::size_t>(config_.observer_command_delay_cycles)) % n];
   const JointVector& disturbance_Nm =
-      observer_.update(m_->terms.mass_matrix, qd, command_.tau_add_Nm, tau_contact_Nm, m_->terms.coriolis, dt_s);
+      observer_.update(m_->terms.mass_matrix, qd, tau_acting_Nm, tau_contact_Nm, m_->terms.coriolis, dt_s);
+  // Cancelled while z is force-controlled (in contact), faded with the selection blend: in free space (before the
+  // touch, in the retreat) the light wrist with the observer is not robust to two cycles of delay (docs/control.md).
   JointVector compensation_Nm = JointVector::Zero();
   for (int j = 0; j < kNumJoints; ++j) {
     if (config_.compensated_joints[static_cast<std::size_t>(j)])
-      compensation_Nm(j) =
-          -std::clamp(disturbance_Nm(j), -config_.compensation_limit_Nm, config_.compensation_limit_Nm);
+      compensation_Nm(j) = -force_weight_(2) *
+                           std::clamp(disturbance_Nm(j), -config_.compensation_limit_Nm, config_.compensation_limit_Nm);
   }
   const JointVector tau =
       inner_loop_torque(m_->terms.coriolis, m_->terms.J_s, matrices_, a_cmd, op_.J_A_dot_qd_ws, w_S_b, gamma_0) +
@@ -301,6 +311,8 @@ const RobotCommand& HybridController::update(double t_s, double dt_s, const Robo
   status_.z_l4_des_m = z_l4_des;
   status_.torque_saturated = flags.torque_saturated;
   status_.rate_limited = flags.rate_limited;
+  recent_head_ = (recent_head_ + 1) % recent_commands_Nm_.size();
+  recent_commands_Nm_[recent_head_] = command_.tau_add_Nm;
   status_.disturbance_Nm = disturbance_Nm;
   status_.compensation_Nm = compensation_Nm;
   status_.contact_stiffness_N_m = stiffness_.stiffness_N_m();

@@ -66,6 +66,9 @@ struct HybridControllerConfig {
   double observer_gain_per_s = 0.0;
   std::array<bool, kNumJoints> compensated_joints = {false, false, false, false, true, true, true};
   double compensation_limit_Nm = 1.0;
+  /// Cycles between a command and the cycle it acts in (FRI: the command answering measurement k acts from
+  /// k + 1): the observer pairs each momentum change with the command that caused it ([0, 3]).
+  int observer_command_delay_cycles = 1;
   /// Stiffness scheduling (docs/control.md): on a contact stiffer than design_stiffness_N_m the z force gains K_f,
   /// K_i are scaled by design / estimate (down to min_force_gain_scale), so that K_f k, the force loop's
   /// bandwidth, stays what the gains were designed for. The estimate runs while z is fully force-controlled.
@@ -95,7 +98,7 @@ struct HybridStatus {
   double min_lambda_eigenvalue = 0.0;
   bool torque_saturated = false;
   bool rate_limited = false;
-  JointVector disturbance_Nm = JointVector::Zero();    ///< the observer's estimate
+  JointVector disturbance_Nm = JointVector::Zero();   ///< the observer's estimate
   JointVector compensation_Nm = JointVector::Zero();  ///< what was added to the command
   double contact_stiffness_N_m = 0.0;                 ///< the estimate along z (stiffness scheduling)
   double force_gain_scale = 1.0;                      ///< applied to K_f and K_i along z
@@ -171,6 +174,8 @@ class HybridController {
   InternalMotionState im_;
   TorqueLimiter limiter_;
   MomentumObserver observer_;
+  std::array<JointVector, 4> recent_commands_Nm_{};  ///< ring of the last commands, newest at recent_head_
+  std::size_t recent_head_ = 0;
   ContactStiffnessEstimator stiffness_;
   HybridStatus status_;
   RobotCommand command_;

@@ -158,18 +158,16 @@ void visual_capsule(Xml& xml, const Vector3& a, const Vector3& b, double radius,
 constexpr const char* kObstacleCollision = " contype=\"1\" conaffinity=\"3\"";
 
 /// The collision capsules fixed to URDF link `link` (whose frame is T_body_link in the body): contype 2 (6 with
-/// self-collision), conaffinity 0 (4 with self-collision). The capsules counted in the link clearance get
-/// margin = gap = kLinkClearanceRange_m: MuJoCo then reports their contacts with an obstacle out to that
-/// distance with the true distance in mjContact::dist, and only contacts below margin - gap = 0 (touching) take
-/// part in the solver. The hand (unmeasured) has no margin.
+/// self-collision), conaffinity 0 (4 with self-collision), no margin: MuJoCo's collision detection pairs them
+/// with an obstacle only when they touch. Their clearance is measured once per control cycle with MuJoCo's
+/// narrow phase (SimulatedRobot, kLinkClearanceRange_m), not in every physics step.
 void collision_capsules(Xml& xml, const std::string& link, const Pose& T_body_link, const WorldConfig& config) {
   if (!config.link_geometry) return;
   for (const model::LinkCapsule& c : model::lwr4plus_link_capsules()) {
     if (link != c.link) continue;
-    const double range_m = c.measured() ? kLinkClearanceRange_m : 0.0;
     xml.out() << "<geom name=\"" << c.name << "\" type=\"capsule\" contype=\"" << (config.self_collision ? 6 : 2)
-              << "\" conaffinity=\"" << (config.self_collision ? 4 : 0) << "\" group=\"2\" margin=\"" << range_m
-              << "\" gap=\"" << range_m << "\" size=\"" << c.radius_m << "\" fromto=\"";
+              << "\" conaffinity=\"" << (config.self_collision ? 4 : 0) << "\" group=\"2\" size=\"" << c.radius_m
+              << "\" fromto=\"";
     xml.vec(T_body_link * c.a_link_m);
     xml.out() << ' ';
     xml.vec(T_body_link * c.b_link_m);

@@ -27,10 +27,9 @@ inline constexpr const char* button_joint = "button_slide";
 inline constexpr const char* camera = "overview";
 }  // namespace mjcf_names
 
-/// How far out MuJoCo reports the distance from a link (model::LinkCapsule::measured()) to the table, the objects
-/// and the button housing (geom margin = gap: detection without force); clearances beyond it read as this value.
-/// 4 cm: the checks need clearances below 3-4 cm exactly; a wider margin makes MuJoCo find, and pass through its
-/// narrow phase, every capsule-obstacle pair within it each physics step (0.1 m cost 5x the step time).
+/// How far out the link clearance (model::LinkCapsule::measured(), to the table, the objects and the button
+/// housing) is measured, with MuJoCo's narrow-phase functions (mjCOLLISIONFUNC) at this margin once per control
+/// cycle; clearances beyond it read as this value. 4 cm: the checks need clearances below 3-4 cm exactly.
 inline constexpr double kLinkClearanceRange_m = 0.04;
 
 /// Inertia of `total` with `part` removed (both in one frame): the inverse of model::combine.

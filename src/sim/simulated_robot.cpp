@@ -309,6 +309,23 @@ void SimulatedRobot::init_link_clearance_geoms() {
     if ((object_body_ >= 0 && body == object_body_) || (housing >= 0 && body == housing))
       geom_is_obstacle_[static_cast<std::size_t>(g)] = 1;
   }
+  clearance_pairs_.clear();
+  clearance_contacts_.resize(mjMAXCONPAIR);
+  for (int g1 = 0; g1 < m_->ngeom; ++g1) {
+    if (geom_link_capsule_[static_cast<std::size_t>(g1)] < 0) continue;
+    for (int g2 = 0; g2 < m_->ngeom; ++g2) {
+      if (!geom_is_obstacle_[static_cast<std::size_t>(g2)]) continue;
+      // MuJoCo's narrow-phase table is filled for type1 <= type2 (mj_collideGeoms orders the pair the same way).
+      if (m_->geom_type[g1] <= m_->geom_type[g2])
+        clearance_pairs_.push_back({g1, g2});
+      else
+        clearance_pairs_.push_back({g2, g1});
+      if (mjCOLLISIONFUNC[m_->geom_type[clearance_pairs_.back()[0]]][m_->geom_type[clearance_pairs_.back()[1]]] ==
+          nullptr)
+        throw std::runtime_error("SimulatedRobot: MuJoCo has no narrow phase for a link capsule and geom " +
+                                 std::to_string(g2));
+    }
+  }
 }
 
 void SimulatedRobot::link_clearance(GroundTruth& gt) const {
@@ -316,21 +333,31 @@ void SimulatedRobot::link_clearance(GroundTruth& gt) const {
   gt.closest_link = -1;
   gt.link_contact_count = 0;
   gt.link_clearance_m.fill(kLinkClearanceRange_m);
+  // Distances: MuJoCo's narrow phase for each capsule-obstacle pair at the range as margin (contacts closer than
+  // the margin, each with its signed distance), on the geometry of the last step.
+  for (const auto& [g1, g2] : clearance_pairs_) {
+    const int found = mjCOLLISIONFUNC[m_->geom_type[g1]][m_->geom_type[g2]](m_, d_, clearance_contacts_.data(), g1, g2,
+                                                                            kLinkClearanceRange_m);
+    const int capsule_geom = geom_link_capsule_[static_cast<std::size_t>(g1)] >= 0 ? g1 : g2;
+    const int link = geom_link_capsule_[static_cast<std::size_t>(capsule_geom)];
+    for (int c = 0; c < found; ++c) {
+      const double dist_m = clearance_contacts_[static_cast<std::size_t>(c)].dist;
+      double& per_link_m = gt.link_clearance_m[static_cast<std::size_t>(link)];
+      per_link_m = std::min(per_link_m, dist_m);
+      if (dist_m < gt.min_link_clearance_m) {
+        gt.min_link_clearance_m = dist_m;
+        gt.closest_link = link;
+      }
+    }
+  }
+  // Contacts: the pairs MuJoCo's collision detection found touching (margin 0) and passed to the solver.
   for (int c = 0; c < d_->ncon; ++c) {
     const mjContact& con = d_->contact[c];
-    const int link1 = geom_link_capsule_[static_cast<std::size_t>(con.geom1)];
-    const int link2 = geom_link_capsule_[static_cast<std::size_t>(con.geom2)];
-    int link = -1;
-    if (link1 >= 0 && geom_is_obstacle_[static_cast<std::size_t>(con.geom2)]) link = link1;
-    if (link2 >= 0 && geom_is_obstacle_[static_cast<std::size_t>(con.geom1)]) link = link2;
-    if (link < 0) continue;
-    double& per_link_m = gt.link_clearance_m[static_cast<std::size_t>(link)];
-    per_link_m = std::min(per_link_m, con.dist);
-    if (con.dist < gt.min_link_clearance_m) {
-      gt.min_link_clearance_m = con.dist;
-      gt.closest_link = link;
-    }
-    if (con.efc_address >= 0) ++gt.link_contact_count;
+    const bool link1 = geom_link_capsule_[static_cast<std::size_t>(con.geom1)] >= 0;
+    const bool link2 = geom_link_capsule_[static_cast<std::size_t>(con.geom2)] >= 0;
+    if ((link1 && geom_is_obstacle_[static_cast<std::size_t>(con.geom2)]) ||
+        (link2 && geom_is_obstacle_[static_cast<std::size_t>(con.geom1)]))
+      ++gt.link_contact_count;
   }
 }
 

@@ -22,6 +22,7 @@
 
 struct mjModel_;
 struct mjData_;
+struct mjContact_;
 
 namespace hfpc::sim {
 
@@ -134,9 +135,11 @@ class SimulatedRobot {
   int hand_body_ = -1, pad_body_ = -1, object_body_ = -1;
   int palm_site_ = -1, ft_site_ = -1;
   /// Per MuJoCo geom: index of the link capsule counted in the clearance, or -1; and whether it is an obstacle
-  /// (table top, object, button housing).
+  /// (table top, object, button housing). The pairs the clearance measures, and the narrow phase's output buffer.
   std::vector<int> geom_link_capsule_;
   std::vector<char> geom_is_obstacle_;
+  std::vector<std::array<int, 2>> clearance_pairs_;
+  mutable std::vector<mjContact_> clearance_contacts_;  ///< mjMAXCONPAIR, sized at construction
   int pad_qpos_ = -1, button_qpos_ = -1;
   std::uint64_t cycle_ = 0;
   JointVector tau_add_Nm_ = JointVector::Zero();

@@ -287,11 +287,23 @@ RobotMeasurement measurement_at(const JointVector& q, double t = 0.0) {
   return m;
 }
 
+/// The arm straight up, a6 bent so that z_ee is vertical (ZYZ theta = 0); checked against the model.
+JointVector zyz_singular_q() {
+  JointVector q = JointVector::Zero();
+  q(5) = 0.25;
+  model::RobotData data(lwr_model());
+  model::forward_kinematics(lwr_model(), data, q);
+  const Matrix3 R_b_ee = model::frame_pose(lwr_model(), data, lwr_model().frame_id("palm")).linear();
+  if (std::abs(R_b_ee(2, 2)) < 1.0 - 1e-9) q(5) = -0.25;
+  return q;
+}
+
 TEST(Singularity, ActivationIsRefusedWithAReason) {
   HybridController controller;
   controller.configure(lwr_model(), HybridControllerConfig{});
-  // Arm straight up: the flange axis is vertical, theta of R_ws_ee = 0.
-  Outcome outcome = controller.activate(measurement_at(JointVector::Zero()));
+  // Arm straight up with the wrist bent by the wedge palm's 0.25 rad (models/lwr4plus.urdf): z_ee is vertical,
+  // theta of R_ws_ee = 0.
+  Outcome outcome = controller.activate(measurement_at(zyz_singular_q()));
   EXPECT_FALSE(outcome.ok);
   EXPECT_EQ(outcome.reason, ControlReason::zyz_singularity);
   EXPECT_NE(outcome.message.find("sin theta"), std::string::npos) << outcome.message;
@@ -314,7 +326,7 @@ TEST(Singularity, UpdateHoldsWithoutNaN) {
     const double tk = next();
     controller.update(tk, 0.003, measurement_at(test::nominal_q(), tk), Wrench::Zero());
   }
-  const JointVector q_singular = JointVector::Zero();
+  const JointVector q_singular = zyz_singular_q();
   const RobotCommand& cmd = controller.update(next(), 0.003, measurement_at(q_singular), Wrench::Zero());
   EXPECT_TRUE(cmd.tau_add_Nm.allFinite());
   EXPECT_EQ(controller.status().reason, ControlReason::zyz_singularity);

@@ -66,7 +66,7 @@ TEST(MomentumObserver, CoriolisTransposeTermIsAccountedFor) {
     const JointMatrix M = M0 + M_rate * (k * kDt);
     const JointVector tau = JointVector::Constant(0.2 * std::sin(0.01 * k));
     const JointVector coriolis = 0.5 * M_rate * qd;  // C qd with C = Mdot / 2
-    p += (tau + (M_rate * qd - coriolis)) * kDt;   // pdot = tau + C' qd
+    p += (tau + (M_rate * qd - coriolis)) * kDt;     // pdot = tau + C' qd
     qd = M.ldlt().solve(p);
     observer.update(M, qd, tau, JointVector::Zero(), coriolis, kDt);
   }

@@ -117,8 +117,8 @@ TEST(LinkClearance, WedgePalmLiftsTheWristSideAsTheClosedFormSays) {
   sim::SimulatedRobot robot(world_config(false, true));
   const model::RobotModel& model = robot.believed_model();
   model::RobotData data(model);
-  const auto q = sim::palm_down_configuration(model, robot.table_frame(), Vector3::Zero(), kWorkingYaw_rad,
-                                              working_seed());
+  const auto q =
+      sim::palm_down_configuration(model, robot.table_frame(), Vector3::Zero(), kWorkingYaw_rad, working_seed());
   ASSERT_TRUE(q.has_value());
   model::forward_kinematics(model, data, *q);
   const Pose T_b_s = model::frame_pose(model, data, model.frame_id("ft_sensor"));

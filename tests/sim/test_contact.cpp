@@ -69,8 +69,10 @@ TEST(SimContact, SensorEqualsGroundTruthPlusPayloadWithinNoise) {
   for (int i = 0; i < 6; ++i)
     EXPECT_LT(std::abs(r.measurement.ft_raw_s[i] - expected_s[i]), 4.0 * sigma[i] + std::abs(noise_free_error[i]))
         << "channel " << i << ", sigma " << sigma[i];
-  // The table pushes the palm up, +z_ws = -x_s (the palm normal +x_s points down).
-  EXPECT_NEAR(r.truth.contact_wrench_s[0], -3.0, 0.06);
+  // The table pushes the palm up, along +z_ws (= -x_ee: the palm normal points down; the wedge palm turns it
+  // 0.25 rad from x_s, models/lwr4plus.urdf).
+  const Vector3 up_s = r.T_b_s.linear().transpose() * Vector3::UnitZ();
+  EXPECT_LT((r.truth.contact_wrench_s.head<3>() - 3.0 * up_s).norm(), 0.06) << r.truth.contact_wrench_s.transpose();
 }
 
 TEST(SimContact, BiasCommandZeroesTheReading) {

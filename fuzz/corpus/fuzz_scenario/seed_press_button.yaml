@@ -122,6 +122,8 @@ controller:
     B_f: 30.0                     # (1/s)
     K_i: 3.0                      # a_I = K_i * integral of (F_des - F) dt, from contact on (1/(kg s))
     integral_limit_m_s2: 2.0      # anti-windup clamp on |a_I| (m/s^2): about 2.4 N at Lambda_z = 1.2 kg
+    stiffness_scheduling: true    # scale K_f, K_i by design / estimated contact stiffness (stiffer only)
+    design_stiffness_N_m: 1500.0  # the contact stiffness the gains were designed for (N/m)
   report:                         # --controller report: eq. 8 exactly with the report's button gains (6.2-6.4)
     K_f: 2.0                      # (1/kg)
     B_f: 45.0                     # (1/s)
@@ -132,6 +134,11 @@ controller:
     k_d: 10.0                     # damping on every internal-motion rate
   torque_rate_limit_Nm_per_s: 1000.0  # 1 Nm per ms
   min_abs_sin_theta: 0.1          # ZYZ singularity threshold on |sin theta|
+  disturbance_observer:           # momentum observer cancelling residual friction (docs/control.md)
+    K_o: 100.0                    # observer bandwidth (1/s); 0: off
+    joints: [5, 6, 7]             # joints whose estimate is cancelled (1-7)
+    limit_Nm: 1.0                 # clamp of the cancelling torque per joint (Nm)
+    command_delay_cycles: 1       # a command acts this many cycles after the next (FRI: 1)
   approach:                       # joint-space computed torque of section 5
     k_p: 700.0                    # (1/s^2)
     k_d: 30.0                     # (1/s)
