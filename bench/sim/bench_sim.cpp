@@ -114,10 +114,14 @@ void BM_TenSecondsPressing(benchmark::State& state) {
   const auto profile = static_cast<sim::PlantProfile>(state.range(1));
   const bool link_geometry = state.range(2) != 0;
   PressingScene scene(object, profile, link_geometry);
+  // Without the link geometry, the world as before issue 17: no contact filter either (sim/contact_filter.hpp).
+  const mjfConFilt filter = mjcb_contactfilter;
+  if (!link_geometry) mjcb_contactfilter = nullptr;
   const int cycles = static_cast<int>(10.0 / scene.robot.config().control_period_s);
   for (auto _ : state) {
     for (int k = 0; k < cycles; ++k) scene.cycle();
   }
+  mjcb_contactfilter = filter;
   state.SetLabel(std::string(sim::to_string(object)) + ", " + sim::to_string(profile) + " plant, " +
                  (link_geometry ? "link geometry" : "no link geometry"));
   state.counters["link_clearance_m"] = scene.robot.ground_truth().min_link_clearance_m;

@@ -11,6 +11,7 @@
 
 #include <mujoco/mujoco.h>
 
+#include "sim/contact_filter.hpp"
 #include "sim/mjcf_builder.hpp"
 
 namespace hfpc::sim {
@@ -94,6 +95,7 @@ SimulatedRobot::SimulatedRobot(const WorldConfig& config)
   require_same_kinematics(model_, krc_model_);
   WorldConfig plant_world = config_;
   plant_world.urdf_path = plant_urdf_path(config_);
+  install_arm_contact_filter();
   m_ = load_mjcf_string(build_world_mjcf(plant_world));
   has_friction_ = (config_.plant.joint_coulomb_Nm.array() > 0.0).any();
   const double T = config_.plant.torque_time_constant_s;
