@@ -91,6 +91,7 @@ void read_world(const io::ConfigReader& w, sim::WorldConfig& world) {
       plant.get_joint_vector("joint_coulomb_Nm", JointVector::Zero(), JointVector::Constant(20.0), "Nm");
   p.joint_viscous_Nms_per_rad =
       plant.get_joint_vector("joint_viscous_Nms_per_rad", JointVector::Zero(), JointVector::Constant(20.0), "Nm s/rad");
+  p.joint_friction_scale = plant.get_double("joint_friction_scale", 0.0, 10.0, "x both friction vectors");
   p.stiction_factor = plant.get_double("stiction_factor", 1.0, 3.0, "x Coulomb");
   p.stiction_velocity_rad_s = plant.get_double("stiction_velocity_rad_s", 1e-4, 1.0, "rad/s");
   p.krc_payload_error_kg = plant.get_double("krc_payload_error_kg", -0.5, 0.5, "kg");

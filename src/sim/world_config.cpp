@@ -73,6 +73,9 @@ const char* to_string(PlantProfile profile) { return profile == PlantProfile::id
 
 WorldConfig WorldConfig::effective() const {
   WorldConfig out = *this;
+  out.plant.joint_coulomb_Nm *= plant.joint_friction_scale;
+  out.plant.joint_viscous_Nms_per_rad *= plant.joint_friction_scale;
+  out.plant.joint_friction_scale = 1.0;
   if (plant.profile == PlantProfile::realistic) return out;
   PlantConfig& p = out.plant;
   p.inertials_urdf_path.clear();
@@ -106,6 +109,9 @@ void WorldConfig::validate() const {
   require(std::abs(ratio - std::round(ratio)) < 1e-9 * ratio, "control_period_s",
           "a whole multiple of physics_timestep_s", control_period_s);
   in_range7("plant.joint_coulomb_Nm", plant.joint_coulomb_Nm, 0.0, 20.0, "[0, 20] Nm");
+  if (!(plant.joint_friction_scale >= 0.0 && plant.joint_friction_scale <= 10.0))
+    throw std::invalid_argument("sim::WorldConfig: plant.joint_friction_scale = " +
+                                std::to_string(plant.joint_friction_scale) + " must be in [0, 10]");
   in_range7("plant.joint_viscous_Nms_per_rad", plant.joint_viscous_Nms_per_rad, 0.0, 20.0, "[0, 20] Nm s/rad");
   require(std::isfinite(plant.stiction_factor) && plant.stiction_factor >= 1.0 && plant.stiction_factor <= 3.0,
           "plant.stiction_factor", "[1, 3]", plant.stiction_factor);

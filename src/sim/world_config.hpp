@@ -119,6 +119,8 @@ struct PlantConfig {
   /// acting against the joint motion on the torque the robot applies.
   JointVector joint_coulomb_Nm = (JointVector() << 0.5, 0.5, 0.4, 0.4, 0.3, 0.2, 0.2).finished();
   JointVector joint_viscous_Nms_per_rad = JointVector::Constant(0.3);
+  /// Scales joint_coulomb_Nm and joint_viscous_Nms_per_rad on every joint (one key for a sweep to draw).
+  double joint_friction_scale = 1.0;
   /// Stiction: the break-away torque is stiction_factor x Coulomb at rest, blending to Coulomb above
   /// stiction_velocity_rad_s (exp(-(v / v_s)^2)).
   double stiction_factor = 1.2;

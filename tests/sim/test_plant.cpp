@@ -328,6 +328,19 @@ TEST(Plant, BadPlantParametersGiveClearErrors) {
   c.ft.sample_rate_Hz = 5000.0;  // above the 1 kHz physics rate
   expect_invalid(c, "ft.sample_rate_Hz");
   EXPECT_THROW(plant_profile_from_string("perfect"), std::invalid_argument);
+  c = test_config();
+  c.plant.joint_friction_scale = -0.5;
+  expect_invalid(c, "plant.joint_friction_scale");
+}
+
+TEST(Plant, FrictionScaleMultipliesBothFrictionVectors) {
+  WorldConfig c;
+  c.plant.joint_friction_scale = 2.0;
+  const WorldConfig e = c.effective();
+  EXPECT_EQ(e.plant.joint_coulomb_Nm, 2.0 * WorldConfig{}.plant.joint_coulomb_Nm);
+  EXPECT_EQ(e.plant.joint_viscous_Nms_per_rad, 2.0 * WorldConfig{}.plant.joint_viscous_Nms_per_rad);
+  EXPECT_EQ(e.plant.joint_friction_scale, 1.0);  // applied once: effective() of the result changes nothing
+  EXPECT_EQ(e.effective().plant.joint_coulomb_Nm, e.plant.joint_coulomb_Nm);
 }
 
 }  // namespace

@@ -25,6 +25,7 @@ world:
     inertials: identified         # identified (models/lwr4plus_identified.urdf) | urdf (the controller's own)
     joint_coulomb_Nm: [0.5, 0.5, 0.4, 0.4, 0.3, 0.2, 0.2]  # residual Coulomb friction after the KRC's (Nm)
     joint_viscous_Nms_per_rad: [0.3, 0.3, 0.3, 0.3, 0.3, 0.3, 0.3]  # residual viscous friction (Nm s/rad)
+    joint_friction_scale: 1.0     # scales both friction vectors (a sweep draws it, issue 11: 0.5-2)
     stiction_factor: 1.2          # break-away torque at rest / Coulomb
     stiction_velocity_rad_s: 0.01 # below this joint speed the friction blends to break-away (rad/s)
     krc_payload_error_kg: 0.065   # the hand is this much heavier than the KRC's load data (kg)
