@@ -73,7 +73,7 @@ struct HybridControllerConfig {
   /// K_i are scaled by design / estimate (down to min_force_gain_scale), so that K_f k, the force loop's
   /// bandwidth, stays what the gains were designed for. The estimate runs while z is fully force-controlled.
   bool stiffness_scheduling = false;
-  double design_stiffness_N_m = 1000.0;
+  double design_stiffness_N_m = 600.0;
   double min_force_gain_scale = 0.05;
   ContactStiffnessConfig stiffness_estimator{};
   void validate() const;

@@ -126,7 +126,7 @@ controller:
     K_i: 3.0                      # a_I = K_i * integral of (F_des - F) dt, from contact on (1/(kg s))
     integral_limit_m_s2: 2.0      # anti-windup clamp on |a_I| (m/s^2): about 2.4 N at Lambda_z = 1.2 kg
     stiffness_scheduling: true    # scale K_f, K_i by design / estimated contact stiffness (stiffer only)
-    design_stiffness_N_m: 1000.0  # gains scaled by this / estimated stiffness above it (N/m, docs/control.md)
+    design_stiffness_N_m: 600.0   # gains scaled by this / estimated stiffness above it (N/m, docs/control.md)
   report:                         # --controller report: eq. 8 exactly with the report's banana gains (6.2-6.4)
     K_f: 2.5                      # (1/kg)
     B_f: 85.0                     # (1/s)
