@@ -6,8 +6,15 @@
 namespace hfpc::sim {
 
 int arm_contact_filter(const mjModel* m, mjData* d, int geom1, int geom2) {
-  // MuJoCo's own rule: a contact needs contype of one to match conaffinity of the other.
+  // MuJoCo's own rules: a contact needs contype of one to match conaffinity of the other, and bodies welded together
+  // or parent and child (unless the model disables that filter) never collide.
   if (!((m->geom_contype[geom1] & m->geom_conaffinity[geom2]) || (m->geom_contype[geom2] & m->geom_conaffinity[geom1])))
+    return 1;
+  const int weld1 = m->body_weldid[m->geom_bodyid[geom1]], weld2 = m->body_weldid[m->geom_bodyid[geom2]];
+  if (weld1 == weld2) return 1;
+  const int parent1 = m->body_weldid[m->body_parentid[weld1]], parent2 = m->body_weldid[m->body_parentid[weld2]];
+  if (!(m->opt.disableflags & mjDSBL_FILTERPARENT) && weld1 != 0 && weld2 != 0 &&
+      (weld1 == parent2 || weld2 == parent1))
     return 1;
   int capsule = -1, box = -1;
   if (m->geom_type[geom1] == mjGEOM_CAPSULE && m->geom_type[geom2] == mjGEOM_BOX) {

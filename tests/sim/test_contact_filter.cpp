@@ -59,11 +59,15 @@ TEST(ArmContactFilter, RejectsOnlyPairsThatCannotTouch) {
   mj_deleteModel(m);
 }
 
-TEST(ArmContactFilter, TheWorldStepsAsWithoutIt) {
+class ArmContactFilterWorld : public ::testing::TestWithParam<bool> {};
+
+TEST_P(ArmContactFilterWorld, StepsAsWithoutIt) {
   // The pressing scene with the arm's capsules and the ruler, stepped twice from one state: with the filter
-  // (installed by SimulatedRobot) and without any.
+  // (installed by SimulatedRobot) and without any; with self-collision too, where MuJoCo's parent-child rule must
+  // keep adjacent links apart.
   WorldConfig config = test_config();
   config.link_geometry = true;
+  config.self_collision = GetParam();
   config.object = ObjectKind::ruler;
   SimulatedRobot with_filter(config), without_filter(config);
   ASSERT_EQ(mjcb_contactfilter, &arm_contact_filter);
@@ -92,6 +96,8 @@ TEST(ArmContactFilter, TheWorldStepsAsWithoutIt) {
     worst = std::max(worst, std::abs(with_filter.mj_data()->qpos[i] - without_filter.mj_data()->qpos[i]));
   EXPECT_EQ(worst, 0.0);
 }
+
+INSTANTIATE_TEST_SUITE_P(SelfCollision, ArmContactFilterWorld, ::testing::Bool());
 
 }  // namespace
 }  // namespace hfpc::sim::test

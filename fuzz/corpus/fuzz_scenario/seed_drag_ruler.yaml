@@ -87,7 +87,7 @@ world:
     payload_mass_kg: -1.0         # true hand mass (kg); -1: as in the URDF
     payload_com_s_m: [0.0032, 0.0028, 0.112]  # true hand CoM in {s} (m), used when payload_mass_kg >= 0
   link_geometry: true             # the arm's collision capsules (issue 17; false: visual only, as before)
-  self_collision: false           # collisions between non-adjacent arm bodies (docs/sim.md: off, its cost)
+  self_collision: true            # collisions between non-adjacent arm bodies (docs/sim.md: about 1 % of the run)
 
 task:
   kind: drag                      # press | drag
