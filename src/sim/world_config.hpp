@@ -175,7 +175,8 @@ struct WorldConfig {
   double contact_solimp_dmin = 0.95;
   double contact_solimp_dmax = 0.99;
   /// Collisions between non-adjacent arm bodies (links, wrist, sensor, hand); the arm always collides with the
-  /// table and the objects. Off by default (docs/sim.md: its cost).
+  /// table and the objects. Off here (the unit tests' worlds); the scenarios switch it on (docs/sim.md: about 1 %
+  /// of a run).
   bool self_collision = false;
   /// The arm's collision capsules (issue 17). false: the arm is visual only, as before issue 17, and the link
   /// clearance reads kLinkClearanceRange_m; bench/sim times both side by side.
