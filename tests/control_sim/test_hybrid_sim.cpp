@@ -2,7 +2,6 @@
 // disturbance on the elbow, pressing the flat table at 3 N without and with sensor noise.
 #include <mujoco/mujoco.h>
 
-#include <Eigen/LU>
 #include <algorithm>
 #include <cstdio>
 
@@ -95,24 +94,6 @@ TEST(HybridSim, FreeSpaceRegulationFiveCentimetresTenDegrees) {
   EXPECT_LT(max_tracking_m, 0.002);
   EXPECT_LT(position_error_m, 0.0005);
   EXPECT_LT(attitude_error_rad, 0.2 * kDeg);
-}
-
-/// Push direction at link 4's CoM along the elbow's self-motion: the velocity of that point when the joints move
-/// along the kernel of the hand Jacobian J_E (the motion that leaves the hand still). This push mostly drives the
-/// internal motion, but not only: J_E B^-1 J_l4' f is not zero, so the hand has to be held by the controller.
-Vector3 self_motion_push_direction_b(const sim::SimulatedRobot& robot, model::RobotData& data, int link4_body) {
-  const model::RobotModel& model = robot.believed_model();
-  model::forward_kinematics(model, data, robot.ground_truth().q_rad);
-  Jacobian J_ee, J_l4;
-  model::frame_jacobian(model, data, model.frame_id("palm"), J_ee);
-  model::frame_jacobian(model, data, model.frame_id("link_4"), J_l4);
-  const mjData* d = robot.mj_data();
-  Vector3 p_origin_to_com_b;  // MuJoCo's world axes are the base axes
-  for (int i = 0; i < 3; ++i) p_origin_to_com_b[i] = d->xipos[3 * link4_body + i] - d->xpos[3 * link4_body + i];
-  const JointVector self_motion = Eigen::FullPivLU<Jacobian>(J_ee).kernel().col(0);
-  const Vector3 v_origin = J_l4.topRows<3>() * self_motion;
-  const Vector3 w = J_l4.bottomRows<3>() * self_motion;
-  return (v_origin + w.cross(p_origin_to_com_b)).normalized();
 }
 
 TEST(HybridSim, ElbowPushLeavesTheHandAndReturnsTheInternalMotion) {

@@ -4,7 +4,6 @@
 // internal-motion gains off, an elbow push) with the supervisor tripping before it touches.
 #include <mujoco/mujoco.h>
 
-#include <Eigen/LU>
 #include <algorithm>
 #include <cstdio>
 #include <numbers>
@@ -147,20 +146,6 @@ TEST(LinkClearance, WedgePalmLiftsTheWristSideAsTheClosedFormSays) {
   EXPECT_EQ(truth.link_contact_count, 0);
 }
 
-Vector3 link4_self_motion_direction_b(const sim::SimulatedRobot& robot, model::RobotData& data, int link4_body) {
-  const model::RobotModel& model = robot.believed_model();
-  model::forward_kinematics(model, data, robot.ground_truth().q_rad);
-  Jacobian J_ee, J_l4;
-  model::frame_jacobian(model, data, model.frame_id("palm"), J_ee);
-  model::frame_jacobian(model, data, model.frame_id("link_4"), J_l4);
-  const mjData* d = robot.mj_data();
-  Vector3 p_origin_to_com_b;
-  for (int i = 0; i < 3; ++i) p_origin_to_com_b[i] = d->xipos[3 * link4_body + i] - d->xpos[3 * link4_body + i];
-  const JointVector self_motion = Eigen::FullPivLU<Jacobian>(J_ee).kernel().col(0);
-  const Vector3 v = J_l4.topRows<3>() * self_motion + (J_l4.bottomRows<3>() * self_motion).cross(p_origin_to_com_b);
-  return v.normalized();
-}
-
 struct ElbowPushRun {
   double start_clearance_m = 0.0;
   task::SupervisorVerdict fault;
@@ -207,7 +192,7 @@ ElbowPushRun push_elbow_down(bool react) {
   r.start_clearance_m = robot.ground_truth().link_clearance_m[3];
   bool holding = false;
   while (robot.measure().time_s < 6.0 && r.t_contact < 0.0) {
-    Vector3 push_b = link4_self_motion_direction_b(robot, data, link4_body);
+    Vector3 push_b = self_motion_push_direction_b(robot, data, link4_body);
     if (push_b.z() > 0.0) push_b = -push_b;  // down
     for (int i = 0; i < 3; ++i) d->xfrc_applied[6 * link4_body + i] = holding ? 0.0 : 20.0 * push_b[i];
     m = robot.measure();
