@@ -313,19 +313,18 @@ void SimulatedRobot::init_link_clearance_geoms() {
   }
   clearance_pairs_.clear();
   clearance_contacts_.resize(mjMAXCONPAIR);
-  for (int g1 = 0; g1 < m_->ngeom; ++g1) {
-    if (geom_link_capsule_[static_cast<std::size_t>(g1)] < 0) continue;
-    for (int g2 = 0; g2 < m_->ngeom; ++g2) {
-      if (!geom_is_obstacle_[static_cast<std::size_t>(g2)]) continue;
+  for (int capsule = 0; capsule < m_->ngeom; ++capsule) {
+    const int link = geom_link_capsule_[static_cast<std::size_t>(capsule)];
+    if (link < 0) continue;
+    for (int obstacle = 0; obstacle < m_->ngeom; ++obstacle) {
+      if (!geom_is_obstacle_[static_cast<std::size_t>(obstacle)]) continue;
       // MuJoCo's narrow-phase table is filled for type1 <= type2 (mj_collideGeoms orders the pair the same way).
-      if (m_->geom_type[g1] <= m_->geom_type[g2])
-        clearance_pairs_.push_back({g1, g2});
-      else
-        clearance_pairs_.push_back({g2, g1});
-      if (mjCOLLISIONFUNC[m_->geom_type[clearance_pairs_.back()[0]]][m_->geom_type[clearance_pairs_.back()[1]]] ==
-          nullptr)
+      const bool capsule_first = m_->geom_type[capsule] <= m_->geom_type[obstacle];
+      const ClearancePair pair{capsule_first ? capsule : obstacle, capsule_first ? obstacle : capsule, link};
+      if (mjCOLLISIONFUNC[m_->geom_type[pair.geom1]][m_->geom_type[pair.geom2]] == nullptr)
         throw std::runtime_error("SimulatedRobot: MuJoCo has no narrow phase for a link capsule and geom " +
-                                 std::to_string(g2));
+                                 std::to_string(obstacle));
+      clearance_pairs_.push_back(pair);
     }
   }
 }
@@ -337,18 +336,16 @@ void SimulatedRobot::link_clearance(GroundTruth& gt) const {
   gt.link_clearance_m.fill(kLinkClearanceRange_m);
   // Distances: MuJoCo's narrow phase for each capsule-obstacle pair at the range as margin (contacts closer than
   // the margin, each with its signed distance), on the geometry of the last step.
-  for (const auto& [g1, g2] : clearance_pairs_) {
-    const int found = mjCOLLISIONFUNC[m_->geom_type[g1]][m_->geom_type[g2]](m_, d_, clearance_contacts_.data(), g1, g2,
-                                                                            kLinkClearanceRange_m);
-    const int capsule_geom = geom_link_capsule_[static_cast<std::size_t>(g1)] >= 0 ? g1 : g2;
-    const int link = geom_link_capsule_[static_cast<std::size_t>(capsule_geom)];
+  for (const ClearancePair& pair : clearance_pairs_) {
+    const int found = mjCOLLISIONFUNC[m_->geom_type[pair.geom1]][m_->geom_type[pair.geom2]](
+        m_, d_, clearance_contacts_.data(), pair.geom1, pair.geom2, kLinkClearanceRange_m);
+    double& per_link_m = gt.link_clearance_m[static_cast<std::size_t>(pair.link)];
     for (int c = 0; c < found; ++c) {
       const double dist_m = clearance_contacts_[static_cast<std::size_t>(c)].dist;
-      double& per_link_m = gt.link_clearance_m[static_cast<std::size_t>(link)];
       per_link_m = std::min(per_link_m, dist_m);
       if (dist_m < gt.min_link_clearance_m) {
         gt.min_link_clearance_m = dist_m;
-        gt.closest_link = link;
+        gt.closest_link = pair.link;
       }
     }
   }

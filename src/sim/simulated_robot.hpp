@@ -138,7 +138,11 @@ class SimulatedRobot {
   /// (table top, object, button housing). The pairs the clearance measures, and the narrow phase's output buffer.
   std::vector<int> geom_link_capsule_;
   std::vector<char> geom_is_obstacle_;
-  std::vector<std::array<int, 2>> clearance_pairs_;
+  /// A capsule-obstacle pair in MuJoCo's narrow-phase order (geom1's type <= geom2's) and the capsule's index.
+  struct ClearancePair {
+    int geom1, geom2, link;
+  };
+  std::vector<ClearancePair> clearance_pairs_;
   mutable std::vector<mjContact_> clearance_contacts_;  ///< mjMAXCONPAIR, sized at construction
   int pad_qpos_ = -1, button_qpos_ = -1;
   std::uint64_t cycle_ = 0;
