@@ -271,7 +271,7 @@ const RobotCommand& HybridController::update(double t_s, double dt_s, const Robo
   const double z_l4_des = m_->terms.T_b_ee.translation().z() + l4_offset_m_;
   const JointVector gamma_0 = internal_motion_torque(m_->terms, qd, z_l4_des, l5_phi_des_rad_, gains_.internal_motion,
                                                      config_.min_abs_sin_theta, im_);
-  // Disturbance compensation: last cycle's command and the sensed contact torque (environment on hand) are known.
+  // Disturbance compensation: the command that acted and the sensed contact torque (environment on hand) are known.
   JointVector tau_contact_Nm;
   tau_contact_Nm.noalias() = -(m_->terms.J_s.transpose() * w_S_b);
   // The command that acted over the last cycle: the one sent observer_command_delay_cycles before the last.
