@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: Apache-2.0
 // One full control cycle of each controller (model terms + outer law + inner loop + null space for the hybrid one),
+// the hybrid one also with its model terms through KDL (the KDL-based route of the same cycle, side by side),
 // each cycle timed individually with std::chrono: median and p99.9 exported as counters (microseconds). Also one
 // IK solve of the approach controller.
 #include <benchmark/benchmark.h>
@@ -12,6 +13,7 @@
 
 #include "control/approach_controller.hpp"
 #include "control/hybrid_controller.hpp"
+#include "model/kdl_cycle_terms.hpp"
 
 namespace {
 
@@ -53,9 +55,11 @@ void timed_cycles(benchmark::State& state, Cycle&& cycle) {
   export_percentiles(state, samples_us);
 }
 
-void BM_HybridCycle(benchmark::State& state) {
+/// One hybrid cycle; with a terms source, the same cycle with its model terms from that route.
+void hybrid_cycles(benchmark::State& state, const hfpc::model::CycleTermsSource* terms_source) {
   hfpc::control::HybridController controller;
   controller.configure(lwr(), hfpc::control::HybridControllerConfig{});
+  if (terms_source) controller.set_cycle_terms_source(*terms_source);
   hfpc::RobotMeasurement m;
   m.q_msr_rad = working_q();
   controller.activate(m);
@@ -68,7 +72,19 @@ void BM_HybridCycle(benchmark::State& state) {
     benchmark::DoNotOptimize(controller.update(t, 0.003, m, contact));
   });
 }
+
+void BM_HybridCycle(benchmark::State& state) { hybrid_cycles(state, nullptr); }
 BENCHMARK(BM_HybridCycle)->Iterations(100000)->Unit(benchmark::kMicrosecond);
+
+/// The same cycle, its model terms through KDL's solvers (model/kdl_cycle_terms.hpp): the KDL-based route.
+void BM_HybridCycleKdlRoute(benchmark::State& state) {
+  const hfpc::model::CycleFrames frames{lwr().frame_id("ft_sensor"), lwr().frame_id("palm"), lwr().frame_id("link_4"),
+                                        lwr().frame_id("link_5")};
+  hfpc::model::KdlCycleTerms kdl(lwr(), frames);
+  const hfpc::model::CycleTermsSource source = kdl.source();
+  hybrid_cycles(state, &source);
+}
+BENCHMARK(BM_HybridCycleKdlRoute)->Iterations(100000)->Unit(benchmark::kMicrosecond);
 
 void BM_ApproachCycle(benchmark::State& state) {
   hfpc::control::ApproachController controller;

@@ -98,7 +98,10 @@ void HybridController::configure(const model::RobotModel& model, const HybridCon
 }
 
 bool HybridController::compute_terms(const JointVector& q, const JointVector& qd) {
-  model::compute_cycle_terms(*m_->robot, m_->data, m_->frames, q, qd, m_->terms);
+  if (terms_source_.compute)
+    terms_source_.compute(terms_source_.context, q, qd, m_->terms);
+  else
+    model::compute_cycle_terms(*m_->robot, m_->data, m_->frames, q, qd, m_->terms);
   const bool state_ok = compute_operational_state(m_->terms, m_->table, qd, config_.min_abs_sin_theta, op_);
   status_.abs_sin_theta = op_.abs_sin_theta;
   if (!state_ok) {

@@ -126,6 +126,9 @@ class HybridController {
                              const Wrench& contact_wrench_s, const Wrench* observer_contact_wrench_s = nullptr);
   void deactivate();
   bool active() const { return active_; }
+  /// Take the cycle terms from another route (model/kdl_cycle_terms.hpp: KDL's solvers) instead of this library's
+  /// recursions: the whole-cycle cross-check and the benchmark's side-by-side route. Kept across configure().
+  void set_cycle_terms_source(const model::CycleTermsSource& source) { terms_source_ = source; }
 
   /// Re-plan the pose reference (quintic from the current reference state) to x_goal_ws = [r; ZYZ].
   void set_pose_target(double t_s, const Vector6& x_goal_ws, double duration_s);
@@ -157,6 +160,7 @@ class HybridController {
   const RobotCommand& hold(double dt_s, const JointVector& qd, ControlReason reason);
 
   std::unique_ptr<Model> m_;
+  model::CycleTermsSource terms_source_{};
   HybridControllerConfig config_;
   bool active_ = false;
   HybridGains gains_;
