@@ -5,6 +5,8 @@ function(hfpc_add_bench name)
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE ${ARG_LIBS} benchmark::benchmark benchmark::benchmark_main hfpc_warnings)
   target_compile_definitions(${name} PRIVATE HFPC_SOURCE_DIR="${HFPC_SOURCE_DIR}")
+  # tests/support/robot_files.hpp: the robot description, named once for the tests and the benchmarks
+  target_include_directories(${name} PRIVATE ${HFPC_SOURCE_DIR}/tests)
   set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)
 endfunction()
 

@@ -14,16 +14,13 @@
 #include "control/approach_controller.hpp"
 #include "control/hybrid_controller.hpp"
 #include "model/kdl_cycle_terms.hpp"
+#include "support/robot_files.hpp"
 
 namespace {
 
 using hfpc::JointVector;
 
-const hfpc::model::RobotModel& lwr() {
-  static const hfpc::model::RobotModel model =
-      hfpc::model::RobotModel::from_urdf_file(std::string(HFPC_SOURCE_DIR) + "/models/lwr4plus.urdf");
-  return model;
-}
+const hfpc::model::RobotModel& lwr() { return hfpc::test::lwr_model(); }
 
 JointVector working_q() {
   JointVector q;

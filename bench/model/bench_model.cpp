@@ -10,16 +10,14 @@
 #include <string>
 
 #include "model/kinematics.hpp"
+#include "support/robot_files.hpp"
 
 namespace {
 
 using namespace hfpc;
 using namespace hfpc::model;
 
-const RobotModel& lwr() {
-  static const RobotModel model = RobotModel::from_urdf_file(std::string(HFPC_SOURCE_DIR) + "/models/lwr4plus.urdf");
-  return model;
-}
+const RobotModel& lwr() { return hfpc::test::lwr_model(); }
 
 /// A palm-down-like state near the middle of the joint ranges, with moderate joint rates.
 JointVector bench_q() { return (JointVector() << 0.3, 0.6, -0.2, -1.4, 0.1, -0.8, 0.4).finished(); }

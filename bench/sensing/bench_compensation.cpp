@@ -5,14 +5,11 @@
 
 #include "sensing/calibration.hpp"
 #include "sensing/compensation.hpp"
+#include "support/robot_files.hpp"
 
 namespace {
 
-const hfpc::model::RobotModel& lwr_model() {
-  static const hfpc::model::RobotModel model =
-      hfpc::model::RobotModel::from_urdf_file(HFPC_SOURCE_DIR "/models/lwr4plus.urdf");
-  return model;
-}
+const hfpc::model::RobotModel& lwr_model() { return hfpc::test::lwr_model(); }
 
 hfpc::sensing::PayloadParameters hand() {
   return hfpc::sensing::PayloadParameters::from_inertia(

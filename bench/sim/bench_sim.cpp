@@ -13,6 +13,7 @@
 #include "model/kinematics.hpp"
 #include "sim/palm_down_ik.hpp"
 #include "sim/simulated_robot.hpp"
+#include "support/robot_files.hpp"
 
 namespace {
 
@@ -32,7 +33,7 @@ struct PressingScene {
                          sim::PlantProfile profile = sim::PlantProfile::ideal, bool link_geometry = true)
       : robot([object, profile, link_geometry] {
           sim::WorldConfig config;
-          config.urdf_path = std::string(HFPC_SOURCE_DIR) + "/models/lwr4plus.urdf";
+          config.urdf_path = hfpc::test::lwr_urdf_path();
           config.object = object;
           config.plant.profile = profile;
           config.link_geometry = link_geometry;

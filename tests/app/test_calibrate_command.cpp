@@ -16,6 +16,7 @@
 #include "sensing/calibration.hpp"
 #include "sensing/payload.hpp"
 #include "sim/world_config.hpp"
+#include "support/robot_files.hpp"
 
 namespace {
 
@@ -74,8 +75,7 @@ TEST(CalibrateCommand, UnknownPoseSetExitsTwo) {
 
 TEST(CalibrateCommand, IdentifiesOfflineFromARecordedCsv) {
   // Readings of a 0.5 kg payload with its CoM at (0.01, -0.02, 0.08) m and known offsets, at the default poses.
-  const hfpc::model::RobotModel model =
-      hfpc::model::RobotModel::from_urdf_file(std::string(HFPC_SOURCE_DIR) + "/models/lwr4plus.urdf");
+  const hfpc::model::RobotModel model = hfpc::model::RobotModel::from_urdf_file(hfpc::test::lwr_urdf_path());
   hfpc::model::RobotData data(model);
   hfpc::sensing::PayloadParameters truth;
   truth.mass_kg = 0.5;

@@ -15,6 +15,7 @@
 #include "app/scenario_params.hpp"
 #include "io/config.hpp"
 #include "model/robot_model.hpp"
+#include "support/robot_files.hpp"
 
 namespace hfpc::app {
 namespace {
@@ -29,10 +30,7 @@ std::string read_text(const std::string& path) {
   return text.str();
 }
 
-const model::RobotModel& robot() {
-  static const model::RobotModel model = model::RobotModel::from_urdf_file(kSource + "/models/lwr4plus.urdf");
-  return model;
-}
+const model::RobotModel& robot() { return hfpc::test::lwr_model(); }
 
 std::string load_error(const std::string& file, const std::vector<std::string>& overrides) {
   try {

@@ -14,6 +14,7 @@
 #include "model/kinematics.hpp"
 #include "sensing/calibration.hpp"
 #include "sensing/payload.hpp"
+#include "support/robot_files.hpp"
 
 namespace {
 
@@ -75,8 +76,7 @@ TEST(Version, FlagPrintsTheCMakeProjectVersionAndTheGitDescription) {
 
 TEST(Version, CalibrationJsonAndSummaryJsonRecordIt) {
   // An offline calibration from readings of a known payload (fast, no simulation), then a run with that file.
-  const hfpc::model::RobotModel model =
-      hfpc::model::RobotModel::from_urdf_file(std::string(HFPC_SOURCE_DIR) + "/models/lwr4plus.urdf");
+  const hfpc::model::RobotModel model = hfpc::model::RobotModel::from_urdf_file(hfpc::test::lwr_urdf_path());
   hfpc::model::RobotData data(model);
   const hfpc::sensing::PayloadParameters hand =
       hfpc::sensing::PayloadParameters::from_inertia(model.inertia_past_frame(model.frame_id("ft_sensor")));

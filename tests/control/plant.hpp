@@ -12,6 +12,7 @@
 #include "model/kinematics.hpp"
 #include "model/robot_io.hpp"
 #include "model/table_frame.hpp"
+#include "support/robot_files.hpp"
 
 namespace hfpc::test {
 
@@ -105,12 +106,6 @@ class Plant {
   Vector3 contact_force_b_ = Vector3::Zero();
   double time_s_ = 0.0;
 };
-
-inline const model::RobotModel& lwr_model() {
-  static const model::RobotModel model =
-      model::RobotModel::from_urdf_file(std::string(HFPC_SOURCE_DIR) + "/models/lwr4plus.urdf");
-  return model;
-}
 
 /// Palm down (x_ee along -z_ws) with the flange axis z_ee horizontal at heading `flange_heading_rad` about z_b
 /// (pi: pointing away from the robot along -x_b) and E at p_b.

@@ -19,6 +19,7 @@
 #include "sensing/compensation.hpp"
 #include "sim/palm_down_ik.hpp"
 #include "sim/simulated_robot.hpp"
+#include "support/robot_files.hpp"
 
 namespace hfpc::control_sim {
 
@@ -39,7 +40,7 @@ inline JointVector working_seed() {
 /// capsules (link_geometry false); the link-clearance tests turn them on (issue 17, docs/safety.md).
 inline sim::WorldConfig world_config(bool sensor_noise, bool link_geometry = false) {
   sim::WorldConfig config;
-  config.urdf_path = std::string(HFPC_SOURCE_DIR) + "/models/lwr4plus.urdf";
+  config.urdf_path = hfpc::test::lwr_urdf_path();
   config.link_geometry = link_geometry;
   // The controllers' own closed-loop properties, on the perfect twin; scenario tests run them on the realistic
   // plant.

@@ -5,13 +5,11 @@
 #include <string>
 
 #include "model/kinematics.hpp"
+#include "support/robot_files.hpp"
 
 namespace hfpc::model::test {
 
-inline const RobotModel& lwr() {
-  static const RobotModel model = RobotModel::from_urdf_file(std::string(HFPC_SOURCE_DIR) + "/models/lwr4plus.urdf");
-  return model;
-}
+inline const RobotModel& lwr() { return hfpc::test::lwr_model(); }
 
 /// Uniform inside 95 % of the position limits.
 inline JointVector random_q(std::mt19937& rng) {

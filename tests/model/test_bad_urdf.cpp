@@ -9,12 +9,13 @@
 #include <string>
 
 #include "model_test_support.hpp"
+#include "support/robot_files.hpp"
 
 namespace hfpc::model {
 namespace {
 
 std::string good_urdf_text() {
-  std::ifstream in(std::string(HFPC_SOURCE_DIR) + "/models/lwr4plus.urdf");
+  std::ifstream in(hfpc::test::lwr_urdf_path());
   std::stringstream text;
   text << in.rdbuf();
   return text.str();

@@ -8,14 +8,12 @@
 #include <random>
 
 #include "model/kinematics.hpp"
+#include "support/robot_files.hpp"
 
 namespace hfpc::model {
 namespace {
 
-const RobotModel& lwr() {
-  static const RobotModel model = RobotModel::from_urdf_file(std::string(HFPC_SOURCE_DIR) + "/models/lwr4plus.urdf");
-  return model;
-}
+const RobotModel& lwr() { return hfpc::test::lwr_model(); }
 
 JointVector random_q(std::mt19937& rng) {
   JointVector q;

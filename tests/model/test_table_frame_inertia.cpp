@@ -9,6 +9,7 @@
 
 #include "model/table_frame.hpp"
 #include "model_test_support.hpp"
+#include "support/robot_files.hpp"
 
 namespace hfpc::model {
 namespace {
@@ -96,7 +97,7 @@ struct UrdfLinkInertial {
 class UrdfNumbers {
  public:
   UrdfNumbers() {
-    std::ifstream in(std::string(HFPC_SOURCE_DIR) + "/models/lwr4plus.urdf");
+    std::ifstream in(hfpc::test::lwr_urdf_path());
     std::stringstream text;
     text << in.rdbuf();
     urdf_ = urdf::parseURDF(text.str());

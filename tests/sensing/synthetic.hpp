@@ -6,13 +6,9 @@
 
 #include "model/kinematics.hpp"
 #include "sensing/payload.hpp"
+#include "support/robot_files.hpp"
 
 namespace hfpc::test {
-
-inline const model::RobotModel& lwr_model() {
-  static const model::RobotModel model = model::RobotModel::from_urdf_file(HFPC_SOURCE_DIR "/models/lwr4plus.urdf");
-  return model;
-}
 
 /// Per-sample noise sigma: 0.02 N on fx, fy, 0.05 N on fz; torques scaled by the Mini45 resolutions.
 inline Wrench sensor_noise_sigma() {

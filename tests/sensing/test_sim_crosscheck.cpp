@@ -9,6 +9,7 @@
 #include "sensing/calibration.hpp"
 #include "sensing/compensation.hpp"
 #include "sim/simulated_robot.hpp"
+#include "support/robot_files.hpp"
 #include "synthetic.hpp"
 
 namespace hfpc::sensing {
@@ -16,7 +17,7 @@ namespace {
 
 sim::WorldConfig free_space_world() {
   sim::WorldConfig config;
-  config.urdf_path = std::string(HFPC_SOURCE_DIR) + "/models/lwr4plus.urdf";
+  config.urdf_path = hfpc::test::lwr_urdf_path();
   config.pad.compliant = false;                     // hand + pad one rigid payload, as the URDF hand
   config.plant.profile = sim::PlantProfile::ideal;  // the sensing formulas against MuJoCo's exact hand
   config.control_period_s = config.physics_timestep_s;

@@ -6,12 +6,13 @@
 #include "model/kinematics.hpp"
 #include "sim/palm_down_ik.hpp"
 #include "sim/simulated_robot.hpp"
+#include "support/robot_files.hpp"
 
 namespace hfpc::sim::test {
 
 inline WorldConfig test_config() {
   WorldConfig config;
-  config.urdf_path = std::string(HFPC_SOURCE_DIR) + "/models/lwr4plus.urdf";
+  config.urdf_path = hfpc::test::lwr_urdf_path();
   // These tests check the world against the model library: the perfect twin. The realistic plant's effects
   // have their own tests (test_plant.cpp).
   config.plant.profile = PlantProfile::ideal;

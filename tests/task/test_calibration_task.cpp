@@ -11,16 +11,13 @@
 
 #include "sensing/calibration.hpp"
 #include "sim/simulated_robot.hpp"
+#include "support/robot_files.hpp"
 #include "task/calibration_task.hpp"
 
 namespace hfpc::task {
 namespace {
 
-const model::RobotModel& lwr_model() {
-  static const model::RobotModel model =
-      model::RobotModel::from_urdf_file(std::string(HFPC_SOURCE_DIR) + "/models/lwr4plus.urdf");
-  return model;
-}
+const model::RobotModel& lwr_model() { return hfpc::test::lwr_model(); }
 
 TEST(CalibrationTour, ClosedTourIsAPermutationCloseToTheShortest) {
   const model::RobotModel& model = lwr_model();
@@ -96,7 +93,7 @@ TEST(CalibrationTour, SlowerMovesTakeLonger) {
 /// Runs the task on the simulated robot from the home configuration; checks each pose where sampling starts.
 void expect_sampling_only_when_settled(sim::PlantProfile profile, int max_late_poses) {
   sim::WorldConfig world;
-  world.urdf_path = std::string(HFPC_SOURCE_DIR) + "/models/lwr4plus.urdf";
+  world.urdf_path = hfpc::test::lwr_urdf_path();
   world.plant.profile = profile;
   sim::SimulatedRobot robot(world);
   const model::RobotModel& model = robot.believed_model();

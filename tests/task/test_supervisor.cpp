@@ -14,6 +14,7 @@
 
 #include "model/robot_model.hpp"
 #include "support/alloc_counter.hpp"
+#include "support/robot_files.hpp"
 #include "task/supervisor.hpp"
 
 namespace hfpc::task {
@@ -48,7 +49,7 @@ struct Bench {
     return all_ok;
   }
 
-  model::RobotModel model = model::RobotModel::from_urdf_file(std::string(HFPC_SOURCE_DIR) + "/models/lwr4plus.urdf");
+  model::RobotModel model = model::RobotModel::from_urdf_file(hfpc::test::lwr_urdf_path());
   Supervisor supervisor;
   double dt_s = 0.003;
   RobotMeasurement measurement;
@@ -444,8 +445,7 @@ TEST(Supervisor, RawSpikeDoesNotTripTheCheck) {
 }
 
 TEST(Supervisor, BadConfigNamesTheField) {
-  const model::RobotModel model =
-      model::RobotModel::from_urdf_file(std::string(HFPC_SOURCE_DIR) + "/models/lwr4plus.urdf");
+  const model::RobotModel model = model::RobotModel::from_urdf_file(hfpc::test::lwr_urdf_path());
   const auto message = [&](const SupervisorConfig& config) {
     try {
       Supervisor s;

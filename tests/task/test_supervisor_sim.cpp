@@ -8,6 +8,7 @@
 #include <string>
 
 #include "sim/simulated_robot.hpp"
+#include "support/robot_files.hpp"
 #include "task/supervisor.hpp"
 
 namespace hfpc::task {
@@ -15,7 +16,7 @@ namespace {
 
 sim::WorldConfig world() {
   sim::WorldConfig config;
-  config.urdf_path = std::string(HFPC_SOURCE_DIR) + "/models/lwr4plus.urdf";
+  config.urdf_path = hfpc::test::lwr_urdf_path();
   return config;
 }
 
