@@ -1,9 +1,14 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "io/atomic_file.hpp"
 
+#include <signal.h>
+
+#include <algorithm>
 #include <atomic>
 #include <cerrno>
+#include <cstdlib>
 #include <cstring>
+#include <utility>
 
 #include <fcntl.h>
 #include <unistd.h>
@@ -98,6 +103,51 @@ void write_file_atomic(const std::filesystem::path& path, std::string_view conte
   AtomicFile file(path);
   file.write(contents);
   file.commit();
+}
+
+namespace {
+
+/// The final name and the process of an AtomicFile's temporary ".<name>.tmp.<pid>.<n>"; empty name otherwise.
+std::pair<std::string, long> temp_file_owner(const std::string& file_name) {
+  const std::size_t tmp = file_name.rfind(".tmp.");
+  if (file_name.size() < 2 || file_name[0] != '.' || tmp == std::string::npos || tmp < 2) return {"", 0};
+  const std::string rest = file_name.substr(tmp + 5);
+  const std::size_t dot = rest.find('.');
+  if (dot == std::string::npos || dot == 0) return {"", 0};
+  char* end = nullptr;
+  const long pid = std::strtol(rest.c_str(), &end, 10);
+  if (end != rest.c_str() + dot) return {"", 0};
+  return {file_name.substr(1, tmp - 1), pid};
+}
+
+bool contains(const std::vector<std::string>& names, const std::string& name) {
+  return std::find(names.begin(), names.end(), name) != names.end();
+}
+
+}  // namespace
+
+ClearedOutputs clear_outputs(const std::filesystem::path& dir, const std::vector<std::string>& own_names,
+                             const std::vector<std::string>& known_names) {
+  ClearedOutputs result;
+  std::error_code ec;
+  if (!std::filesystem::is_directory(dir, ec)) return result;
+  for (const std::filesystem::directory_entry& entry : std::filesystem::directory_iterator(dir)) {
+    const std::string name = entry.path().filename().string();
+    const bool is_file = entry.is_regular_file(ec) || entry.is_symlink(ec);
+    const auto [temp_of, pid] = temp_file_owner(name);
+    const bool own_temp =
+        is_file && contains(own_names, temp_of) && ::kill(static_cast<pid_t>(pid), 0) != 0 && errno == ESRCH;
+    if ((is_file && contains(own_names, name)) || own_temp) {
+      if (!std::filesystem::remove(entry.path(), ec) && ec)
+        throw OutputError(entry.path().string() + ": cannot remove an earlier output: " + ec.message());
+      result.removed.push_back(entry.path());
+    } else if (!contains(own_names, temp_of) && !contains(known_names, name) && !contains(own_names, name)) {
+      result.foreign.push_back(entry.path());
+    }
+  }
+  std::sort(result.removed.begin(), result.removed.end());
+  std::sort(result.foreign.begin(), result.foreign.end());
+  return result;
 }
 
 OutputDir::OutputDir(std::filesystem::path dir) : dir_(std::move(dir)) {

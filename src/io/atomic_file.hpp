@@ -7,6 +7,7 @@
 #include <stdexcept>
 #include <string>
 #include <string_view>
+#include <vector>
 
 namespace hfpc::io {
 
@@ -48,6 +49,19 @@ class AtomicFile {
 
 /// Writes a whole file atomically.
 void write_file_atomic(const std::filesystem::path& path, std::string_view contents);
+
+/// What clear_outputs() did to a directory.
+struct ClearedOutputs {
+  std::vector<std::filesystem::path> removed;  ///< own outputs of an earlier job
+  std::vector<std::filesystem::path> foreign;  ///< left alone: neither own nor known
+};
+
+/// Before a job writes into dir: removes the files named in own_names and the temporary files an AtomicFile of
+/// such a name left behind in a process that is gone (".<name>.tmp.<pid>.<n>"). Every other entry is left alone;
+/// those not named in known_names either (another job's outputs) are returned as foreign, sorted. A missing dir
+/// is empty. Throws OutputError when an own file cannot be removed.
+ClearedOutputs clear_outputs(const std::filesystem::path& dir, const std::vector<std::string>& own_names,
+                             const std::vector<std::string>& known_names = {});
 
 /// An output directory (created with its parents on construction) whose files are all committed atomically.
 class OutputDir {

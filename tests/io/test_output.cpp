@@ -6,6 +6,8 @@
 #include <random>
 #include <sstream>
 
+#include <unistd.h>
+
 #include "io/atomic_file.hpp"
 #include "io/csv_log.hpp"
 #include "io/json_summary.hpp"
@@ -108,6 +110,25 @@ TEST(OutputDir, CreatesDirectoriesAndRejectsPaths) {
   std::filesystem::remove_all(dir);
 }
 
+TEST(OutputDir, ClearOutputsRemovesOwnFilesAndNamesForeignOnes) {
+  const auto dir = test::make_scratch_dir("clear_outputs");
+  for (const char* name : {"summary.json", "snapshot.png", "notes.txt", "run.log", ".log.csv.tmp.2000000000.3"})
+    std::ofstream(dir / name) << "x";
+  // A temporary file of a live process (this one) is another job's write in progress: kept, not foreign.
+  const std::string live_temp = ".log.csv.tmp." + std::to_string(::getpid()) + ".0";
+  std::ofstream(dir / live_temp) << "x";
+  std::filesystem::create_directories(dir / "sub");
+  const ClearedOutputs cleared = clear_outputs(dir, {"summary.json", "snapshot.png", "log.csv"}, {"run.log"});
+  EXPECT_EQ(cleared.removed, (std::vector<std::filesystem::path>{dir / ".log.csv.tmp.2000000000.3",
+                                                                 dir / "snapshot.png", dir / "summary.json"}));
+  EXPECT_EQ(cleared.foreign, (std::vector<std::filesystem::path>{dir / "notes.txt", dir / "sub"}));
+  for (const char* kept : {"notes.txt", "run.log", "sub"}) EXPECT_TRUE(std::filesystem::exists(dir / kept)) << kept;
+  EXPECT_TRUE(std::filesystem::exists(dir / live_temp));
+  EXPECT_FALSE(std::filesystem::exists(dir / "summary.json"));
+  EXPECT_TRUE(clear_outputs(dir / "missing", {"summary.json"}).removed.empty());
+  std::filesystem::remove_all(dir);
+}
+
 TEST(CsvLog, HeaderAndRowsRoundTrip) {
   const auto dir = test::make_scratch_dir("csv_roundtrip");
   const auto path = dir / "log.csv";
@@ -179,7 +200,8 @@ TEST(CsvLog, BadColumnsAreRejected) {
 TEST(CsvLog, WritingRowsDoesNotAllocate) {
   const auto dir = test::make_scratch_dir("csv_alloc");
   std::vector<CsvColumn> columns = {{"t", "s"}, {"phase", "", true}};
-  for (int j = 1; j <= 7; ++j) columns.push_back({"q" + std::to_string(j), "rad"});
+  // Appended, not "q" + std::to_string(j): GCC 12's false -Wrestrict on that operator+ (GCC bug 105329).
+  for (int j = 1; j <= 7; ++j) columns.push_back({std::string("q").append(std::to_string(j)), "rad"});
   CsvLogWriter log(dir / "log.csv", columns);
   const double q[7] = {0.1, -0.2, 0.3, -1.4, 0.5, 1.6e-9, -7.7e5};
   std::size_t allocations = 0;

@@ -80,12 +80,44 @@ TEST(Statistics, RunningStatsIsAllocationFreeAndMatchesTheBatchRoute) {
   EXPECT_DOUBLE_EQ(s.max, 499.0);
 }
 
-TEST(Console, ProgressLineShowsPercentTimeAndRate) {
+TEST(Console, ProgressLineShowsPercentPhaseTimeEtaAndRate) {
   char line[256];
+  // 7.5 s of simulated time left at 35.25x real time: 0.2 s of wall time.
   ProgressBar::format_line(line, sizeof line, 2.5, 10.0, 35.25, 20);
-  EXPECT_STREQ(line, "[#####...............]  25.0 %  t = 2.50 / 10.00 s  35.2x real time");
+  EXPECT_STREQ(line, "[#####...............]  25.0 %  t = 2.50 / 10.00 s  ETA 0 s  35.2x real time");
+  ProgressBar::format_line(line, sizeof line, 2.5, 10.0, 0.5, 20, "contact");
+  EXPECT_STREQ(line, "[#####...............]  25.0 %  contact  t = 2.50 / 10.00 s  ETA 15 s  0.5x real time");
+  // Past its total (a plan overrun) the line stops at 100 % and at t, never t = 12 / 10.
   ProgressBar::format_line(line, sizeof line, 12.0, 10.0, 1.0, 4);
-  EXPECT_STREQ(line, "[####] 100.0 %  t = 12.00 / 10.00 s  1.0x real time");
+  EXPECT_STREQ(line, "[####] 100.0 %  t = 12.00 / 12.00 s  ETA 0 s  1.0x real time");
+  ProgressBar::format_line(line, sizeof line, 1.0, 4.0, 0.0, 4);
+  EXPECT_STREQ(line, "[#...]  25.0 %  t = 1.00 / 4.00 s  ETA -  0.0x real time");
+}
+
+TEST(Console, ProgressOffTerminalPrintsOneLinePerPhase) {
+  std::FILE* file = std::tmpfile();
+  ASSERT_NE(file, nullptr);
+  std::size_t allocations = 0;
+  {
+    ProgressBar bar(10.0, file, {0.0, 0.0, 10, false});
+    EXPECT_FALSE(bar.enabled());
+    EXPECT_TRUE(bar.prints_lines());
+    const hfpc::test::AllocationScope scope;
+    for (int k = 0; k <= 100; ++k) {
+      const double t = 0.1 * k;
+      bar.update(t, t < 4.0 ? 10.0 : 12.0, t < 4.0 ? "approach" : (t < 8.0 ? "contact" : "task"));
+    }
+    allocations = scope.count();
+  }
+  EXPECT_EQ(allocations, 0u);
+  std::rewind(file);
+  char text[512] = {};
+  const std::size_t n = std::fread(text, 1, sizeof text - 1, file);
+  EXPECT_EQ(std::string(text, n),
+            "hfpc: approach  t = 0.00 s of 10.00 s planned\n"
+            "hfpc: contact  t = 4.00 s of 12.00 s planned\n"
+            "hfpc: task  t = 8.00 s of 12.00 s planned\n");
+  std::fclose(file);
 }
 
 TEST(Console, ProgressBarIsSilentOffTerminalAndDrawsWhenForced) {
