@@ -52,6 +52,15 @@ add_subdirectory(src/sim)
 add_subdirectory(src/task)
 add_subdirectory(src/app)
 
+# The build tree's data folder (app/data_dir.hpp): build/hfpc finds share/hfpc beside itself, as an installed
+# <prefix>/bin/hfpc finds <prefix>/share/hfpc.
+file(MAKE_DIRECTORY ${CMAKE_BINARY_DIR}/share/hfpc)
+foreach(data models scenarios)
+  if(NOT EXISTS ${CMAKE_BINARY_DIR}/share/hfpc/${data})
+    file(CREATE_LINK ${HFPC_SOURCE_DIR}/${data} ${CMAKE_BINARY_DIR}/share/hfpc/${data} SYMBOLIC)
+  endif()
+endforeach()
+
 if(HFPC_BUILD_TESTS)
   enable_testing()
   find_package(GTest REQUIRED)

@@ -16,7 +16,8 @@
 namespace {
 
 const hfpc::model::RobotModel& robot_model() {
-  static const hfpc::model::RobotModel model = hfpc::model::RobotModel::from_urdf_file(HFPC_DEFAULT_URDF);
+  static const hfpc::model::RobotModel model =
+      hfpc::model::RobotModel::from_urdf_file(HFPC_SOURCE_DIR "/models/lwr4plus.urdf");
   return model;
 }
 

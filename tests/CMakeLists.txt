@@ -14,7 +14,9 @@ function(hfpc_add_test name)
   target_link_libraries(${name} PRIVATE ${ARG_LIBS} hfpc_alloc_counter GTest::gtest GTest::gtest_main hfpc_warnings)
   target_compile_definitions(${name} PRIVATE HFPC_SOURCE_DIR="${HFPC_SOURCE_DIR}")
   get_filename_component(layer ${CMAKE_CURRENT_SOURCE_DIR} NAME)
-  gtest_discover_tests(${name} WORKING_DIRECTORY ${HFPC_SOURCE_DIR} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${layer})
+  # The data folder (app/data_dir.hpp) of a test binary, which lives in no share/hfpc of its own: the source tree.
+  gtest_discover_tests(${name} WORKING_DIRECTORY ${HFPC_SOURCE_DIR} DISCOVERY_TIMEOUT 60
+                       PROPERTIES LABELS ${layer} ENVIRONMENT "HFPC_DATA_DIR=${HFPC_SOURCE_DIR}")
 endfunction()
 
 file(GLOB HFPC_TEST_LAYERS LIST_DIRECTORIES true CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*)

@@ -1,13 +1,12 @@
 # SPDX-License-Identifier: Apache-2.0
 add_library(hfpc_app_lib scenario.cpp run_scenario.cpp sim_calibration.cpp calibrate.cpp payload_io.cpp model_check.cpp sweep.cpp
             krc_sim.cpp)
-target_sources(hfpc_app_lib PRIVATE control_loop.cpp run_log.cpp run_outputs.cpp run_summary.cpp scenario_cycle.cpp tare.cpp)
+target_sources(hfpc_app_lib PRIVATE data_dir.cpp control_loop.cpp run_log.cpp run_outputs.cpp run_success.cpp run_summary.cpp scenario_cycle.cpp tare.cpp)
 # The scenario keys declared once (docs/config.md) and `hfpc config`.
 target_sources(hfpc_app_lib PRIVATE scenario_params.cpp scenario_params_world.cpp scenario_params_task.cpp scenario_params_docs.cpp scenario_checks.cpp config_command.cpp)
 target_include_directories(hfpc_app_lib PUBLIC ${HFPC_SOURCE_DIR}/src)
 target_link_libraries(hfpc_app_lib PUBLIC hfpc_task hfpc_sim hfpc_io hfpc_sensing hfpc_control hfpc_model
                       PRIVATE hfpc_warnings)
-target_compile_definitions(hfpc_app_lib PUBLIC HFPC_DEFAULT_URDF="${HFPC_SOURCE_DIR}/models/lwr4plus.urdf")
 
 add_executable(hfpc main.cpp)
 target_link_libraries(hfpc PRIVATE hfpc_app_lib CLI11::CLI11 hfpc_warnings)

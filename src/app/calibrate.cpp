@@ -3,6 +3,7 @@
 
 #include <iostream>
 
+#include "app/data_dir.hpp"
 #include "app/payload_io.hpp"
 #include "app/sim_calibration.hpp"
 #include "io/calibration_file.hpp"
@@ -13,7 +14,7 @@
 namespace hfpc::app {
 
 int run_calibrate(const CalibrateOptions& options) {
-  const model::RobotModel model = model::RobotModel::from_urdf_file(HFPC_DEFAULT_URDF);
+  const model::RobotModel model = model::RobotModel::from_urdf_file(robot_urdf_path());
   sensing::IdentificationResult result;
   std::string source;
   try {
@@ -59,7 +60,7 @@ int run_calibrate(const CalibrateOptions& options) {
                               e.what());
       }
       sim::WorldConfig world;
-      world.urdf_path = HFPC_DEFAULT_URDF;
+      world.urdf_path = robot_urdf_path().string();
       world.seed = options.seed;
       sim::SimulatedRobot robot(world);
       robot.reset(sensing::calibration_home_configuration());

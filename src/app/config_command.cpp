@@ -3,6 +3,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include "app/data_dir.hpp"
 #include "app/scenario.hpp"
 #include "app/scenario_params.hpp"
 #include "io/config.hpp"
@@ -25,8 +26,12 @@ CLI::App* add_config_command(CLI::App& app, ConfigOptions& options) {
 }
 
 std::string resolved_scenario_yaml(const std::string& file, const std::vector<std::string>& overrides) {
-  const model::RobotModel model = model::RobotModel::from_urdf_file(HFPC_DEFAULT_URDF);
+  const model::RobotModel model = model::RobotModel::from_urdf_file(robot_urdf_path());
   load_scenario(file, overrides, model);  // every check; throws io::ConfigError
+  return scenario_yaml_with_overrides(file, overrides);
+}
+
+std::string scenario_yaml_with_overrides(const std::filesystem::path& file, const std::vector<std::string>& overrides) {
   io::ConfigDocument doc = io::load_config_file(file);
   io::apply_overrides(doc, overrides);
   YAML::Emitter emitter;

@@ -3,6 +3,7 @@
 // `hfpc config`: the scenario declarations as a JSON Schema (--schema) or as docs/config.md (--markdown), or a
 // scenario checked and printed with its --set overrides applied (--dump).
 #include <CLI/CLI.hpp>
+#include <filesystem>
 #include <ostream>
 #include <string>
 #include <vector>
@@ -23,5 +24,8 @@ int run_config_command(const ConfigOptions& options, std::ostream& out);
 
 /// The scenario file with the overrides applied, as YAML, after it loaded and passed every check.
 std::string resolved_scenario_yaml(const std::string& file, const std::vector<std::string>& overrides);
+
+/// The same without the checks (for a scenario already loaded with these overrides).
+std::string scenario_yaml_with_overrides(const std::filesystem::path& file, const std::vector<std::string>& overrides);
 
 }  // namespace hfpc::app

@@ -10,6 +10,8 @@
 #include <cstdio>
 #include <iostream>
 
+#include "app/cli_checks.hpp"
+#include "app/data_dir.hpp"
 #include "app/run_scenario.hpp"
 #include "app/scenario.hpp"
 #include "io/config.hpp"
@@ -127,7 +129,8 @@ CLI::App* add_krc_sim_command(CLI::App& app, KrcSimOptions& o) {
       ->capture_default_str()
       ->check(CLI::Range(1.0, 1e10));
   cmd->add_option("--set", o.overrides, "Override a scenario key (repeatable), as for `hfpc run`");
-  cmd->add_option("--seed", o.seed, "Random seed of the simulated sensor and plant (overrides world.seed)");
+  cmd->add_option("--seed", o.seed, "Random seed of the simulated sensor and plant (overrides world.seed)")
+      ->check(seed_range());
   cmd->add_flag("--quiet", o.quiet, "Only errors; no events and no summary");
   return cmd;
 }
@@ -140,10 +143,10 @@ int run_krc_sim(const KrcSimOptions& o) {
     throw io::ConfigError("--duration-s: must be a finite number >= 0");
   if (!(o.answer_window >= 0.1 && o.answer_window <= 0.95))
     throw io::ConfigError("--answer-window: allowed [0.1, 0.95] of the cycle");
-  const model::RobotModel model = model::RobotModel::from_urdf_file(HFPC_DEFAULT_URDF);
+  const model::RobotModel model = model::RobotModel::from_urdf_file(robot_urdf_path());
   Scenario scenario = load_scenario(o.scenario_file, o.overrides, model);
   sim::WorldConfig world = scenario.world;
-  world.urdf_path = HFPC_DEFAULT_URDF;
+  world.urdf_path = robot_urdf_path().string();
   if (o.seed) world.seed = *o.seed;
   const double cycle_s = o.cycle_ms * 1e-3;
   const double steps = cycle_s / world.physics_timestep_s;

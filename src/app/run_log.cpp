@@ -1,10 +1,35 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "app/run_log.hpp"
 
+#include <charconv>
 #include <stdexcept>
 #include <string>
 
+#include "io/config.hpp"
+
 namespace hfpc::app {
+
+std::string RunLogMode::text() const {
+  if (every_n_cycles == 0) return "none";
+  if (every_n_cycles == 1) return "full";
+  return "decimate:" + std::to_string(every_n_cycles);
+}
+
+RunLogMode parse_run_log_mode(std::string_view text, std::string_view option) {
+  if (text == "none") return {0};
+  if (text == "full") return {1};
+  constexpr std::string_view kDecimate = "decimate:";
+  constexpr int kMaxEvery = 1000000;
+  if (text.substr(0, kDecimate.size()) == kDecimate) {
+    const std::string_view digits = text.substr(kDecimate.size());
+    int every = 0;
+    const auto [end, error] = std::from_chars(digits.data(), digits.data() + digits.size(), every);
+    if (error == std::errc() && end == digits.data() + digits.size() && every >= 1 && every <= kMaxEvery)
+      return {every};
+  }
+  throw io::ConfigError(std::string(option) + ": '" + std::string(text) +
+                        "' is invalid; allowed: none, full or decimate:N with N in [1, 1000000]");
+}
 
 std::vector<io::CsvColumn> run_log_columns() {
   constexpr std::array<const char*, 6> kPoseNames = {"x_ws", "y_ws", "z_ws", "psi", "theta", "phi"};

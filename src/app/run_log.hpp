@@ -6,6 +6,7 @@
 #include <array>
 #include <cstddef>
 #include <filesystem>
+#include <string>
 #include <string_view>
 #include <vector>
 
@@ -97,6 +98,18 @@ constexpr std::size_t first_csv_column(RunLogColumn id) {
 constexpr std::size_t csv_width(RunLogColumn id) {
   return column_width(kRunLogColumnSpecs[static_cast<std::size_t>(id)].shape);
 }
+
+/// How much of the run log.csv keeps: every cycle (full), every Nth (decimate:N, the sweep's default decimate:10),
+/// or no file at all (none). The metrics of summary.json come from every cycle either way.
+struct RunLogMode {
+  int every_n_cycles = 1;  ///< 0: none
+  bool enabled() const { return every_n_cycles > 0; }
+  /// "full", "decimate:N" or "none".
+  std::string text() const;
+};
+
+/// "none", "full" or "decimate:N" (N in [1, 1000000]); throws io::ConfigError naming `option` otherwise.
+RunLogMode parse_run_log_mode(std::string_view text, std::string_view option = "--log");
 
 /// The CSV columns of the list, expanded in order.
 std::vector<io::CsvColumn> run_log_columns();

@@ -140,7 +140,14 @@ void print_run_table(const RunSummary& s, const std::filesystem::path& out_dir) 
   using io::TextTable;
   const ForceSummary& f = s.force;
   TextTable table({"metric", "value"});
-  table.add_row({"success", s.success ? "yes" : "no"});
+  std::string success = s.success ? "yes" : "no";
+  for (const CriterionSummary& c : s.success_criteria)
+    if (!c.met) {
+      success += ": " + c.name + " " + TextTable::number(c.value, 3) + ", needs " + c.relation + " " +
+                 TextTable::number(c.limit, 3);
+      break;
+    }
+  table.add_row({"success", success});
   table.add_row({"aborted", s.aborted && s.abort_reason ? *s.abort_reason : "no"});
   table.add_row(
       {"force error min / max [N]", TextTable::number(f.error_min_N, 3) + " / " + TextTable::number(f.error_max_N, 3)});

@@ -6,10 +6,13 @@
 #include <cmath>
 #include <iostream>
 
+#include "app/config_command.hpp"
 #include "app/control_loop.hpp"
+#include "app/data_dir.hpp"
 #include "app/payload_io.hpp"
 #include "app/run_log.hpp"
 #include "app/run_outputs.hpp"
+#include "app/run_success.hpp"
 #include "app/run_summary.hpp"
 #include "app/scenario.hpp"
 #include "app/scenario_cycle.hpp"
@@ -27,11 +30,19 @@
 #include "sim/mjcf_builder.hpp"
 #include "sim/offscreen_renderer.hpp"
 #include "sim/simulated_robot.hpp"
+#include "task/phase_plan.hpp"
 #include "task/supervisor.hpp"
 
 namespace hfpc::app {
 
 std::atomic<bool> g_interrupt_requested{false};
+
+const std::vector<std::string>& run_output_names() {
+  static const std::vector<std::string> names = {"log.csv",          "summary.json",    "scenario.resolved.yaml",
+                                                 "force.png",        "tracking.png",    "snapshot.png",
+                                                 "calibration.yaml", "calibration.json"};
+  return names;
+}
 
 namespace {
 
@@ -52,17 +63,53 @@ double overhang_of_ruler(const sim::WorldConfig& world, const Pose& T_ws_ruler) 
 struct PreparedRun {
   Scenario scenario;
   std::optional<io::CalibrationRecord> calibration_record;
+  std::string calibration_path;  ///< of calibration_record
+  std::string resolved_yaml;     ///< scenario.resolved.yaml
 };
 
+/// scenario.resolved.yaml: the scenario file with every override of the command line applied (--set, --seed as
+/// world.seed, --calibration as calibration.file), so that `hfpc run scenario.resolved.yaml --controller C`
+/// repeats the run.
+std::string resolved_run_yaml(const RunOptions& options, const PreparedRun& run) {
+  std::vector<std::string> overrides = options.overrides;
+  if (options.seed) overrides.push_back("world.seed=" + std::to_string(*options.seed));
+  if (!run.calibration_path.empty())
+    overrides.push_back("calibration.file=\"" +
+                        std::filesystem::absolute(run.calibration_path).lexically_normal().string() + "\"");
+  return "# " + io::hfpc_version_line() + ": " + std::filesystem::absolute(options.scenario_file).string() +
+         " resolved (--controller " + task::to_string(options.controller) + ")\n" +
+         scenario_yaml_with_overrides(options.scenario_file, overrides);
+}
+
+/// Removes the outputs of an earlier run from out_dir, and says which foreign files it leaves there. An input of
+/// this run that sits there under an output's name (--calibration DIR/calibration.yaml) is kept.
+void clear_earlier_outputs(const std::filesystem::path& out_dir, const std::vector<std::filesystem::path>& inputs,
+                           bool quiet) {
+  std::vector<std::string> own, known = {"run.log"};
+  for (const std::string& name : run_output_names()) {
+    bool is_input = false;
+    for (const std::filesystem::path& input : inputs) {
+      std::error_code ec;
+      is_input = is_input || std::filesystem::equivalent(out_dir / name, input, ec);
+    }
+    (is_input ? known : own).push_back(name);
+  }
+  const io::ClearedOutputs cleared = io::clear_outputs(out_dir, own, known);
+  if (quiet) return;
+  for (const std::filesystem::path& p : cleared.foreign)
+    std::cerr << "hfpc: warning: " << p.string() << " is not an hfpc output; left alone\n";
+}
+
 PreparedRun prepare_run(const RunOptions& options, const model::RobotModel& model) {
-  PreparedRun run{load_scenario(options.scenario_file, options.overrides, model), std::nullopt};
+  PreparedRun run{load_scenario(options.scenario_file, options.overrides, model), std::nullopt, {}, {}};
   Scenario& scenario = run.scenario;
-  scenario.world.urdf_path = HFPC_DEFAULT_URDF;
+  scenario.world.urdf_path = robot_urdf_path().string();
   if (options.seed) scenario.world.seed = *options.seed;
   scenario.task.mode = options.controller;
   const std::string calibration_path =
       options.calibration_file ? options.calibration_file->string() : scenario.calibration_file;
   if (!calibration_path.empty()) {
+    run.calibration_path = calibration_path;
     try {
       run.calibration_record = io::read_calibration_yaml(calibration_path);
     } catch (const io::CalibrationFileError& e) {
@@ -76,6 +123,7 @@ PreparedRun prepare_run(const RunOptions& options, const model::RobotModel& mode
     throw io::ConfigError(
         scenario.file.string() +
         ": task.contact_point_ws_m: the pre-contact pose is outside the workspace: " + ik.outcome.message);
+  run.resolved_yaml = resolved_run_yaml(options, run);
   return run;
 }
 
@@ -85,6 +133,7 @@ struct PayloadSource {
   sensing::PayloadParameters payload;
   io::CalibrationRecord record;
   double calibration_time_s = 0.0;
+  std::string calibration_file;  ///< absolute; empty: identified in this run
 };
 
 PayloadSource payload_for_run(PreparedRun& run, sim::SimulatedRobot& simulated, const model::RobotModel& model,
@@ -93,6 +142,7 @@ PayloadSource payload_for_run(PreparedRun& run, sim::SimulatedRobot& simulated, 
   PayloadSource source;
   if (run.calibration_record) {
     source.record = *run.calibration_record;
+    source.calibration_file = std::filesystem::absolute(run.calibration_path).lexically_normal().string();
     SimRobotAdapter robot(simulated);
     source.payload = tare_payload_offsets(robot, model, scenario.task.approach, to_payload(source.record, model));
     return source;
@@ -142,17 +192,6 @@ SafetySummary safety_summary(const Scenario& scenario, const RunExtremes& x, con
   return s;
 }
 
-/// The task's outcome against the scenario's success criteria.
-bool meets_criteria(const Scenario& scenario, const task::ContactTask& task, bool has_segments,
-                    const ObjectSummary& object) {
-  bool criteria = task.phase() == task::Phase::done && !task.safe_stopped() && has_segments;
-  const SuccessCriteria& success = scenario.success;
-  if (success.overhang_min_m) criteria = criteria && object.overhang_m && *object.overhang_m >= *success.overhang_min_m;
-  if (success.displacement_min_m) criteria = criteria && object.displacement_m >= *success.displacement_min_m;
-  if (success.button_travel_min_m) criteria = criteria && object.button_travel_max_m >= *success.button_travel_min_m;
-  return criteria;
-}
-
 /// Everything a run leaves in memory when its loop has ended.
 struct FinishedRun {
   const Scenario& scenario;
@@ -181,7 +220,12 @@ RunSummary build_summary(const FinishedRun& run, std::vector<task::PhaseEvent>& 
   RunSummary s;
   s.hfpc = io::hfpc_version_json();
   s.scenario = scenario.name;
+  s.scenario_file = std::filesystem::absolute(run.options.scenario_file).lexically_normal().string();
+  s.overrides = run.options.overrides;
   s.controller = task::to_string(run.options.controller);
+  if (!run.payload.calibration_file.empty()) s.calibration_file = run.payload.calibration_file;
+  s.plant_profile = sim::to_string(run.robot.config().plant.profile);
+  s.log = run.options.log.text();
   s.aborted = aborted;
   if (aborted) s.abort_reason = run.task.safe_stop_reason();
   s.sim_time_s = run.robot.measure().time_s;
@@ -195,7 +239,6 @@ RunSummary build_summary(const FinishedRun& run, std::vector<task::PhaseEvent>& 
   if (scenario.world.object == sim::ObjectKind::ruler)
     s.object.overhang_m = overhang_of_ruler(scenario.world, truth.T_ws_object);
   s.object.button_travel_max_m = run.cycle.extremes().max_button_travel_m;
-  s.success = meets_criteria(scenario, run.task, !segments.empty(), s.object);
   std::vector<double> step_us;
   step_us.reserve(run.cycle.records().size());
   for (const CycleRecord& r : run.cycle.records()) step_us.push_back(r.step_us);
@@ -209,6 +252,10 @@ RunSummary build_summary(const FinishedRun& run, std::vector<task::PhaseEvent>& 
   s.table_height_offset_m = scenario.world.table.height_offset_m;
   for (const task::PhaseEvent& e : phase_events)
     s.phases.push_back({e.t_s, task::to_string(e.from), task::to_string(e.to), e.reason});
+  const bool completed = run.task.phase() == task::Phase::done && !run.task.safe_stopped();
+  const SuccessVerdict verdict = judge_success(scenario.success, s, completed);
+  s.success = verdict.success();
+  s.success_criteria = verdict.criteria;
   return s;
 }
 
@@ -224,7 +271,7 @@ void render_snapshot(const sim::SimulatedRobot& robot, const io::OutputDir& out,
 }  // namespace
 
 int run_scenario(const RunOptions& options) {
-  const model::RobotModel model = model::RobotModel::from_urdf_file(HFPC_DEFAULT_URDF);
+  const model::RobotModel model = model::RobotModel::from_urdf_file(robot_urdf_path());
   PreparedRun prepared = prepare_run(options, model);
   const Scenario& scenario = prepared.scenario;
   const std::filesystem::path out_dir =
@@ -235,7 +282,9 @@ int run_scenario(const RunOptions& options) {
   simulated.ft_bias();         // report 4.2: bias with the hand still and free
   const auto wall_start = Clock::now();
 
+  clear_earlier_outputs(out_dir, {options.scenario_file, prepared.calibration_path}, options.quiet);
   io::OutputDir out(out_dir);
+  out.write_text("scenario.resolved.yaml", prepared.resolved_yaml);
   const PayloadSource payload = payload_for_run(prepared, simulated, model, out_dir, options.quiet);
 
   task::ContactTask task;
@@ -249,20 +298,23 @@ int run_scenario(const RunOptions& options) {
   const control::Outcome started = task.start(start.time_s, start, robot.applied_command_Nm());
   if (!started.ok) throw std::runtime_error("approach refused: " + started.message);
 
-  RunLog log(out.file("log.csv"));
+  std::optional<RunLog> log;
+  if (options.log.enabled()) log.emplace(out.file("log.csv"));
   const Pose T_ws_object_start = simulated.ground_truth().T_ws_object;
-  io::ProgressBar progress(scenario.max_duration_s, options.quiet ? nullptr : stderr);
+  const task::PhasePlan plan = task::plan_phases(scenario.task);
+  io::ProgressBar progress(plan.total_s(), options.quiet ? nullptr : stderr);
   const double dt = scenario.world.control_period_s;
   const auto max_cycles = static_cast<std::size_t>(scenario.max_duration_s / dt) + 16;
-  ScenarioCycle cycle(model, task, supervisor, simulated, log, progress, max_cycles);
+  ScenarioCycle cycle(model, task, supervisor, simulated, log ? &*log : nullptr, progress, max_cycles, plan,
+                      options.log.every_n_cycles);
   LoopLimits limits;
   limits.max_duration_s = scenario.max_duration_s;
   limits.grace_s = kSafeStopGrace_s;
   limits.interrupt = &g_interrupt_requested;
-  run_control_loop(robot, cycle, limits);
+  const LoopResult loop = run_control_loop(robot, cycle, limits);
   progress.finish();
   const double t_end = robot.measure().time_s - t_task_start;
-  log.close();
+  if (log) log->close();
   const double wall_s = std::chrono::duration<double>(Clock::now() - wall_start).count();
 
   std::vector<task::PhaseEvent> phase_events;
@@ -271,10 +323,11 @@ int run_scenario(const RunOptions& options) {
   const RunSummary summary = build_summary(finished, phase_events);
   io::write_json_atomic(out.file("summary.json"), to_json(summary));
 
-  if (options.figures) render_figures(out_dir, scenario, phase_events, t_end, options.quiet);
+  if (options.figures && log) render_figures(out_dir, scenario, phase_events, t_end, options.quiet);
   if (options.render) render_snapshot(simulated, out, options.quiet);
   if (!options.quiet) print_run_table(summary, out_dir);
-  return 0;
+  if (loop.interrupted) return kExitInterrupted;
+  return summary.success ? kExitSuccess : kExitFailed;
 }
 
 }  // namespace hfpc::app

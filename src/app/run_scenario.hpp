@@ -2,12 +2,13 @@
 #pragma once
 // `hfpc run`: one scenario in the simulator, from F/T calibration to retreat, with log.csv, summary.json and
 // figures written atomically into the output directory.
-#include <atomic>
 #include <filesystem>
 #include <optional>
 #include <string>
 #include <vector>
 
+#include "app/exit_codes.hpp"
+#include "app/run_log.hpp"
 #include "task/contact_task.hpp"
 
 namespace hfpc::app {
@@ -22,12 +23,16 @@ struct RunOptions {
   bool render = false;
   bool quiet = false;
   bool figures = true;
+  RunLogMode log;  ///< --log: full (default), decimate:N or none
 };
 
-/// Exit codes: 0 the run finished (see summary.json for success), 2 bad input (nothing written), 1 failure.
-int run_scenario(const RunOptions& options);
+/// The files `hfpc run` writes into its output directory; cleared from it before a run (run.log is the sweep's:
+/// known, not cleared).
+const std::vector<std::string>& run_output_names();
 
-/// Set by the SIGINT handler: the running scenario stops safely and writes its outputs.
-extern std::atomic<bool> g_interrupt_requested;
+/// Exit codes (exit_codes.hpp): 0 the task succeeded (summary.json "success"), 1 it ran and failed its criteria or
+/// stopped safely, 130 interrupted (SIGINT) after the safe stop with every output written; bad input throws
+/// io::ConfigError before anything is written (exit 2).
+int run_scenario(const RunOptions& options);
 
 }  // namespace hfpc::app

@@ -184,12 +184,22 @@ json to_json(const RunSummary& s) {
   json phases = json::array();
   for (const PhaseEventSummary& e : s.phases)
     phases.push_back({{"t_s", e.t_s}, {"from", e.from}, {"to", e.to}, {"reason", e.reason}});
+  json criteria = json::array();
+  for (const CriterionSummary& c : s.success_criteria)
+    criteria.push_back(
+        {{"criterion", c.name}, {"value", num(c.value)}, {"relation", c.relation}, {"limit", c.limit}, {"met", c.met}});
   const CalibrationSummary& c = s.calibration;
   return {
       {"hfpc", s.hfpc},
       {"scenario", s.scenario},
+      {"scenario_file", s.scenario_file},
+      {"overrides", s.overrides},
       {"controller", s.controller},
+      {"calibration_file", opt(s.calibration_file)},
+      {"plant_profile", s.plant_profile},
+      {"log", s.log},
       {"success", s.success},
+      {"success_criteria", criteria},
       {"aborted", s.aborted},
       {"abort_reason", opt(s.abort_reason)},
       {"sim_time_s", s.sim_time_s},
@@ -221,8 +231,23 @@ RunSummary run_summary_from_json(const json& j) {
   const Reader r(j, "", s.missing);
   if (const json* v = r.find("hfpc")) s.hfpc = *v;
   s.scenario = r.text("scenario");
+  s.scenario_file = r.text("scenario_file");
+  if (const json* v = r.find("overrides"); v != nullptr && v->is_array())
+    for (const json& o : *v)
+      if (o.is_string()) s.overrides.push_back(o.get<std::string>());
   s.controller = r.text("controller");
+  s.calibration_file = r.optional_text("calibration_file");
+  s.plant_profile = r.text("plant_profile");
+  s.log = r.text("log");
   s.success = r.boolean("success");
+  if (const json* v = r.find("success_criteria"); v != nullptr && v->is_array()) {
+    std::set<std::string> ignored;  // a criterion's missing keys are not the summary's
+    for (const json& c : *v) {
+      const Reader cr(c, "success_criteria[].", ignored);
+      s.success_criteria.push_back(
+          {cr.text("criterion"), cr.number("value"), cr.number("limit"), cr.text("relation"), cr.boolean("met")});
+    }
+  }
   s.aborted = r.boolean("aborted");
   s.abort_reason = r.optional_text("abort_reason");
   s.sim_time_s = r.number("sim_time_s");

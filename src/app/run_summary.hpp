@@ -72,6 +72,15 @@ struct SafetySummary {
   std::optional<double> min_supervisor_link_clearance_m;
 };
 
+/// One success criterion of the run (run_success.hpp): value `relation` limit, and whether it held.
+struct CriterionSummary {
+  std::string name;
+  double value = 0.0;
+  double limit = 0.0;
+  std::string relation;  ///< "<=" or ">="
+  bool met = false;
+};
+
 struct PhaseEventSummary {
   double t_s = 0.0;
   std::string from, to, reason;
@@ -80,8 +89,16 @@ struct PhaseEventSummary {
 struct RunSummary {
   nlohmann::json hfpc;  ///< io::hfpc_version_json()
   std::string scenario;
+  std::string scenario_file;           ///< absolute path of the scenario file as given
+  std::vector<std::string> overrides;  ///< every --set KEY=VALUE, in order
   std::string controller;
+  /// The calibration.yaml the run compensated with (absolute), or null: identified in this run (calibration.yaml
+  /// beside summary.json).
+  std::optional<std::string> calibration_file;
+  std::string plant_profile;  ///< "realistic" | "ideal", also plant.profile
+  std::string log;            ///< log.csv as written: "full", "decimate:N" (every Nth cycle) or "none"
   bool success = false;
+  std::vector<CriterionSummary> success_criteria;
   bool aborted = false;
   std::optional<std::string> abort_reason;
   double sim_time_s = 0.0;

@@ -302,6 +302,8 @@ Scenario load_scenario(const std::filesystem::path& file, const std::vector<std:
   read_controller(root.section("controller"), s.task);
   read_supervisor(root.section("supervisor"), s.supervisor);
   const Section success = root.section("success");
+  s.success.force_error_max_N = success.number("force_error_max_N");
+  s.success.force_error_rms_max_N = success.number("force_error_rms_max_N");
   s.success.overhang_min_m = success.optional_number("overhang_min_m");
   s.success.displacement_min_m = success.optional_number("displacement_min_m");
   s.success.button_travel_min_m = success.optional_number("button_travel_min_m");

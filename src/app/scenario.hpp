@@ -16,6 +16,8 @@
 namespace hfpc::app {
 
 struct SuccessCriteria {
+  double force_error_max_N = 0.0;            ///< every force window: max |set point - measured| at most this
+  double force_error_rms_max_N = 0.0;        ///< every force window: RMS of set point - measured at most this
   std::optional<double> overhang_min_m;      ///< ruler: overhang past the table edge
   std::optional<double> displacement_min_m;  ///< object displacement on the table
   std::optional<double> button_travel_min_m;

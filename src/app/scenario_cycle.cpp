@@ -10,9 +10,16 @@
 namespace hfpc::app {
 
 ScenarioCycle::ScenarioCycle(const model::RobotModel& model, task::ContactTask& task, task::Supervisor& supervisor,
-                             const sim::SimulatedRobot& robot, RunLog& log, io::ProgressBar& progress,
-                             std::size_t max_cycles)
-    : model_(model), task_(task), supervisor_(supervisor), robot_(robot), log_(log), progress_(progress) {
+                             const sim::SimulatedRobot& robot, RunLog* log, io::ProgressBar& progress,
+                             std::size_t max_cycles, const task::PhasePlan& plan, int log_every_n_cycles)
+    : model_(model),
+      task_(task),
+      supervisor_(supervisor),
+      robot_(robot),
+      log_(log),
+      log_every_n_cycles_(static_cast<std::uint64_t>(std::max(log_every_n_cycles, 1))),
+      progress_(progress),
+      plan_(plan) {
   records_.reserve(max_cycles);
 }
 
@@ -61,8 +68,11 @@ void ScenarioCycle::record(const CycleContext& cycle, const RobotCommand& sent, 
   for (int j = 0; j < kNumJoints; ++j)
     x.max_torque_ratio = std::max(x.max_torque_ratio, std::abs(sent.tau_add_Nm[j]) / model_.limits().torque_max_Nm[j]);
 
-  write_row(cycle.t_s, sent, step_us, truth, e_xyz);
-  progress_.update(cycle.t_s);
+  if (log_ != nullptr && cycle.index % log_every_n_cycles_ == 0) write_row(cycle.t_s, sent, step_us, truth, e_xyz);
+  const task::Phase phase = task_.phase();
+  const std::vector<task::PhaseEvent>& events = task_.events();
+  const double in_phase_s = events.empty() ? cycle.t_s : measurement_.time_s - events.back().t_s;
+  progress_.update(cycle.t_s, cycle.t_s + plan_.remaining_s(phase, in_phase_s), task::to_string(phase));
 }
 
 void ScenarioCycle::write_row(double t_s, const RobotCommand& sent, double step_us, const sim::GroundTruth& truth,
@@ -72,41 +82,41 @@ void ScenarioCycle::write_row(double t_s, const RobotCommand& sent, double step_
   const task::TaskStatus& st = task_.status();
   const Wrench& true_ws = truth.contact_wrench_ws_at_palm;
   const double force_ref = st.pressing_force_ref_N;
-  log_.set<C::t>(t_s);
-  log_.set_text<C::phase>(task::to_string(st.phase));
-  log_.set<C::q>(measurement_.q_msr_rad);
-  log_.set<C::qd_est>(st.qd_estimate_rad_s);
-  log_.set<C::tau_cmd>(sent.tau_add_Nm);
-  log_.set<C::pose_ws>(st.x_ws);
-  log_.set<C::ref_pose_ws>(st.x_ref_ws);
-  log_.set<C::ft_ws>(st.contact_wrench_ee_ws);
-  log_.set<C::true_ws>(true_ws);
-  log_.set<C::force_ref>(force_ref);
-  log_.set<C::force_meas>(st.pressing_force_N);
-  log_.set<C::force_true>(true_ws(2));
-  log_.set<C::force_err>(force_ref - st.pressing_force_N);
-  log_.set<C::force_true_err>(force_ref - true_ws(2));
-  log_.set<C::ex>(1000.0 * e_xyz.x());
-  log_.set<C::ey>(1000.0 * e_xyz.y());
+  log_->set<C::t>(t_s);
+  log_->set_text<C::phase>(task::to_string(st.phase));
+  log_->set<C::q>(measurement_.q_msr_rad);
+  log_->set<C::qd_est>(st.qd_estimate_rad_s);
+  log_->set<C::tau_cmd>(sent.tau_add_Nm);
+  log_->set<C::pose_ws>(st.x_ws);
+  log_->set<C::ref_pose_ws>(st.x_ref_ws);
+  log_->set<C::ft_ws>(st.contact_wrench_ee_ws);
+  log_->set<C::true_ws>(true_ws);
+  log_->set<C::force_ref>(force_ref);
+  log_->set<C::force_meas>(st.pressing_force_N);
+  log_->set<C::force_true>(true_ws(2));
+  log_->set<C::force_err>(force_ref - st.pressing_force_N);
+  log_->set<C::force_true_err>(force_ref - true_ws(2));
+  log_->set<C::ex>(1000.0 * e_xyz.x());
+  log_->set<C::ey>(1000.0 * e_xyz.y());
   const Vector3 p_obj = truth.T_ws_object.translation();
-  log_.set<C::obj_x_ws>(p_obj.x());
-  log_.set<C::obj_y_ws>(p_obj.y());
-  log_.set<C::obj_z_ws>(p_obj.z());
-  log_.set<C::obj_yaw>(std::atan2(truth.T_ws_object.linear()(1, 0), truth.T_ws_object.linear()(0, 0)));
-  log_.set<C::button_travel>(truth.button_travel_m);
-  log_.set<C::pad_compression>(truth.pad_compression_m);
-  log_.set<C::in_window>(st.in_window ? 1.0 : 0.0);
-  log_.set<C::torque_saturated>(measurement_.torque_saturated ? 1.0 : 0.0);
-  log_.set<C::control_step>(step_us);
-  log_.set<C::link_clearance>(truth.min_link_clearance_m);
-  log_.set<C::link_contacts>(truth.link_contact_count);
+  log_->set<C::obj_x_ws>(p_obj.x());
+  log_->set<C::obj_y_ws>(p_obj.y());
+  log_->set<C::obj_z_ws>(p_obj.z());
+  log_->set<C::obj_yaw>(std::atan2(truth.T_ws_object.linear()(1, 0), truth.T_ws_object.linear()(0, 0)));
+  log_->set<C::button_travel>(truth.button_travel_m);
+  log_->set<C::pad_compression>(truth.pad_compression_m);
+  log_->set<C::in_window>(st.in_window ? 1.0 : 0.0);
+  log_->set<C::torque_saturated>(measurement_.torque_saturated ? 1.0 : 0.0);
+  log_->set<C::control_step>(step_us);
+  log_->set<C::link_clearance>(truth.min_link_clearance_m);
+  log_->set<C::link_contacts>(truth.link_contact_count);
   const double supervisor_clearance_m = supervisor_.link_clearance_m();
-  log_.set<C::sup_link_clearance>(std::isfinite(supervisor_clearance_m) ? supervisor_clearance_m : kNaN);
+  log_->set<C::sup_link_clearance>(std::isfinite(supervisor_clearance_m) ? supervisor_clearance_m : kNaN);
   const control::HybridStatus& hybrid = task_.hybrid().status();
-  log_.set<C::contact_stiffness_est>(hybrid.contact_stiffness_N_m);
-  log_.set<C::force_gain_scale>(hybrid.force_gain_scale);
-  log_.set<C::tau_dob>(hybrid.compensation_Nm);
-  log_.end_row();
+  log_->set<C::contact_stiffness_est>(hybrid.contact_stiffness_N_m);
+  log_->set<C::force_gain_scale>(hybrid.force_gain_scale);
+  log_->set<C::tau_dob>(hybrid.compensation_Nm);
+  log_->end_row();
 }
 
 }  // namespace hfpc::app

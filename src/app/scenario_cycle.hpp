@@ -15,6 +15,7 @@
 #include "sim/mjcf_builder.hpp"
 #include "sim/simulated_robot.hpp"
 #include "task/contact_task.hpp"
+#include "task/phase_plan.hpp"
 #include "task/supervisor.hpp"
 
 namespace hfpc::app {
@@ -55,9 +56,12 @@ struct RunExtremes {
 
 class ScenarioCycle final : public CycleHandler {
  public:
-  /// max_cycles: the records are reserved for that many cycles (more would allocate).
+  /// max_cycles: the records are reserved for that many cycles (more would allocate). log: nullptr writes no
+  /// log.csv; otherwise every log_every_n_cycles-th cycle gets its row (the records keep every cycle). The
+  /// progress bar totals the time so far plus what the task's phase plan has left, and shows the phase.
   ScenarioCycle(const model::RobotModel& model, task::ContactTask& task, task::Supervisor& supervisor,
-                const sim::SimulatedRobot& robot, RunLog& log, io::ProgressBar& progress, std::size_t max_cycles);
+                const sim::SimulatedRobot& robot, RunLog* log, io::ProgressBar& progress, std::size_t max_cycles,
+                const task::PhasePlan& plan, int log_every_n_cycles = 1);
 
   bool finished() const override { return task_.finished(); }
   std::optional<RobotCommand> update(const CycleContext& cycle) override;
@@ -74,8 +78,10 @@ class ScenarioCycle final : public CycleHandler {
   task::ContactTask& task_;
   task::Supervisor& supervisor_;
   const sim::SimulatedRobot& robot_;
-  RunLog& log_;
+  RunLog* log_;
+  std::uint64_t log_every_n_cycles_;
   io::ProgressBar& progress_;
+  task::PhasePlan plan_;
   RobotMeasurement measurement_;  ///< this cycle's, filtered
   std::vector<CycleRecord> records_;
   RunExtremes extremes_;

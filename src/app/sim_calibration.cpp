@@ -1,10 +1,12 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "app/sim_calibration.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
 #include "app/control_loop.hpp"
+#include "app/exit_codes.hpp"
 #include "app/sim_robot_adapter.hpp"
 #include "io/console.hpp"
 #include "sensing/calibration.hpp"
@@ -70,9 +72,18 @@ class CalibrationTourCycle final : public CycleHandler {
       : calibration_(calibration), progress_(progress) {}
   bool finished() const override { return calibration_.finished(); }
   std::optional<RobotCommand> update(const CycleContext& cycle) override {
+    if (cycle.interrupt_requested) return std::nullopt;  // the hand hangs free: nothing to stop safely
     return calibration_.update(cycle.measurement.time_s, cycle.dt_s, cycle.measurement);
   }
-  void record(const CycleContext& cycle, const RobotCommand&, double) override { progress_.update(cycle.t_s); }
+  /// The total is the plan, or, once the tour runs late, the time so far plus the plan's share of the poses
+  /// left: the bar never passes 100 % before the last pose is done.
+  void record(const CycleContext& cycle, const RobotCommand&, double) override {
+    const double planned_s = calibration_.planned_duration_s();
+    const auto poses = static_cast<double>(calibration_.ordered_poses().size());
+    const double poses_left = poses - static_cast<double>(calibration_.poses_done());
+    const double left_s = poses > 0.0 ? planned_s * poses_left / poses : 0.0;
+    progress_.update(cycle.t_s, std::max(planned_s, cycle.t_s + left_s), "calibration");
+  }
 
  private:
   task::CalibrationTask& calibration_;
@@ -96,11 +107,13 @@ SimCalibrationResult calibrate_in_simulation(sim::SimulatedRobot& simulated, con
   const control::Outcome started = calibration.start(measurement.time_s, measurement, robot.applied_command_Nm());
   if (!started.ok) throw std::runtime_error("calibration: " + started.message);
   LoopLimits limits;
+  limits.interrupt = &g_interrupt_requested;
   limits.max_duration_s =
       calibration.planned_duration_s() + static_cast<double>(config.poses_rad.size()) * config.settle_max_s + 10.0;
   io::ProgressBar progress(calibration.planned_duration_s(), quiet ? nullptr : stderr);
   CalibrationTourCycle tour(calibration, progress);
   const LoopResult result = run_control_loop(robot, tour, limits);
+  if (result.interrupted) throw Interrupted("interrupted (SIGINT) during the F/T calibration; nothing written");
   if (result.end == LoopEnd::time_out)
     throw std::runtime_error("calibration: the robot did not complete the pose set in time");
   progress.finish();

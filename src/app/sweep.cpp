@@ -24,6 +24,9 @@
 
 #include <nlohmann/json.hpp>
 
+#include "app/cli_checks.hpp"
+#include "app/data_dir.hpp"
+#include "app/exit_codes.hpp"
 #include "app/payload_io.hpp"
 #include "app/run_scenario.hpp"
 #include "app/run_summary.hpp"
@@ -162,6 +165,13 @@ struct RunResult {
   std::string closest_link;
 };
 
+/// A run that ran its task and wrote its summary: succeeded (0), failed its criteria or stopped safely (1), or
+/// interrupted after its safe stop (130). Anything else (bad input, a crash, a signal) is a failed run.
+bool finished_run(const RunResult& r) {
+  return r.has_summary &&
+         (r.exit_code == kExitSuccess || r.exit_code == kExitFailed || r.exit_code == kExitInterrupted);
+}
+
 void read_summary(const std::filesystem::path& file, RunResult& r) {
   RunSummary s;
   try {
@@ -250,7 +260,7 @@ json sweep_json(const SweepOptions& options, const std::string& scenario_name, c
   int runs_with_link_contact = 0;
   std::set<std::string> missing;
   for (const RunResult& r : results) {
-    if (!r.has_summary || r.exit_code != 0) {
+    if (!finished_run(r)) {
       ++failed;
       continue;
     }
@@ -311,7 +321,7 @@ json sweep_json(const SweepOptions& options, const std::string& scenario_name, c
 std::filesystem::path calibrate_once(const Scenario& base, const std::filesystem::path& dir,
                                      const model::RobotModel& model, bool quiet) {
   sim::WorldConfig world = base.world;
-  world.urdf_path = HFPC_DEFAULT_URDF;
+  world.urdf_path = robot_urdf_path().string();
   sim::SimulatedRobot robot(world);
   robot.reset(base.initial_q_rad);
   robot.ft_bias();
@@ -322,6 +332,40 @@ std::filesystem::path calibrate_once(const Scenario& base, const std::filesystem
   io::write_calibration_files(dir,
                               to_record(cal.identification, "sweep calibration, seed " + std::to_string(world.seed)));
   return dir / "calibration.yaml";
+}
+
+bool is_run_dir_name(const std::string& name) {
+  return name.size() == 8 && name.rfind("run_", 0) == 0 &&
+         std::all_of(name.begin() + 4, name.end(), [](char c) { return c >= '0' && c <= '9'; });
+}
+
+/// Removes an earlier sweep's outputs from out_dir: sweep.csv, sweep.json, the calibration folder's files and
+/// every run_NNNN folder's (run.log included), each folder itself once empty. Foreign files are left alone, with
+/// a warning.
+void clear_earlier_sweep(const std::filesystem::path& out_dir, bool quiet) {
+  std::vector<std::string> run_names = run_output_names();
+  run_names.push_back("run.log");
+  std::vector<std::filesystem::path> foreign;
+  const auto clear_folder = [&](const std::filesystem::path& dir, const std::vector<std::string>& names) {
+    const io::ClearedOutputs cleared = io::clear_outputs(dir, names);
+    foreign.insert(foreign.end(), cleared.foreign.begin(), cleared.foreign.end());
+    std::error_code ec;
+    if (std::filesystem::is_empty(dir, ec) && !ec) std::filesystem::remove(dir, ec);
+  };
+  std::error_code ec;
+  if (!std::filesystem::is_directory(out_dir, ec)) return;
+  std::vector<std::filesystem::path> run_dirs;
+  for (const std::filesystem::directory_entry& entry : std::filesystem::directory_iterator(out_dir))
+    if (entry.is_directory() && is_run_dir_name(entry.path().filename().string())) run_dirs.push_back(entry.path());
+  for (const std::filesystem::path& dir : run_dirs) clear_folder(dir, run_names);
+  clear_folder(out_dir / "calibration", {"calibration.yaml", "calibration.json"});
+  std::vector<std::string> known = {"calibration"};
+  for (const std::filesystem::path& dir : run_dirs) known.push_back(dir.filename().string());
+  const io::ClearedOutputs top = io::clear_outputs(out_dir, {"sweep.csv", "sweep.json"}, known);
+  foreign.insert(foreign.end(), top.foreign.begin(), top.foreign.end());
+  if (quiet) return;
+  for (const std::filesystem::path& p : foreign)
+    std::cerr << "hfpc sweep: warning: " << p.string() << " is not an hfpc output; left alone\n";
 }
 
 }  // namespace
@@ -379,7 +423,8 @@ CLI::App* add_sweep_command(CLI::App& app, SweepOptions& options) {
                   "(repeatable), e.g. --vary world.table.height_offset_m=-0.02:0.02");
   cmd->add_option("--jobs", options.jobs, "Runs side by side (default: one per core)")->check(CLI::Range(1, 1024));
   cmd->add_option("--seed", options.seed, "Seed of the draws; run i gets the sensor seed SEED + i")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(seed_range());
   cmd->add_option("--out", options.out_dir, "Output directory (default runs/sweep_<scenario name>)");
   cmd->add_option("--controller", options.controller, "hybrid | report | position, passed to every run")
       ->check(CLI::IsMember({"hybrid", "report", "position"}))
@@ -387,6 +432,10 @@ CLI::App* add_sweep_command(CLI::App& app, SweepOptions& options) {
   cmd->add_option("--set", options.overrides, "Override a scenario key in every run (repeatable)");
   cmd->add_option("--calibration", options.calibration_file,
                   "calibration.yaml for every run (default: calibrate once first, into DIR/calibration)");
+  cmd->add_option("--log", options.log,
+                  "Each run's log.csv: none, decimate:N (every Nth cycle) or full (8 MB a run); the metrics always "
+                  "come from every cycle")
+      ->capture_default_str();
   cmd->add_flag("--quiet", options.quiet, "No progress bar and no summary");
   return cmd;
 }
@@ -394,12 +443,17 @@ CLI::App* add_sweep_command(CLI::App& app, SweepOptions& options) {
 int run_sweep(const SweepOptions& options) {
   // Everything is checked before anything is written or run.
   if (options.runs < 1) throw io::ConfigError("--n: at least one run");
+  const RunLogMode log_mode = parse_run_log_mode(options.log);
+  const io::ParamSpec* seed_spec = find_scenario_param("world.seed");
+  if (seed_spec != nullptr && static_cast<double>(options.seed) + options.runs - 1 > seed_spec->hi)
+    throw io::ConfigError("--seed " + std::to_string(options.seed) + " with --n " + std::to_string(options.runs) +
+                          ": the last run's seed would pass world.seed's bound " + bound_text(*seed_spec));
   std::vector<VaryRange> ranges;
   for (const std::string& v : options.vary) ranges.push_back(parse_vary(v));
   for (std::size_t a = 0; a < ranges.size(); ++a)
     for (std::size_t b = a + 1; b < ranges.size(); ++b)
       if (ranges[a].key == ranges[b].key) throw io::ConfigError("--vary " + ranges[a].key + ": given twice");
-  const model::RobotModel model = model::RobotModel::from_urdf_file(HFPC_DEFAULT_URDF);
+  const model::RobotModel model = model::RobotModel::from_urdf_file(robot_urdf_path());
   const Scenario base = check_ranges(options, ranges, model);
   if (options.calibration_file) {
     try {
@@ -412,6 +466,7 @@ int run_sweep(const SweepOptions& options) {
       options.out_dir ? *options.out_dir : std::filesystem::path("runs") / ("sweep_" + base.name);
   const int jobs = options.jobs > 0 ? options.jobs : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
 
+  clear_earlier_sweep(out_dir, options.quiet);
   io::OutputDir out(out_dir);
   std::filesystem::path calibration;
   if (options.calibration_file) {
@@ -445,8 +500,11 @@ int run_sweep(const SweepOptions& options) {
     }
     RunResult& r = results[static_cast<std::size_t>(it->second)];
     r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    read_summary(out_dir / run_name(r.index) / "summary.json", r);
-    if (r.exit_code != 0 || !r.has_summary) ++failed;
+    const std::filesystem::path run_dir = out_dir / run_name(r.index);
+    read_summary(run_dir / "summary.json", r);
+    std::error_code ec;
+    if (std::filesystem::is_empty(run_dir / "run.log", ec) && !ec) std::filesystem::remove(run_dir / "run.log", ec);
+    if (!finished_run(r)) ++failed;
     running.erase(it);
     ++done;
     progress.update(done, failed);
@@ -473,7 +531,9 @@ int run_sweep(const SweepOptions& options) {
                                        "--calibration",
                                        calibration.string(),
                                        "--quiet",
-                                       "--no-figures"};
+                                       "--no-figures",
+                                       "--log",
+                                       log_mode.text()};
       for (const std::string& o : with_values(options.overrides, ranges, r.values)) {
         args.push_back("--set");
         args.push_back(o);
@@ -501,7 +561,8 @@ int run_sweep(const SweepOptions& options) {
     if (interrupted) std::cerr << "hfpc sweep: interrupted after " << next << " of " << options.runs << " runs\n";
     std::cerr << "hfpc sweep: results in " << out_dir.string() << "/sweep.csv and sweep.json\n";
   }
-  return failed > 0 ? 1 : 0;
+  if (interrupted) return kExitInterrupted;
+  return failed > 0 ? kExitFailed : kExitSuccess;
 }
 
 }  // namespace hfpc::app

@@ -34,6 +34,7 @@ struct SweepOptions {
   std::string controller = "hybrid";                      ///< hybrid | report | position
   std::vector<std::string> overrides;                     ///< --set KEY=VALUE, applied to every run
   std::optional<std::filesystem::path> calibration_file;  ///< default: calibrate once first
+  std::string log = "decimate:10";                        ///< each run's log.csv: none | decimate:N | full
   bool quiet = false;
 };
 

@@ -13,7 +13,7 @@ hfpc_add_test(test_calibration_run SOURCES test_calibration_run.cpp LIBS hfpc_ap
 
 hfpc_add_test(test_task_loop SOURCES test_task_loop.cpp LIBS hfpc_app_lib)
 hfpc_add_test(test_control_loop SOURCES test_control_loop.cpp LIBS hfpc_app_lib)
-hfpc_add_test(test_run_summary SOURCES test_run_summary.cpp LIBS hfpc_app_lib)
+hfpc_add_test(test_run_summary SOURCES test_run_summary.cpp test_run_success.cpp test_data_dir.cpp LIBS hfpc_app_lib)
 
 # The version: HFPC_PROJECT_VERSION comes straight from CMake's PROJECT_VERSION, not through the binary.
 hfpc_add_test(test_app_version SOURCES test_version.cpp LIBS hfpc_sensing hfpc_model nlohmann_json::nlohmann_json)
@@ -27,3 +27,12 @@ add_dependencies(test_krc_sim hfpc)
 target_compile_definitions(test_krc_sim PRIVATE HFPC_BINARY="$<TARGET_FILE:hfpc>")
 # The scenario keys declared once: docs/config.md in sync, the bounds and their one message format.
 hfpc_add_test(test_config_reference SOURCES test_config_reference.cpp LIBS hfpc_app_lib)
+
+# The exit-code contract through the binary, and what a run folder says of itself (summary.json's metadata,
+# scenario.resolved.yaml, stale outputs cleared, progress off a terminal).
+hfpc_add_test(test_exit_codes SOURCES test_exit_codes.cpp LIBS hfpc_app_lib)
+add_dependencies(test_exit_codes hfpc)
+target_compile_definitions(test_exit_codes PRIVATE HFPC_BINARY="$<TARGET_FILE:hfpc>")
+hfpc_add_test(test_run_folder SOURCES test_run_folder.cpp LIBS hfpc_app_lib)
+add_dependencies(test_run_folder hfpc)
+target_compile_definitions(test_run_folder PRIVATE HFPC_BINARY="$<TARGET_FILE:hfpc>")

@@ -15,8 +15,15 @@ RunSummary example() {
   RunSummary s;
   s.hfpc = {{"version", "0.1.0"}, {"git", "v0.1.0-3-gabc"}};
   s.scenario = "drag_ruler";
+  s.scenario_file = "/data/scenarios/drag_ruler.yaml";
+  s.overrides = {"world.table.friction=0.3", "calibration.poses=6"};
   s.controller = "hybrid";
+  s.calibration_file = "/data/calibration.yaml";
+  s.plant_profile = "realistic";
+  s.log = "decimate:10";
   s.success = true;
+  s.success_criteria = {{"force window (3 N): max |error| [N]", 0.2, 0.6, "<=", true},
+                        {"overhang [m]", 0.078, 0.05, ">=", true}};
   s.sim_time_s = 41.25;
   s.wall_time_s = 12.5;
   s.realtime_factor = 3.3;
@@ -61,8 +68,14 @@ TEST(RunSummary, RoundTripsThroughJsonAndKeepsTheLayout) {
   const nlohmann::json j = to_json(example());
   for (const char* key : {"hfpc",
                           "scenario",
+                          "scenario_file",
+                          "overrides",
                           "controller",
+                          "calibration_file",
+                          "plant_profile",
+                          "log",
                           "success",
+                          "success_criteria",
                           "aborted",
                           "abort_reason",
                           "sim_time_s",
@@ -80,7 +93,9 @@ TEST(RunSummary, RoundTripsThroughJsonAndKeepsTheLayout) {
                           "table_height_offset_m",
                           "phases"})
     EXPECT_TRUE(j.contains(key)) << key;
-  EXPECT_EQ(j.size(), 20u);
+  EXPECT_EQ(j.size(), 26u);
+  EXPECT_EQ(j["success_criteria"][1]["criterion"], "overhang [m]");
+  EXPECT_EQ(j["success_criteria"][1]["relation"], ">=");
   EXPECT_TRUE(j["abort_reason"].is_null());
   EXPECT_TRUE(j["force"]["segments"][0]["true_error_rms_N"].is_null());
   EXPECT_EQ(j["safety"].size(), 15u);
@@ -92,6 +107,10 @@ TEST(RunSummary, RoundTripsThroughJsonAndKeepsTheLayout) {
   EXPECT_EQ(back.safety.closest_link, "link_5");
   EXPECT_DOUBLE_EQ(*back.object.overhang_m, 0.078);
   EXPECT_TRUE(std::isnan(back.force.segments.at(0).true_error_rms_N));
+  EXPECT_EQ(back.overrides, example().overrides);
+  ASSERT_EQ(back.success_criteria.size(), 2u);
+  EXPECT_TRUE(back.success_criteria[0].met);
+  EXPECT_DOUBLE_EQ(back.success_criteria[0].limit, 0.6);
 }
 
 TEST(RunSummary, AnEarlierSummaryReadsWithItsGapsNamed) {

@@ -116,10 +116,18 @@ TEST(SweepCommand, BadVaryExitsWithTwoBeforeAnyRun) {
 
 TEST(SweepCommand, SmallSweepWritesOneRowPerRunAndTheSummary) {
   const fs::path out = scratch_dir("small");
+  // An earlier, longer sweep's run folder and top-level file, and a file of the user's.
+  fs::create_directories(out / "run_0007");
+  std::ofstream(out / "run_0007" / "summary.json") << "{}";
+  std::ofstream(out / "run_0007" / "log.csv") << "t_s\n";
+  std::ofstream(out / "sweep.json") << "{}";
+  std::ofstream(out / "mine.txt") << "mine";
   const int code =
       run_hfpc("sweep scenarios/drag_ruler.yaml --n 3 --jobs 2 --seed 5 --quiet --out " + out.string() + kFastSets +
                " --vary world.table.friction=0.2:0.6 --vary world.table.height_offset_m=-0.005:0.005");
   ASSERT_EQ(code, 0);
+  EXPECT_FALSE(fs::exists(out / "run_0007"));  // cleared, and removed once empty
+  EXPECT_TRUE(fs::exists(out / "mine.txt"));   // foreign: left alone
 
   std::ifstream csv(out / "sweep.csv");
   std::string header_line;
@@ -150,11 +158,20 @@ TEST(SweepCommand, SmallSweepWritesOneRowPerRunAndTheSummary) {
     const double height_m = std::stod(row[height]);
     EXPECT_GE(height_m, -0.005);
     EXPECT_LE(height_m, 0.005);
-    EXPECT_EQ(row[column("exit_code")], "0");
+    // A run's exit code is its verdict: 0 it met its criteria, 1 it did not (both finished runs).
+    EXPECT_EQ(row[column("exit_code")], row[column("success")] == "true" ? "0" : "1");
     // The drawn value reached the run, and the row was made from its summary.json.
     const fs::path run_dir = out / ("run_000" + std::to_string(i));
     ASSERT_TRUE(fs::exists(run_dir / "summary.json")) << run_dir;
     const nlohmann::json s = nlohmann::json::parse(std::ifstream(run_dir / "summary.json"));
+    // The default --log decimate:10: one row in ten cycles of the task; no empty run.log (the runs are quiet).
+    EXPECT_EQ(s["log"], "decimate:10");
+    std::ifstream log(run_dir / "log.csv");
+    std::size_t rows = 0;
+    for (std::string line; std::getline(log, line);) ++rows;
+    const double cycles = s["phases"].back()["t_s"].get<double>() / 0.003;  // the task, start to done
+    EXPECT_NEAR(static_cast<double>(rows - 1), cycles / 10.0, 0.02 * cycles / 10.0 + 2.0);
+    EXPECT_FALSE(fs::exists(run_dir / "run.log"));
     EXPECT_DOUBLE_EQ(s["table_height_offset_m"].get<double>(), height_m);
     EXPECT_EQ(s["seed"].get<int>(), 5 + static_cast<int>(i));
     EXPECT_NEAR(std::stod(row[peak]), s["force"]["peak_N"].get<double>(),

@@ -20,15 +20,16 @@
 #include "sim/simulated_robot.hpp"
 #include "support/alloc_counter.hpp"
 #include "task/contact_task.hpp"
+#include "task/phase_plan.hpp"
 #include "task/supervisor.hpp"
 
 namespace hfpc::app {
 namespace {
 
 TEST(TaskLoop, EveryCycleOfADragIsHeapFree) {
-  const model::RobotModel model = model::RobotModel::from_urdf_file(HFPC_DEFAULT_URDF);
+  const model::RobotModel model = model::RobotModel::from_urdf_file(HFPC_SOURCE_DIR "/models/lwr4plus.urdf");
   Scenario scenario = load_scenario(std::string(HFPC_SOURCE_DIR) + "/scenarios/drag_ruler.yaml", {}, model);
-  scenario.world.urdf_path = HFPC_DEFAULT_URDF;
+  scenario.world.urdf_path = HFPC_SOURCE_DIR "/models/lwr4plus.urdf";
   ASSERT_GT(scenario.task.ft_filter_cutoff_Hz, 0.0) << "the scenario's software F/T filter is what this covers";
   ASSERT_GT(scenario.task.hybrid.observer_gain_per_s, 0.0);
   ASSERT_TRUE(scenario.task.hybrid.stiffness_scheduling);
@@ -51,7 +52,7 @@ TEST(TaskLoop, EveryCycleOfADragIsHeapFree) {
   RunLog log(dir / "log.csv");
   io::ProgressBar progress(scenario.max_duration_s, nullptr);
   const auto max_cycles = static_cast<std::size_t>(scenario.max_duration_s / scenario.world.control_period_s) + 16;
-  ScenarioCycle cycle(model, task, supervisor, simulated, log, progress, max_cycles);
+  ScenarioCycle cycle(model, task, supervisor, simulated, &log, progress, max_cycles, task::plan_phases(scenario.task));
   LoopLimits limits;
   limits.max_duration_s = scenario.max_duration_s;
   limits.grace_s = 10.0;
@@ -77,9 +78,9 @@ TEST(TaskLoop, EveryCycleOfADragIsHeapFree) {
 }
 
 TEST(TaskLoop, TheTareLoopIsHeapFree) {
-  const model::RobotModel model = model::RobotModel::from_urdf_file(HFPC_DEFAULT_URDF);
+  const model::RobotModel model = model::RobotModel::from_urdf_file(HFPC_SOURCE_DIR "/models/lwr4plus.urdf");
   Scenario scenario = load_scenario(std::string(HFPC_SOURCE_DIR) + "/scenarios/press_button.yaml", {}, model);
-  scenario.world.urdf_path = HFPC_DEFAULT_URDF;
+  scenario.world.urdf_path = HFPC_SOURCE_DIR "/models/lwr4plus.urdf";
   sim::SimulatedRobot simulated(scenario.world);
   simulated.reset(scenario.initial_q_rad);
   simulated.ft_bias();

@@ -42,8 +42,10 @@ RunSummary run_ruler(const std::string& name, std::vector<std::string> overrides
   options.overrides = overrides;
   options.quiet = true;
   options.figures = false;
-  EXPECT_EQ(run_scenario(options), 0);
-  return read_run_summary(*options.out_dir / "summary.json");
+  const int exit_code = run_scenario(options);
+  const RunSummary s = read_run_summary(*options.out_dir / "summary.json");
+  EXPECT_EQ(exit_code, s.success ? kExitSuccess : kExitFailed);  // a safe stop is a failed task: 1
+  return s;
 }
 
 class FaultScenario : public ::testing::TestWithParam<FaultCase> {};
@@ -130,7 +132,7 @@ TEST(Interrupt, SigintStopsSafelyAndKeepsTheLog) {
   int status = 0;
   ASSERT_EQ(waitpid(pid, &status, 0), pid);
   ASSERT_TRUE(WIFEXITED(status));
-  EXPECT_EQ(WEXITSTATUS(status), 0);
+  EXPECT_EQ(WEXITSTATUS(status), kExitInterrupted);  // 130, after the safe stop and with every output written
   ASSERT_TRUE(std::filesystem::exists(out / "summary.json"));
   const RunSummary s = read_run_summary(out / "summary.json");
   EXPECT_TRUE(s.aborted);

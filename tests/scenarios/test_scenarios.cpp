@@ -31,6 +31,15 @@ std::filesystem::path fresh_dir(const std::string& name) {
   return dir;
 }
 
+/// The criteria a run failed, for the message of a failed success expectation.
+std::string failed_criteria(const RunSummary& s) {
+  std::string text;
+  for (const CriterionSummary& c : s.success_criteria)
+    if (!c.met)
+      text += c.name + " = " + std::to_string(c.value) + ", needs " + c.relation + " " + std::to_string(c.limit) + "; ";
+  return text;
+}
+
 RunSummary run(const std::string& scenario, const std::vector<std::string>& overrides = {},
                task::ControlMode mode = task::ControlMode::hybrid) {
   RunOptions options;
@@ -42,15 +51,18 @@ RunSummary run(const std::string& scenario, const std::vector<std::string>& over
   options.controller = mode;
   options.quiet = true;
   options.figures = false;
-  EXPECT_EQ(run_scenario(options), 0);
+  const int exit_code = run_scenario(options);
   const std::filesystem::path summary = *options.out_dir / "summary.json";
   EXPECT_TRUE(std::filesystem::exists(summary)) << "no summary.json in " << options.out_dir->string();
-  return read_run_summary(summary);
+  const RunSummary s = read_run_summary(summary);
+  // The exit code is the verdict: 0 success, 1 the task failed its criteria or stopped safely.
+  EXPECT_EQ(exit_code, s.success ? kExitSuccess : kExitFailed);
+  return s;
 }
 
 void expect_drag_targets(const RunSummary& s) {
   const ForceSummary& f = s.force;
-  EXPECT_TRUE(s.success);
+  EXPECT_TRUE(s.success) << failed_criteria(s);
   EXPECT_FALSE(s.aborted);
   EXPECT_GE(f.error_min_N, -0.15);
   EXPECT_LE(f.error_max_N, 0.15);
@@ -78,7 +90,7 @@ std::vector<std::string> ideal(std::vector<std::string> overrides = {}) {
 /// The realistic plant today: the task done safely, the measured force within `bound_N` in the window.
 void expect_safe_completion(const RunSummary& s, double bound_N) {
   EXPECT_EQ(s.plant.at("profile").get<std::string>(), "realistic");
-  EXPECT_TRUE(s.success);
+  EXPECT_TRUE(s.success) << failed_criteria(s);
   EXPECT_FALSE(s.aborted);
   EXPECT_FALSE(s.safety.unsafe);
   EXPECT_GE(s.force.error_min_N, -bound_N);
@@ -150,7 +162,7 @@ TEST(IdealPlant, DragBananaMeetsTheTargetsAndTheBananaMoves) {
 
 TEST(IdealPlant, PressButtonHoldsEverySetPoint) {
   const RunSummary s = run("press_button", ideal());
-  EXPECT_TRUE(s.success);
+  EXPECT_TRUE(s.success) << failed_criteria(s);
   const std::vector<SegmentSummary>& segments = s.force.segments;
   ASSERT_EQ(segments.size(), 4u);
   const double expected[] = {2.5, 1.5, 3.5, 1.0};
@@ -173,7 +185,7 @@ TEST(IdealPlant, DragRulerHoldsOnASoftPadAndOnAStiffTool) {
   for (const char* pad : {"world.hand.pad_stiffness_N_m=300", "world.hand.pad_stiffness_N_m=10000"}) {
     const RunSummary s = run("drag_ruler", ideal({pad, "calibration.poses=12"}));
     const ForceSummary& f = s.force;
-    EXPECT_TRUE(s.success) << pad;
+    EXPECT_TRUE(s.success) << failed_criteria(s) << pad;
     EXPECT_FALSE(s.aborted) << pad;
     EXPECT_GE(f.error_min_N, -0.25) << pad;
     EXPECT_LE(f.error_max_N, 0.25) << pad;
