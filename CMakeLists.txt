@@ -61,6 +61,26 @@ foreach(data models scenarios)
   endif()
 endforeach()
 
+# cmake --install: the binary, the libraries and their headers, hfpcConfig.cmake (find_package(hfpc)), the models
+# and the scenarios, under a relocatable prefix.
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+set(HFPC_INSTALL_CMAKEDIR ${CMAKE_INSTALL_LIBDIR}/cmake/hfpc)
+set(HFPC_INSTALL_DATADIR ${CMAKE_INSTALL_DATADIR}/hfpc)
+set(HFPC_EXPORTED_TARGETS hfpc_signal hfpc_model hfpc_control hfpc_sensing hfpc_io hfpc_sim hfpc_task hfpc_app_lib
+                          hfpc_kdl hfpc_urdfdom hfpc_warnings)
+install(TARGETS hfpc RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(TARGETS ${HFPC_EXPORTED_TARGETS} EXPORT hfpcTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR} INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(DIRECTORY src/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} FILES_MATCHING PATTERN "*.hpp")
+install(DIRECTORY models scenarios DESTINATION ${HFPC_INSTALL_DATADIR})
+install(EXPORT hfpcTargets NAMESPACE hfpc:: DESTINATION ${HFPC_INSTALL_CMAKEDIR})
+configure_package_config_file(cmake/hfpcConfig.cmake.in ${CMAKE_BINARY_DIR}/hfpcConfig.cmake
+                              INSTALL_DESTINATION ${HFPC_INSTALL_CMAKEDIR} PATH_VARS HFPC_INSTALL_DATADIR)
+write_basic_package_version_file(${CMAKE_BINARY_DIR}/hfpcConfigVersion.cmake COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_BINARY_DIR}/hfpcConfig.cmake ${CMAKE_BINARY_DIR}/hfpcConfigVersion.cmake
+        DESTINATION ${HFPC_INSTALL_CMAKEDIR})
+
 if(HFPC_BUILD_TESTS)
   enable_testing()
   find_package(GTest REQUIRED)

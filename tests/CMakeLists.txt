@@ -56,3 +56,11 @@ add_test(NAME check_format_reports_unformatted_files
 add_test(NAME check_layering COMMAND ${HFPC_SOURCE_DIR}/scripts/check_layering ${HFPC_SOURCE_DIR})
 add_test(NAME check_layering_reports_violations
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/checks/test_check_layering.sh ${HFPC_SOURCE_DIR}/scripts/check_layering)
+
+# cmake --install, find_package(hfpc) and examples/ built against the installed package in a clean, moved prefix;
+# the installed binary finding its data beside itself (issue 15, item 8).
+add_test(NAME install_find_package_example
+         COMMAND ${CMAKE_COMMAND} -DBINARY_DIR=${CMAKE_BINARY_DIR} -DSOURCE_DIR=${HFPC_SOURCE_DIR}
+                 -DWORK_DIR=${CMAKE_BINARY_DIR}/install-test -DLAUNCHER=${CMAKE_CXX_COMPILER_LAUNCHER}
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/install/test_install.cmake)
+set_tests_properties(install_find_package_example PROPERTIES LABELS install TIMEOUT 1200)
