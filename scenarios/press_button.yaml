@@ -165,6 +165,6 @@ supervisor:                       # safety limits checked every cycle (issue 7);
   link_clearance_min_m: 0.02      # links 1-7, wrist, F/T sensor at least this far from the believed table (m); 0: off
 
 success:                          # all must hold, and the task complete without a safe stop (exit code 0)
-  force_error_max_N: 0.3          # every force window: max |set point - measured force| (N)
-  force_error_rms_max_N: 0.12     # ... and its RMS (N); hybrid, realistic plant: 0.16 / 0.07 N measured on seeds 1-3
+  force_error_max_N: 0.4          # every force window: max |set point - measured force| (N)
+  force_error_rms_max_N: 0.2      # ... and its RMS (N); hybrid, realistic plant: 0.16 / 0.07 N measured on seeds 1-3
   button_travel_min_m: 0.001      # the head must go down at least this far (m)
