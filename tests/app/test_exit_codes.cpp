@@ -2,19 +2,27 @@
 // The exit-code contract of every command (README "Exit codes", app/exit_codes.hpp) through the real binary, case
 // by case: 0 success (help and --version included), 2 bad input of any kind with an "hfpc:" message (CLI11's own
 // parse errors, an unknown command, a seed out of world.seed's bounds, a bad --log), 1 a task that ran and failed
-// its criteria (the position baseline on press_button: it misses its force targets). SIGINT -> 130 after a safe
-// stop with the log kept: tests/scenarios/test_fault_scenarios.cpp (Interrupt.*).
+// its criteria (the position baseline on press_button: it misses its force targets), 130 for a SIGINT in a
+// calibration tour (nothing written). SIGINT -> 130 after a task's safe stop with the log kept:
+// tests/scenarios/test_fault_scenarios.cpp (Interrupt.*).
 #include <gtest/gtest.h>
+#include <signal.h>
+#include <spawn.h>
 #include <sys/wait.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <string>
+#include <thread>
+#include <vector>
 
 #include "app/exit_codes.hpp"
 #include "app/run_summary.hpp"
+
+extern "C" char** environ;
 
 namespace {
 
@@ -112,6 +120,28 @@ TEST(ExitCodes, PositionBaselineFailsPressButtonOnItsForceTargets) {
   for (const hfpc::app::SegmentSummary& seg : s.force.segments)
     worst_N = std::max({worst_N, std::abs(seg.error_min_N), std::abs(seg.error_max_N)});
   EXPECT_GT(worst_N, 0.5);
+  fs::remove_all(out);
+}
+
+TEST(ExitCodes, SigintInACalibrationTourExits130AndWritesNoCalibration) {
+  const fs::path out = fs::temp_directory_path() / "hfpc_exit_codes_sigint_calibration";
+  fs::remove_all(out);
+  // The report's 60 poses: a tour of minutes of simulated time, so the interrupt lands in it (or before it, which
+  // the tour's first cycle sees just the same).
+  std::vector<std::string> args = {HFPC_BINARY,    "calibrate", "--quiet", "--pose-set", "report60",
+                                   "--pose-count", "60",        "--out",   out.string()};
+  std::vector<char*> argv;
+  for (std::string& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  pid_t pid = 0;
+  ASSERT_EQ(posix_spawn(&pid, HFPC_BINARY, nullptr, nullptr, argv.data(), environ), 0);
+  std::this_thread::sleep_for(std::chrono::milliseconds(1500));
+  ASSERT_EQ(kill(pid, SIGINT), 0);
+  int status = 0;
+  ASSERT_EQ(waitpid(pid, &status, 0), pid);
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), hfpc::app::kExitInterrupted);
+  EXPECT_FALSE(fs::exists(out / "calibration.yaml"));
   fs::remove_all(out);
 }
 
