@@ -14,7 +14,9 @@ function(hfpc_add_test name)
   target_link_libraries(${name} PRIVATE ${ARG_LIBS} hfpc_alloc_counter GTest::gtest GTest::gtest_main hfpc_warnings)
   target_compile_definitions(${name} PRIVATE HFPC_SOURCE_DIR="${HFPC_SOURCE_DIR}")
   get_filename_component(layer ${CMAKE_CURRENT_SOURCE_DIR} NAME)
-  gtest_discover_tests(${name} WORKING_DIRECTORY ${HFPC_SOURCE_DIR} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${layer})
+  # The data folder (app/data_dir.hpp) of a test binary, which lives in no share/hfpc of its own: the source tree.
+  gtest_discover_tests(${name} WORKING_DIRECTORY ${HFPC_SOURCE_DIR} DISCOVERY_TIMEOUT 60
+                       PROPERTIES LABELS ${layer} ENVIRONMENT "HFPC_DATA_DIR=${HFPC_SOURCE_DIR}")
 endfunction()
 
 file(GLOB HFPC_TEST_LAYERS LIST_DIRECTORIES true CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*)
@@ -54,3 +56,11 @@ add_test(NAME check_format_reports_unformatted_files
 add_test(NAME check_layering COMMAND ${HFPC_SOURCE_DIR}/scripts/check_layering ${HFPC_SOURCE_DIR})
 add_test(NAME check_layering_reports_violations
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/checks/test_check_layering.sh ${HFPC_SOURCE_DIR}/scripts/check_layering)
+
+# cmake --install, find_package(hfpc) and examples/ built against the installed package in a clean, moved prefix;
+# the installed binary finding its data beside itself (issue 15, item 8).
+add_test(NAME install_find_package_example
+         COMMAND ${CMAKE_COMMAND} -DBINARY_DIR=${CMAKE_BINARY_DIR} -DSOURCE_DIR=${HFPC_SOURCE_DIR}
+                 -DWORK_DIR=${CMAKE_BINARY_DIR}/install-test -DLAUNCHER=${CMAKE_CXX_COMPILER_LAUNCHER}
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/install/test_install.cmake)
+set_tests_properties(install_find_package_example PROPERTIES LABELS install TIMEOUT 1200)
