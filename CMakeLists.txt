@@ -39,6 +39,11 @@ target_compile_options(hfpc_warnings INTERFACE -Wall -Wextra -Wpedantic)
 if(HFPC_WERROR)
   target_compile_options(hfpc_warnings INTERFACE -Werror)
 endif()
+# The libraries and the binary (src/) also keep shadowing, narrowing, sign changes and C casts out; the tests,
+# benchmarks and fuzzers, written around GoogleTest's and libFuzzer's macros and signatures, keep the set above.
+add_library(hfpc_strict_warnings INTERFACE)
+target_compile_options(hfpc_strict_warnings INTERFACE -Wshadow -Wconversion -Wsign-conversion -Wold-style-cast)
+target_link_libraries(hfpc_strict_warnings INTERFACE hfpc_warnings)
 
 set(HFPC_SOURCE_DIR ${CMAKE_CURRENT_SOURCE_DIR})
 
@@ -68,7 +73,7 @@ include(CMakePackageConfigHelpers)
 set(HFPC_INSTALL_CMAKEDIR ${CMAKE_INSTALL_LIBDIR}/cmake/hfpc)
 set(HFPC_INSTALL_DATADIR ${CMAKE_INSTALL_DATADIR}/hfpc)
 set(HFPC_EXPORTED_TARGETS hfpc_signal hfpc_model hfpc_control hfpc_sensing hfpc_io hfpc_sim hfpc_task hfpc_app_lib
-                          hfpc_kdl hfpc_urdfdom hfpc_warnings)
+                          hfpc_kdl hfpc_urdfdom hfpc_warnings hfpc_strict_warnings)
 install(TARGETS hfpc RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(TARGETS ${HFPC_EXPORTED_TARGETS} EXPORT hfpcTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR} INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})

@@ -6,8 +6,8 @@ target_sources(hfpc_app_lib PRIVATE data_dir.cpp control_loop.cpp run_log.cpp ru
 target_sources(hfpc_app_lib PRIVATE scenario_params.cpp scenario_params_world.cpp scenario_params_task.cpp scenario_params_docs.cpp scenario_checks.cpp config_command.cpp)
 target_include_directories(hfpc_app_lib PUBLIC $<BUILD_INTERFACE:${HFPC_SOURCE_DIR}/src> $<INSTALL_INTERFACE:include>)
 target_link_libraries(hfpc_app_lib PUBLIC hfpc_task hfpc_sim hfpc_io hfpc_sensing hfpc_control hfpc_model
-                      PRIVATE hfpc_warnings)
+                      PRIVATE hfpc_strict_warnings)
 
 add_executable(hfpc main.cpp)
-target_link_libraries(hfpc PRIVATE hfpc_app_lib CLI11::CLI11 hfpc_warnings)
+target_link_libraries(hfpc PRIVATE hfpc_app_lib CLI11::CLI11 hfpc_strict_warnings)
 set_target_properties(hfpc PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})

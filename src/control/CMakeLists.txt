@@ -3,4 +3,4 @@
 add_library(hfpc_control status.cpp operational_space.cpp hybrid_controller.cpp approach_controller.cpp
                          disturbance_observer.cpp contact_stiffness.cpp)
 target_include_directories(hfpc_control PUBLIC $<BUILD_INTERFACE:${HFPC_SOURCE_DIR}/src> $<INSTALL_INTERFACE:include>)
-target_link_libraries(hfpc_control PUBLIC hfpc_model hfpc_signal PRIVATE hfpc_kdl hfpc_warnings)
+target_link_libraries(hfpc_control PUBLIC hfpc_model hfpc_signal PRIVATE hfpc_kdl hfpc_strict_warnings)

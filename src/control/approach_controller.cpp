@@ -127,7 +127,7 @@ IkSolution solve_ik(const model::RobotModel& model, const Pose& T_b_ee_goal, con
 }
 
 struct ApproachController::Model {
-  explicit Model(const model::RobotModel& robot) : robot(&robot), data(robot) {}
+  explicit Model(const model::RobotModel& robot_model) : robot(&robot_model), data(robot_model) {}
   const model::RobotModel* robot;
   model::RobotData data;
   model::TableFrame table{};

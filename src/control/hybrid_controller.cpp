@@ -65,7 +65,7 @@ void HybridControllerConfig::validate() const {
 }
 
 struct HybridController::Model {
-  explicit Model(const model::RobotModel& robot) : robot(&robot), data(robot) {}
+  explicit Model(const model::RobotModel& robot_model) : robot(&robot_model), data(robot_model) {}
   const model::RobotModel* robot;
   model::RobotData data;
   model::CycleFrames frames{};

@@ -4,7 +4,7 @@ file(GLOB HFPC_IO_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 if(HFPC_IO_SOURCES)
   add_library(hfpc_io ${HFPC_IO_SOURCES})
   target_include_directories(hfpc_io PUBLIC $<BUILD_INTERFACE:${HFPC_SOURCE_DIR}/src> $<INSTALL_INTERFACE:include>)
-  target_link_libraries(hfpc_io PUBLIC hfpc_model yaml-cpp nlohmann_json::nlohmann_json PRIVATE hfpc_warnings)
+  target_link_libraries(hfpc_io PUBLIC hfpc_model yaml-cpp nlohmann_json::nlohmann_json PRIVATE hfpc_strict_warnings)
 
   # io/version.hpp: PROJECT_VERSION, and the git description of the source tree captured at every build (the
   # header is rewritten only when it changed; "unknown" without git, never a failed build).

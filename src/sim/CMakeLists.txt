@@ -7,4 +7,4 @@ add_library(hfpc_sim world_config.cpp mjcf_builder.cpp ft_sensor_model.cpp simul
                      offscreen_renderer.cpp fault_injection.cpp contact_filter.cpp)
 target_include_directories(hfpc_sim PUBLIC $<BUILD_INTERFACE:${HFPC_SOURCE_DIR}/src> $<INSTALL_INTERFACE:include>)
 target_link_libraries(hfpc_sim PUBLIC hfpc_model hfpc_signal mujoco::mujoco PRIVATE hfpc_urdfdom PNG::PNG ${HFPC_OSMESA_LIBRARY}
-                                                                        hfpc_warnings)
+                                                                        hfpc_strict_warnings)

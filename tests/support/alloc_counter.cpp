@@ -7,7 +7,25 @@
 
 namespace {
 std::atomic<std::size_t> g_allocations{0};
+}  // namespace
 
+namespace hfpc::test {
+std::size_t heap_allocation_count() { return g_allocations.load(std::memory_order_relaxed); }
+}  // namespace hfpc::test
+
+#if defined(__SANITIZE_ADDRESS__)
+// Under AddressSanitizer the allocator is the sanitizer's: replacing operator new/delete here would pair this file's
+// delete with allocations that shared libraries (OSMesa's LLVM) make through the sanitizer's own operator new, an
+// alloc-dealloc mismatch. The sanitizer's allocation hook counts instead; it sees malloc as well as operator new,
+// so the count is a superset of the replacing build's and a zero stays a proof.
+extern "C" int __sanitizer_install_malloc_and_free_hooks(void (*malloc_hook)(const volatile void*, std::size_t),
+                                                         void (*free_hook)(const volatile void*));
+namespace {
+void count_allocation(const volatile void*, std::size_t) { g_allocations.fetch_add(1, std::memory_order_relaxed); }
+const int g_hook_installed = __sanitizer_install_malloc_and_free_hooks(count_allocation, nullptr);
+}  // namespace
+#else
+namespace {
 void* counted_alloc(std::size_t size, std::size_t alignment) {
   g_allocations.fetch_add(1, std::memory_order_relaxed);
   if (size == 0) size = 1;
@@ -18,10 +36,6 @@ void* counted_alloc(std::size_t size, std::size_t alignment) {
   return p;
 }
 }  // namespace
-
-namespace hfpc::test {
-std::size_t heap_allocation_count() { return g_allocations.load(std::memory_order_relaxed); }
-}  // namespace hfpc::test
 
 void* operator new(std::size_t size) { return counted_alloc(size, alignof(std::max_align_t)); }
 void* operator new[](std::size_t size) { return counted_alloc(size, alignof(std::max_align_t)); }
@@ -35,3 +49,4 @@ void operator delete(void* p, std::align_val_t) noexcept { std::free(p); }
 void operator delete[](void* p, std::align_val_t) noexcept { std::free(p); }
 void operator delete(void* p, std::size_t, std::align_val_t) noexcept { std::free(p); }
 void operator delete[](void* p, std::size_t, std::align_val_t) noexcept { std::free(p); }
+#endif
