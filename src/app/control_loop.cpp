@@ -16,6 +16,10 @@ LoopResult run_control_loop(RobotInterface& robot, CycleHandler& handler, const 
       result.end = LoopEnd::finished;
       break;
     }
+    if (!robot.connected()) {
+      result.end = LoopEnd::robot_lost;
+      break;
+    }
     const RobotMeasurement measurement = robot.measure();
     CycleContext cycle{measurement, result.cycles, measurement.time_s - result.t_start_s, dt};
     cycle.interrupt_requested = limits.interrupt != nullptr && limits.interrupt->load();

@@ -53,9 +53,10 @@ struct LoopLimits {
 };
 
 enum class LoopEnd {
-  finished,  ///< CycleHandler::finished()
-  stopped,   ///< update() returned no command
-  time_out,  ///< past max_duration_s + grace_s
+  finished,    ///< CycleHandler::finished()
+  stopped,     ///< update() returned no command
+  time_out,    ///< past max_duration_s + grace_s
+  robot_lost,  ///< RobotInterface::connected() turned false
 };
 
 struct LoopResult {

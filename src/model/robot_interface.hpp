@@ -20,6 +20,8 @@ class RobotInterface {
   virtual const JointVector& applied_command_Nm() const = 0;
   /// The nominal control period.
   virtual double control_period_s() const = 0;
+  /// False when the robot is gone (a transport had no measurement for its link timeout): the loop ends.
+  virtual bool connected() const { return true; }
 };
 
 }  // namespace hfpc

@@ -27,6 +27,8 @@ struct RobotMeasurement {
   Wrench ft_raw_s = Wrench::Zero();              ///< raw F/T reading [f; tau] in the sensor frame {s}, N and Nm
   bool torque_saturated = false;                 ///< the last command was clipped at a joint torque limit
   bool joint_limit_hit = false;                  ///< a joint sits on its hard stop
+  /// The robot applies the commanded torque (FRI: command mode with link quality >= BAD); the simulator always.
+  bool torque_accepted = true;
 };
 
 /// Sent back by the controller: the additional joint torque tau_FRI (gravity is compensated by the robot).

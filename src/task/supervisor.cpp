@@ -14,7 +14,7 @@ namespace hfpc::task {
 namespace {
 
 constexpr Require require{"task::SupervisorConfig"};
-constexpr std::array<EnumName<FaultCode>, 18> kFaultCodeNames{{
+constexpr std::array<EnumName<FaultCode>, 19> kFaultCodeNames{{
     {FaultCode::none, "ok"},
     {FaultCode::contact_force, "contact force above the safety limit"},
     {FaultCode::joint_torque, "joint torque near its limit"},
@@ -33,6 +33,7 @@ constexpr std::array<EnumName<FaultCode>, 18> kFaultCodeNames{{
     {FaultCode::stale_joint, "stale joint measurement"},
     {FaultCode::watchdog, "watchdog: missed or late control cycle"},
     {FaultCode::link_clearance, "a link too close to the table"},
+    {FaultCode::robot_not_commanding, "the robot no longer takes the commanded torque (FRI left command mode)"},
 }};
 
 SupervisorVerdict fault(FaultCode code, int joint, double value, double limit) {
@@ -182,6 +183,8 @@ SupervisorVerdict Supervisor::evaluate(double dt_s, const RobotMeasurement& raw,
                                        const RobotCommand& command) const {
   const model::JointLimits& lim = model_->limits();
 
+  // The robot ignores the command (FRI: MON, or quality below BAD): nothing else matters.
+  if (!raw.torque_accepted) return fault(FaultCode::robot_not_commanding, -1, 0.0, 0.0);
   // Signals first: a limit check on corrupt data means nothing.
   if (!std::isfinite(raw.time_s)) return fault(FaultCode::non_finite_joint, -1, raw.time_s, 0.0);
   for (int i = 0; i < kNumJoints; ++i) {

@@ -43,6 +43,7 @@ enum class FaultCode {
   stale_joint,            ///< the measurement's cycle counter or time stamp did not advance
   watchdog,               ///< a gap of more than watchdog_factor x dt between time stamps (missed or late cycle)
   link_clearance,         ///< a link, the wrist or the sensor closer to the believed table than link_clearance_min_m
+  robot_not_commanding,   ///< the robot no longer applies the command (FRI: left command mode, quality below BAD)
 };
 
 const char* to_string(FaultCode code);
