@@ -27,3 +27,5 @@ add_dependencies(test_krc_sim hfpc)
 target_compile_definitions(test_krc_sim PRIVATE HFPC_BINARY="$<TARGET_FILE:hfpc>")
 # The scenario keys declared once: docs/config.md in sync, the bounds and their one message format.
 hfpc_add_test(test_config_reference SOURCES test_config_reference.cpp LIBS hfpc_app_lib)
+# io::FriRobot against a KRC and a Net F/T box played by the test on loopback.
+hfpc_add_test(test_fri_robot SOURCES test_fri_robot.cpp LIBS hfpc_app_lib)
