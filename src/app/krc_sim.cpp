@@ -206,6 +206,7 @@ int run_krc_sim(const KrcSimOptions& o) {
   const auto elapsed_s = [&] { return static_cast<double>(to_ns(now_monotonic()) - start_ns) * 1e-9; };
   std::int64_t next_ns = start_ns;
   const char* end_reason = "SIGINT";
+  bool world_running = false;
 
   for (std::uint64_t k = 0;; ++k) {
     if (g_interrupt_requested.load()) break;
@@ -266,9 +267,14 @@ int run_krc_sim(const KrcSimOptions& o) {
         std::fprintf(stderr, "krc-sim: t = %.3f s: CMD request refused: %s\n", elapsed_s(), krc.last_refusal());
       }
     }
-    command.tau_add_Nm = r.tau_add_Nm;
-    robot.command(command);
-    robot.step_cycle();
+    // Until the first CMD the arm stands still at its start pose, as the KRC's joint impedance holds it at the
+    // KRL position: the world is not stepped (so a remote's first command meets the state `hfpc run` starts from).
+    world_running = world_running || msr.intf.state == io::fri::State::command;
+    if (world_running) {
+      command.tau_add_Nm = r.tau_add_Nm;
+      robot.command(command);
+      robot.step_cycle();
+    }
 
     // Real time: the next cycle starts one period after this one (or now, after an overrun).
     next_ns += period_ns;

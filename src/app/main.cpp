@@ -59,6 +59,19 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   run_cmd->add_option("--calibration", calibration_file,
                       "calibration.yaml from `hfpc calibrate` (skips the calibration run; overrides calibration.file)");
+  std::string robot_url, ft_url;
+  run_cmd->add_option("--robot", robot_url,
+                      "fri://HOST:PORT: drive the robot behind FRI 1.0 (HOST:PORT: this PC's address on the KRC link "
+                      "and the port the KRC sends to, e.g. fri://192.168.0.1:49938; `hfpc krc-sim` on "
+                      "fri://127.0.0.1:49938); needs --ft and --calibration; no ground truth. Default: the "
+                      "in-process simulator. docs/fri.md");
+  run_cmd->add_option("--ft", ft_url, "netft://HOST[:PORT]: the ATI Net F/T box (RDT, port 49152 by default)");
+  run_cmd->add_option("--ft-counts-per-N", run.ft_counts_per_N, "Net F/T force scale (the box's calibration page)")
+      ->capture_default_str()
+      ->check(CLI::Range(1.0, 1e10));
+  run_cmd->add_option("--ft-counts-per-Nm", run.ft_counts_per_Nm, "Net F/T torque scale, counts/Nm")
+      ->capture_default_str()
+      ->check(CLI::Range(1.0, 1e10));
   run_cmd->add_flag("--render", run.render, "Also write snapshot.png, a rendered frame at the end of the task");
   run_cmd->add_flag(
       "--no-figures", [&](std::int64_t) { run.figures = false; }, "Do not render force.png and tracking.png");
@@ -105,6 +118,9 @@ int main(int argc, char** argv) {
     if (run_cmd->parsed()) {
       if (!out_dir.empty()) run.out_dir = out_dir;
       if (!calibration_file.empty()) run.calibration_file = calibration_file;
+      if (!robot_url.empty()) run.robot_url = robot_url;
+      if (!ft_url.empty()) run.ft_url = ft_url;
+      if (run.robot_url && run.render) throw hfpc::io::ConfigError("--render needs the simulator (not with --robot)");
       if (seed_opt->count() > 0) run.seed = seed;
       run.controller = hfpc::task::control_mode_from_string(controller);
       return hfpc::app::run_scenario(run);

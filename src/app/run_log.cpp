@@ -6,14 +6,16 @@
 
 namespace hfpc::app {
 
-std::vector<io::CsvColumn> run_log_columns() {
+std::vector<io::CsvColumn> run_log_columns(bool ground_truth) {
   constexpr std::array<const char*, 6> kPoseNames = {"x_ws", "y_ws", "z_ws", "psi", "theta", "phi"};
   constexpr std::array<const char*, 6> kPoseUnits = {"m", "m", "m", "rad", "rad", "rad"};
   constexpr std::array<const char*, 6> kWrenchNames = {"fx_ws", "fy_ws", "fz_ws", "tx_ws", "ty_ws", "tz_ws"};
   constexpr std::array<const char*, 6> kWrenchUnits = {"N", "N", "N", "Nm", "Nm", "Nm"};
   constexpr std::size_t kPhaseChars = 16;  // the longest phase name, with room
   std::vector<io::CsvColumn> columns;
-  for (const RunLogColumnSpec& spec : kRunLogColumnSpecs) {
+  for (std::size_t entry = 0; entry < kRunLogColumnSpecs.size(); ++entry) {
+    const RunLogColumnSpec& spec = kRunLogColumnSpecs[entry];
+    if (!ground_truth && is_ground_truth(static_cast<RunLogColumn>(entry))) continue;
     const std::string name = spec.name;
     switch (spec.shape) {
       case ColumnShape::one:
@@ -36,9 +38,11 @@ std::vector<io::CsvColumn> run_log_columns() {
   return columns;
 }
 
-RunLog::RunLog(std::filesystem::path path) : writer_(std::move(path), run_log_columns()) {
+RunLog::RunLog(std::filesystem::path path, bool ground_truth)
+    : ground_truth_(ground_truth), writer_(std::move(path), run_log_columns(ground_truth)) {
   constexpr RunLogColumn kLast = RunLogColumn::tau_dob;
-  if (writer_.num_columns() != first_csv_column(kLast) + csv_width(kLast))
+  static_assert(!is_ground_truth(kLast), "the last entry is in every log");
+  if (writer_.num_columns() != column<kLast>() + csv_width(kLast))
     throw std::logic_error("run log: the column list and its expansion disagree");
 }
 

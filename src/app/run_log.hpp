@@ -98,33 +98,81 @@ constexpr std::size_t csv_width(RunLogColumn id) {
   return column_width(kRunLogColumnSpecs[static_cast<std::size_t>(id)].shape);
 }
 
-/// The CSV columns of the list, expanded in order.
-std::vector<io::CsvColumn> run_log_columns();
+/// The entries only a simulator knows (MuJoCo's ground truth): absent from log.csv when the robot is real.
+constexpr bool is_ground_truth(RunLogColumn id) {
+  using C = RunLogColumn;
+  switch (id) {
+    case C::true_ws:
+    case C::force_true:
+    case C::force_true_err:
+    case C::obj_x_ws:
+    case C::obj_y_ws:
+    case C::obj_z_ws:
+    case C::obj_yaw:
+    case C::button_travel:
+    case C::pad_compression:
+    case C::link_clearance:
+    case C::link_contacts:
+      return true;
+    default:
+      return false;
+  }
+}
 
-/// log.csv: a CsvLogWriter addressed by column id. The setters never allocate.
+/// Per entry, its first CSV column in a log without the ground-truth entries.
+constexpr std::array<std::size_t, kRunLogColumnSpecs.size()> first_csv_columns_without_ground_truth() {
+  std::array<std::size_t, kRunLogColumnSpecs.size()> first{};
+  std::size_t index = 0;
+  for (std::size_t k = 0; k < first.size(); ++k) {
+    first[k] = index;
+    if (!is_ground_truth(static_cast<RunLogColumn>(k))) index += column_width(kRunLogColumnSpecs[k].shape);
+  }
+  return first;
+}
+
+/// The CSV columns of the list, expanded in order; without the ground-truth entries when ground_truth is false.
+std::vector<io::CsvColumn> run_log_columns(bool ground_truth = true);
+
+/// log.csv: a CsvLogWriter addressed by column id. The setters never allocate; with ground_truth false the
+/// ground-truth entries are not in the file and setting them does nothing.
 class RunLog {
  public:
-  explicit RunLog(std::filesystem::path path);
+  explicit RunLog(std::filesystem::path path, bool ground_truth = true);
 
   template <RunLogColumn C>
   void set(double value) noexcept {
     static_assert(csv_width(C) == 1, "a one-column entry");
-    writer_.set(first_csv_column(C), value);
+    if (present<C>()) writer_.set(column<C>(), value);
   }
   template <RunLogColumn C, int N>
   void set(const Eigen::Matrix<double, N, 1>& values) noexcept {
     static_assert(csv_width(C) == static_cast<std::size_t>(N), "the vector's size is the entry's width");
-    writer_.set_range(first_csv_column(C), values.data(), static_cast<std::size_t>(N));
+    if (present<C>()) writer_.set_range(column<C>(), values.data(), static_cast<std::size_t>(N));
   }
   template <RunLogColumn C>
   void set_text(std::string_view text) noexcept {
     static_assert(kRunLogColumnSpecs[static_cast<std::size_t>(C)].shape == ColumnShape::text, "a text entry");
-    writer_.set_text(first_csv_column(C), text);
+    static_assert(!is_ground_truth(C), "text entries are not ground truth");
+    writer_.set_text(column<C>(), text);
   }
   void end_row() noexcept { writer_.end_row(); }
   void close() { writer_.close(); }
+  bool has_ground_truth() const noexcept { return ground_truth_; }
 
  private:
+  template <RunLogColumn C>
+  bool present() const noexcept {
+    return ground_truth_ || !is_ground_truth(C);
+  }
+  /// The entry's first CSV column in this file: the ground-truth entries before it left out when absent.
+  template <RunLogColumn C>
+  std::size_t column() const noexcept {
+    return ground_truth_ ? first_csv_column(C) : kFirstColumnWithoutGroundTruth[static_cast<std::size_t>(C)];
+  }
+  static constexpr std::array<std::size_t, kRunLogColumnSpecs.size()> kFirstColumnWithoutGroundTruth =
+      first_csv_columns_without_ground_truth();
+
+  bool ground_truth_;
   io::CsvLogWriter writer_;
 };
 

@@ -95,7 +95,7 @@ nlohmann::json plant_json(const sim::WorldConfig& effective) {
 }
 
 void render_figures(const std::filesystem::path& dir, const Scenario& scenario,
-                    const std::vector<task::PhaseEvent>& events, double t_end, bool quiet) {
+                    const std::vector<task::PhaseEvent>& events, double t_end, bool quiet, bool ground_truth) {
   std::vector<io::ShadedInterval> shaded;
   if (!events.empty()) shaded.push_back({0.0, events.front().t_s, task::to_string(events.front().from)});
   for (std::size_t i = 0; i < events.size(); ++i) {
@@ -118,6 +118,8 @@ void render_figures(const std::filesystem::path& dir, const Scenario& scenario,
                           "time [s]",
                           "error [N]",
                           {{"force_err_N", "set point - measured"}, {"force_true_err_N", "set point - true"}}});
+  if (!ground_truth)
+    for (io::PlotPanel& panel : force.panels) panel.series.pop_back();  // the true-force lines
   io::FigureSpec tracking;
   tracking.output_png = dir / "tracking.png";
   tracking.title = scenario.name + ": palm position in the table frame";
@@ -140,19 +142,31 @@ void print_run_table(const RunSummary& s, const std::filesystem::path& out_dir) 
   using io::TextTable;
   const ForceSummary& f = s.force;
   TextTable table({"metric", "value"});
-  table.add_row({"success", s.success ? "yes" : "no"});
+  table.add_row({"success", !s.ground_truth && s.success_needs_ground_truth ? "unknown (no ground truth)"
+                            : s.success                                     ? "yes"
+                                                                            : "no"});
   table.add_row({"aborted", s.aborted && s.abort_reason ? *s.abort_reason : "no"});
   table.add_row(
       {"force error min / max [N]", TextTable::number(f.error_min_N, 3) + " / " + TextTable::number(f.error_max_N, 3)});
   table.add_row({"force error RMS [N]", TextTable::number(f.error_rms_N, 3)});
-  table.add_row({"true force error max |.| [N]",
-                 TextTable::number(std::max(std::abs(f.true_error_min_N), std::abs(f.true_error_max_N)), 3)});
-  table.add_row({"peak true force [N]", TextTable::number(f.peak_N, 2)});
+  if (s.ground_truth) {
+    table.add_row({"true force error max |.| [N]",
+                   TextTable::number(std::max(std::abs(f.true_error_min_N), std::abs(f.true_error_max_N)), 3)});
+    table.add_row({"peak true force [N]", TextTable::number(f.peak_N, 2)});
+  }
   table.add_row({"x/y tracking RMS / max [mm]", TextTable::number(s.tracking.position_rms_mm, 2) + " / " +
                                                     TextTable::number(s.tracking.position_max_mm, 2)});
   table.add_row({"orientation max [deg]", TextTable::number(s.tracking.orientation_max_deg, 2)});
-  table.add_row({"object displacement [m]", TextTable::number(s.object.displacement_m, 3)});
-  if (s.object.overhang_m) table.add_row({"overhang [m]", TextTable::number(*s.object.overhang_m, 3)});
+  if (s.ground_truth) {
+    table.add_row({"object displacement [m]", TextTable::number(s.object.displacement_m, 3)});
+    if (s.object.overhang_m) table.add_row({"overhang [m]", TextTable::number(*s.object.overhang_m, 3)});
+  } else {
+    table.add_row({"ground truth", "none (a real robot)"});
+  }
+  if (s.remote)
+    table.add_row({"round trip median / p99 / max [us]", TextTable::number(s.remote->round_trip_us.median, 1) + " / " +
+                                                             TextTable::number(s.remote->round_trip_us.p99, 1) + " / " +
+                                                             TextTable::number(s.remote->round_trip_us.max, 1)});
   table.add_row({"real-time factor", TextTable::number(s.realtime_factor, 1)});
   std::cout << s.scenario << " (" << s.controller << " controller)\n"
             << table.render() << "results in " << out_dir.string() << "/\n";

@@ -27,8 +27,9 @@ RunMetrics compute_metrics(const std::vector<CycleRecord>& records, const std::v
 nlohmann::json plant_json(const sim::WorldConfig& effective);
 
 /// force.png and tracking.png from log.csv (gnuplot); a figure that cannot be drawn is reported unless quiet.
+/// ground_truth false: the log has no true-force columns, the figure no such lines.
 void render_figures(const std::filesystem::path& dir, const Scenario& scenario,
-                    const std::vector<task::PhaseEvent>& events, double t_end, bool quiet);
+                    const std::vector<task::PhaseEvent>& events, double t_end, bool quiet, bool ground_truth = true);
 
 /// The summary table on stdout.
 void print_run_table(const RunSummary& summary, const std::filesystem::path& out_dir);

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "app/run_summary.hpp"
 
+#include <array>
 #include <cmath>
 #include <limits>
 
@@ -178,6 +179,23 @@ SafetySummary read_safety(const Reader& r) {
   return s;
 }
 
+/// Without a simulator: the figures only MuJoCo knows are left out (never written as zeros).
+void strip_ground_truth(json& j) {
+  constexpr std::array<const char*, 6> kTrueForceKeys = {"true_error_min_N", "true_error_max_N", "true_error_rms_N",
+                                                         "peak_N",           "contact_peak_N",   "true_force_N"};
+  json& force = j["force"];
+  for (const char* key : kTrueForceKeys) force.erase(key);
+  for (json& segment : force["segments"])
+    for (const char* key : kTrueForceKeys) segment.erase(key);
+  j.erase("object");
+  j.erase("plant");
+  json& safety = j["safety"];
+  for (const char* key : {"max_true_force_N", "min_link_clearance_m", "closest_link", "link_contacts",
+                          "link_clearance_range_m", "min_link_clearance_by_link_m"})
+    safety.erase(key);
+  if (!safety["unsafe"].get<bool>()) safety["unsafe"] = nullptr;  // not shown safe without the true force
+}
+
 }  // namespace
 
 json to_json(const RunSummary& s) {
@@ -185,7 +203,7 @@ json to_json(const RunSummary& s) {
   for (const PhaseEventSummary& e : s.phases)
     phases.push_back({{"t_s", e.t_s}, {"from", e.from}, {"to", e.to}, {"reason", e.reason}});
   const CalibrationSummary& c = s.calibration;
-  return {
+  json j = {
       {"hfpc", s.hfpc},
       {"scenario", s.scenario},
       {"controller", s.controller},
@@ -213,7 +231,24 @@ json to_json(const RunSummary& s) {
       {"plant", s.plant},
       {"seed", s.seed},
       {"table_height_offset_m", s.table_height_offset_m},
-      {"phases", phases}};
+      {"phases", phases},
+      {"ground_truth", s.ground_truth}};
+  if (s.remote) {
+    const RemoteSummary& r = *s.remote;
+    j["remote"] = {{"robot", r.robot},
+                   {"ft", r.ft},
+                   {"round_trip_us",
+                    {{"median", num(r.round_trip_us.median)},
+                     {"p99", num(r.round_trip_us.p99)},
+                     {"max", num(r.round_trip_us.max)}}},
+                   {"round_trips", r.round_trips},
+                   {"realtime_priority", r.realtime_priority},
+                   {"memory_locked", r.memory_locked},
+                   {"counters", r.counters}};
+  }
+  if (!s.ground_truth) strip_ground_truth(j);
+  if (!s.ground_truth && s.success_needs_ground_truth) j["success"] = nullptr;
+  return j;
 }
 
 RunSummary run_summary_from_json(const json& j) {
@@ -245,6 +280,21 @@ RunSummary run_summary_from_json(const json& j) {
   if (const json* v = r.find("plant")) s.plant = *v;
   s.seed = r.count("seed");
   s.table_height_offset_m = r.number("table_height_offset_m");
+  if (const json* v = r.find("ground_truth"); v != nullptr && v->is_boolean()) s.ground_truth = v->get<bool>();
+  if (const auto v = j.find("remote"); v != j.end() && v->is_object()) {  // only in runs over a transport
+    std::set<std::string> ignored;
+    const Reader rr(*v, "remote.", ignored);
+    RemoteSummary remote;
+    remote.robot = rr.text("robot");
+    remote.ft = rr.text("ft");
+    const Reader trip = rr.section("round_trip_us");
+    remote.round_trip_us = {trip.number("median"), trip.number("p99"), trip.number("max")};
+    remote.round_trips = rr.count("round_trips");
+    remote.realtime_priority = rr.boolean("realtime_priority");
+    remote.memory_locked = rr.boolean("memory_locked");
+    if (const json* c = rr.find("counters")) remote.counters = *c;
+    s.remote = remote;
+  }
   const json* phases = r.find("phases");
   if (phases != nullptr && phases->is_array()) {
     std::set<std::string> ignored;

@@ -72,6 +72,17 @@ struct SafetySummary {
   std::optional<double> min_supervisor_link_clearance_m;
 };
 
+/// A run against a robot over a transport (`hfpc run --robot fri://...`): what the link did.
+struct RemoteSummary {
+  std::string robot;               ///< fri://HOST:PORT as given
+  std::string ft;                  ///< netft://HOST:PORT as given
+  StepTimeSummary round_trip_us;   ///< measurement datagram received -> command datagram sent, us
+  std::uint64_t round_trips = 0;   ///< cycles in round_trip_us
+  bool realtime_priority = false;  ///< SCHED_FIFO was granted
+  bool memory_locked = false;      ///< mlockall was granted
+  nlohmann::json counters;         ///< FRI and Net F/T counters (io::FriRobot, io::FriRemote, io::NetFtClient)
+};
+
 struct PhaseEventSummary {
   double t_s = 0.0;
   std::string from, to, reason;
@@ -98,6 +109,12 @@ struct RunSummary {
   std::uint64_t seed = 0;
   double table_height_offset_m = 0.0;
   std::vector<PhaseEventSummary> phases;
+  /// False when the robot is real (no simulator in the process): summary.json then has "ground_truth": false and
+  /// none of the ground-truth figures (true force errors and peaks, object, true link clearances, plant); success
+  /// is null when a success criterion needs ground truth, unsafe is null unless a known figure shows it.
+  bool ground_truth = true;
+  bool success_needs_ground_truth = false;  ///< a success criterion is on the object (overhang, displacement, ...)
+  std::optional<RemoteSummary> remote;
 
   /// Filled by from_json only: the dotted keys the file lacked.
   std::set<std::string> missing;

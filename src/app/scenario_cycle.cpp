@@ -10,9 +10,9 @@
 namespace hfpc::app {
 
 ScenarioCycle::ScenarioCycle(const model::RobotModel& model, task::ContactTask& task, task::Supervisor& supervisor,
-                             const sim::SimulatedRobot& robot, RunLog& log, io::ProgressBar& progress,
+                             const sim::SimulatedRobot* truth, RunLog& log, io::ProgressBar& progress,
                              std::size_t max_cycles)
-    : model_(model), task_(task), supervisor_(supervisor), robot_(robot), log_(log), progress_(progress) {
+    : model_(model), task_(task), supervisor_(supervisor), truth_(truth), log_(log), progress_(progress) {
   records_.reserve(max_cycles);
 }
 
@@ -33,20 +33,38 @@ std::optional<RobotCommand> ScenarioCycle::update(const CycleContext& cycle) {
   }
   const task::SupervisorVerdict verdict = supervisor_.check(t_robot, cycle.dt_s, raw, task_.status(), command);
   if (!verdict.ok() && !task_.safe_stopped()) task_.request_safe_stop(t_robot, verdict.reason);
+  // The robot no longer takes the command (FRI left command mode): the task cannot stop it safely; end here.
+  if (!raw.torque_accepted) return std::nullopt;
   return command;
 }
 
 void ScenarioCycle::record(const CycleContext& cycle, const RobotCommand& sent, double step_us) {
-  const sim::GroundTruth truth = robot_.ground_truth();
+  constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+  sim::GroundTruth truth;
+  if (truth_ != nullptr) truth = truth_->ground_truth();
+  const sim::GroundTruth* known = truth_ != nullptr ? &truth : nullptr;
   const task::TaskStatus& st = task_.status();
   const Wrench& true_ws = truth.contact_wrench_ws_at_palm;
   const Vector3 e_xyz = st.x_ref_ws.head<3>() - st.x_ws.head<3>();
   const Matrix3 R_err =
       model::zyz_to_rotation(st.x_ref_ws.tail<3>()).transpose() * model::zyz_to_rotation(st.x_ws.tail<3>());
   const double orientation_error_deg = Eigen::AngleAxisd(R_err).angle() * 180.0 / std::numbers::pi;
-  records_.push_back({cycle.t_s, st.pressing_force_ref_N, st.pressing_force_N, true_ws(2), true_ws.head<3>().norm(),
-                      1000.0 * e_xyz.head<2>().norm(), orientation_error_deg, step_us, st.in_window, st.phase});
+  records_.push_back({cycle.t_s, st.pressing_force_ref_N, st.pressing_force_N, known ? true_ws(2) : kNaN,
+                      known ? true_ws.head<3>().norm() : kNaN, 1000.0 * e_xyz.head<2>().norm(), orientation_error_deg,
+                      step_us, st.in_window, st.phase});
 
+  if (known) record_truth(truth);
+  RunExtremes& x = extremes_;
+  x.min_supervisor_clearance_m = std::min(x.min_supervisor_clearance_m, supervisor_.link_clearance_m());
+  for (int j = 0; j < kNumJoints; ++j)
+    x.max_torque_ratio = std::max(x.max_torque_ratio, std::abs(sent.tau_add_Nm[j]) / model_.limits().torque_max_Nm[j]);
+
+  write_row(cycle.t_s, sent, step_us, known, e_xyz);
+  progress_.update(cycle.t_s);
+}
+
+void ScenarioCycle::record_truth(const sim::GroundTruth& truth) {
+  const Wrench& true_ws = truth.contact_wrench_ws_at_palm;
   RunExtremes& x = extremes_;
   x.max_button_travel_m = std::max(x.max_button_travel_m, truth.button_travel_m);
   x.max_true_force_N = std::max(x.max_true_force_N, true_ws.head<3>().norm());
@@ -57,20 +75,13 @@ void ScenarioCycle::record(const CycleContext& cycle, const RobotCommand& sent, 
   for (std::size_t k = 0; k < x.min_clearance_by_link_m.size(); ++k)
     x.min_clearance_by_link_m[k] = std::min(x.min_clearance_by_link_m[k], truth.link_clearance_m[k]);
   if (truth.link_contact_count > 0) ++x.link_contact_cycles;
-  x.min_supervisor_clearance_m = std::min(x.min_supervisor_clearance_m, supervisor_.link_clearance_m());
-  for (int j = 0; j < kNumJoints; ++j)
-    x.max_torque_ratio = std::max(x.max_torque_ratio, std::abs(sent.tau_add_Nm[j]) / model_.limits().torque_max_Nm[j]);
-
-  write_row(cycle.t_s, sent, step_us, truth, e_xyz);
-  progress_.update(cycle.t_s);
 }
 
-void ScenarioCycle::write_row(double t_s, const RobotCommand& sent, double step_us, const sim::GroundTruth& truth,
+void ScenarioCycle::write_row(double t_s, const RobotCommand& sent, double step_us, const sim::GroundTruth* truth,
                               const Vector3& e_xyz) {
   using C = RunLogColumn;
   constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
   const task::TaskStatus& st = task_.status();
-  const Wrench& true_ws = truth.contact_wrench_ws_at_palm;
   const double force_ref = st.pressing_force_ref_N;
   log_.set<C::t>(t_s);
   log_.set_text<C::phase>(task::to_string(st.phase));
@@ -80,26 +91,29 @@ void ScenarioCycle::write_row(double t_s, const RobotCommand& sent, double step_
   log_.set<C::pose_ws>(st.x_ws);
   log_.set<C::ref_pose_ws>(st.x_ref_ws);
   log_.set<C::ft_ws>(st.contact_wrench_ee_ws);
-  log_.set<C::true_ws>(true_ws);
   log_.set<C::force_ref>(force_ref);
   log_.set<C::force_meas>(st.pressing_force_N);
-  log_.set<C::force_true>(true_ws(2));
   log_.set<C::force_err>(force_ref - st.pressing_force_N);
-  log_.set<C::force_true_err>(force_ref - true_ws(2));
   log_.set<C::ex>(1000.0 * e_xyz.x());
   log_.set<C::ey>(1000.0 * e_xyz.y());
-  const Vector3 p_obj = truth.T_ws_object.translation();
-  log_.set<C::obj_x_ws>(p_obj.x());
-  log_.set<C::obj_y_ws>(p_obj.y());
-  log_.set<C::obj_z_ws>(p_obj.z());
-  log_.set<C::obj_yaw>(std::atan2(truth.T_ws_object.linear()(1, 0), truth.T_ws_object.linear()(0, 0)));
-  log_.set<C::button_travel>(truth.button_travel_m);
-  log_.set<C::pad_compression>(truth.pad_compression_m);
+  if (truth != nullptr) {  // without ground truth the log has no such columns
+    const Wrench& true_ws = truth->contact_wrench_ws_at_palm;
+    log_.set<C::true_ws>(true_ws);
+    log_.set<C::force_true>(true_ws(2));
+    log_.set<C::force_true_err>(force_ref - true_ws(2));
+    const Vector3 p_obj = truth->T_ws_object.translation();
+    log_.set<C::obj_x_ws>(p_obj.x());
+    log_.set<C::obj_y_ws>(p_obj.y());
+    log_.set<C::obj_z_ws>(p_obj.z());
+    log_.set<C::obj_yaw>(std::atan2(truth->T_ws_object.linear()(1, 0), truth->T_ws_object.linear()(0, 0)));
+    log_.set<C::button_travel>(truth->button_travel_m);
+    log_.set<C::pad_compression>(truth->pad_compression_m);
+    log_.set<C::link_clearance>(truth->min_link_clearance_m);
+    log_.set<C::link_contacts>(truth->link_contact_count);
+  }
   log_.set<C::in_window>(st.in_window ? 1.0 : 0.0);
   log_.set<C::torque_saturated>(measurement_.torque_saturated ? 1.0 : 0.0);
   log_.set<C::control_step>(step_us);
-  log_.set<C::link_clearance>(truth.min_link_clearance_m);
-  log_.set<C::link_contacts>(truth.link_contact_count);
   const double supervisor_clearance_m = supervisor_.link_clearance_m();
   log_.set<C::sup_link_clearance>(std::isfinite(supervisor_clearance_m) ? supervisor_clearance_m : kNaN);
   const control::HybridStatus& hybrid = task_.hybrid().status();

@@ -1,8 +1,8 @@
 // SPDX-License-Identifier: Apache-2.0
 #pragma once
-// The cycle of `hfpc run` on the simulated robot, as a CycleHandler of the control loop: the supervisor's input
-// filters, the contact task, the supervisor's verdict; then the record of the cycle (what the metrics need, the
-// ground-truth safety figures, the log.csv row). Nothing here allocates per cycle.
+// The cycle of `hfpc run`, as a CycleHandler of the control loop: the supervisor's input filters, the contact task,
+// the supervisor's verdict; then the record of the cycle (what the metrics need, the ground-truth safety figures
+// when a simulator gives them, the log.csv row). Nothing here allocates per cycle.
 #include <array>
 #include <cstdint>
 #include <limits>
@@ -24,8 +24,8 @@ struct CycleRecord {
   double t_s;
   double force_ref_N;
   double force_meas_N;
-  double force_true_N;
-  double force_true_norm_N;  ///< magnitude of the true contact force
+  double force_true_N;       ///< NaN without ground truth
+  double force_true_norm_N;  ///< magnitude of the true contact force; NaN without ground truth
   double xy_error_mm;
   double orientation_error_deg;
   double step_us;
@@ -55,9 +55,10 @@ struct RunExtremes {
 
 class ScenarioCycle final : public CycleHandler {
  public:
-  /// max_cycles: the records are reserved for that many cycles (more would allocate).
+  /// max_cycles: the records are reserved for that many cycles (more would allocate). truth: the simulated robot
+  /// whose ground truth is recorded, or nullptr for a real robot (the extremes' ground-truth figures stay unset).
   ScenarioCycle(const model::RobotModel& model, task::ContactTask& task, task::Supervisor& supervisor,
-                const sim::SimulatedRobot& robot, RunLog& log, io::ProgressBar& progress, std::size_t max_cycles);
+                const sim::SimulatedRobot* truth, RunLog& log, io::ProgressBar& progress, std::size_t max_cycles);
 
   bool finished() const override { return task_.finished(); }
   std::optional<RobotCommand> update(const CycleContext& cycle) override;
@@ -67,13 +68,14 @@ class ScenarioCycle final : public CycleHandler {
   const RunExtremes& extremes() const { return extremes_; }
 
  private:
-  void write_row(double t_s, const RobotCommand& sent, double step_us, const sim::GroundTruth& truth,
+  void record_truth(const sim::GroundTruth& truth);
+  void write_row(double t_s, const RobotCommand& sent, double step_us, const sim::GroundTruth* truth,
                  const Vector3& e_xyz);
 
   const model::RobotModel& model_;
   task::ContactTask& task_;
   task::Supervisor& supervisor_;
-  const sim::SimulatedRobot& robot_;
+  const sim::SimulatedRobot* truth_;
   RunLog& log_;
   io::ProgressBar& progress_;
   RobotMeasurement measurement_;  ///< this cycle's, filtered

@@ -78,9 +78,11 @@ TEST(RunSummary, RoundTripsThroughJsonAndKeepsTheLayout) {
                           "plant",
                           "seed",
                           "table_height_offset_m",
-                          "phases"})
+                          "phases",
+                          "ground_truth"})
     EXPECT_TRUE(j.contains(key)) << key;
-  EXPECT_EQ(j.size(), 20u);
+  EXPECT_EQ(j.size(), 21u);
+  EXPECT_TRUE(j["ground_truth"].get<bool>());
   EXPECT_TRUE(j["abort_reason"].is_null());
   EXPECT_TRUE(j["force"]["segments"][0]["true_error_rms_N"].is_null());
   EXPECT_EQ(j["safety"].size(), 15u);
@@ -92,6 +94,46 @@ TEST(RunSummary, RoundTripsThroughJsonAndKeepsTheLayout) {
   EXPECT_EQ(back.safety.closest_link, "link_5");
   EXPECT_DOUBLE_EQ(*back.object.overhang_m, 0.078);
   EXPECT_TRUE(std::isnan(back.force.segments.at(0).true_error_rms_N));
+}
+
+TEST(RunSummary, WithoutGroundTruthTheTrueFiguresAreAbsentNotZero) {
+  RunSummary s = example();
+  s.ground_truth = false;
+  s.success_needs_ground_truth = true;
+  s.plant = nullptr;
+  RemoteSummary remote;
+  remote.robot = "fri://127.0.0.1:49938";
+  remote.ft = "netft://127.0.0.1:49152";
+  remote.round_trip_us = {34.0, 87.0, 1175.0};
+  remote.round_trips = 1987;
+  remote.realtime_priority = true;
+  remote.counters = {{"fri", {{"wrong_size", 0}}}};
+  s.remote = remote;
+  const nlohmann::json j = to_json(s);
+  EXPECT_FALSE(j["ground_truth"].get<bool>());
+  EXPECT_TRUE(j["success"].is_null());           // the scenario's criterion needs the object's true pose
+  EXPECT_TRUE(j["safety"]["unsafe"].is_null());  // not shown safe without the true force
+  for (const char* key : {"object", "plant"}) EXPECT_FALSE(j.contains(key)) << key;
+  for (const char* key : {"true_error_min_N", "true_error_max_N", "true_error_rms_N", "peak_N", "contact_peak_N"}) {
+    EXPECT_FALSE(j["force"].contains(key)) << key;
+    EXPECT_FALSE(j["force"]["segments"][0].contains(key)) << key;
+  }
+  for (const char* key : {"max_true_force_N", "min_link_clearance_m", "closest_link", "link_contacts",
+                          "link_clearance_range_m", "min_link_clearance_by_link_m"})
+    EXPECT_FALSE(j["safety"].contains(key)) << key;
+  EXPECT_DOUBLE_EQ(j["force"]["error_rms_N"].get<double>(), 0.058);  // what the robot measures stays
+  EXPECT_DOUBLE_EQ(j["safety"]["min_supervisor_link_clearance_m"].get<double>(), 0.03);
+  EXPECT_DOUBLE_EQ(j["remote"]["round_trip_us"]["p99"].get<double>(), 87.0);
+  const RunSummary back = run_summary_from_json(j);
+  EXPECT_FALSE(back.ground_truth);
+  ASSERT_TRUE(back.remote.has_value());
+  EXPECT_EQ(back.remote->robot, remote.robot);
+  EXPECT_DOUBLE_EQ(back.remote->round_trip_us.max, 1175.0);
+  EXPECT_EQ(back.remote->round_trips, 1987u);
+  EXPECT_TRUE(back.remote->realtime_priority);
+  EXPECT_FALSE(back.remote->memory_locked);
+  EXPECT_TRUE(std::isnan(back.force.true_error_rms_N));  // read as unknown
+  EXPECT_TRUE(back.missing.count("object.displacement_m") == 1);
 }
 
 TEST(RunSummary, AnEarlierSummaryReadsWithItsGapsNamed) {

@@ -7,7 +7,9 @@
 // loop, also allocation-free. The payload is the URDF's (no calibration: allocation, not accuracy, is the point).
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <string>
 
 #include "app/control_loop.hpp"
@@ -25,7 +27,9 @@
 namespace hfpc::app {
 namespace {
 
-TEST(TaskLoop, EveryCycleOfADragIsHeapFree) {
+/// A whole drag through run_control_loop; ground_truth false records and logs as `hfpc run --robot` does (no
+/// simulator handed to ScenarioCycle, no ground-truth columns), the remote loop's handler.
+void expect_heap_free_drag(bool ground_truth) {
   const model::RobotModel model = model::RobotModel::from_urdf_file(HFPC_DEFAULT_URDF);
   Scenario scenario = load_scenario(std::string(HFPC_SOURCE_DIR) + "/scenarios/drag_ruler.yaml", {}, model);
   scenario.world.urdf_path = HFPC_DEFAULT_URDF;
@@ -46,12 +50,13 @@ TEST(TaskLoop, EveryCycleOfADragIsHeapFree) {
   const RobotMeasurement start = robot.measure();
   ASSERT_TRUE(task.start(start.time_s, start, robot.applied_command_Nm()).ok);
 
-  const std::filesystem::path dir = std::filesystem::temp_directory_path() / "hfpc_test_task_loop";
+  const std::filesystem::path dir =
+      std::filesystem::temp_directory_path() / (ground_truth ? "hfpc_test_task_loop" : "hfpc_test_task_loop_remote");
   std::filesystem::create_directories(dir);
-  RunLog log(dir / "log.csv");
+  RunLog log(dir / "log.csv", ground_truth);
   io::ProgressBar progress(scenario.max_duration_s, nullptr);
   const auto max_cycles = static_cast<std::size_t>(scenario.max_duration_s / scenario.world.control_period_s) + 16;
-  ScenarioCycle cycle(model, task, supervisor, simulated, log, progress, max_cycles);
+  ScenarioCycle cycle(model, task, supervisor, ground_truth ? &simulated : nullptr, log, progress, max_cycles);
   LoopLimits limits;
   limits.max_duration_s = scenario.max_duration_s;
   limits.grace_s = 10.0;
@@ -63,7 +68,16 @@ TEST(TaskLoop, EveryCycleOfADragIsHeapFree) {
     allocations = scope.count();
   }
   log.close();
+  std::ifstream csv(dir / "log.csv");
+  std::string header;
+  std::getline(csv, header);
   std::filesystem::remove_all(dir);
+  EXPECT_EQ(header.find("force_true_N") != std::string::npos, ground_truth) << header;
+  EXPECT_EQ(header.find(",link_clearance_m") != std::string::npos, ground_truth) << header;
+  EXPECT_NE(header.find("sup_link_clearance_m"), std::string::npos) << header;
+  if (!ground_truth) {
+    EXPECT_TRUE(std::isnan(cycle.records().back().force_true_N));
+  }
 
   bool dragged = false;
   for (const CycleRecord& r : cycle.records()) dragged = dragged || r.in_window;
@@ -75,6 +89,10 @@ TEST(TaskLoop, EveryCycleOfADragIsHeapFree) {
   EXPECT_GT(result.cycles, 3000u);
   EXPECT_EQ(allocations, 0u) << "heap allocations in " << result.cycles << " cycles";
 }
+
+TEST(TaskLoop, EveryCycleOfADragIsHeapFree) { expect_heap_free_drag(true); }
+
+TEST(TaskLoop, EveryCycleWithoutGroundTruthIsHeapFree) { expect_heap_free_drag(false); }
 
 TEST(TaskLoop, TheTareLoopIsHeapFree) {
   const model::RobotModel model = model::RobotModel::from_urdf_file(HFPC_DEFAULT_URDF);
