@@ -11,9 +11,10 @@
 // carries the wrench in counts of 1 uN. The closed loop propagates that rounding; on this drag it moves the force
 // error's extreme by about 0.02 N and the means by a few mN (docs/fri.md). The test asserts the bounds,
 // 0.05 N and 0.5 mm. It compares only an attempt in which every answer of the task arrived in time (the KRC's own
-// miss counter over the task, remote.counters.krc_missed_answers_in_task = 0) and the supervisor's watchdog did
-// not stop the remote for a cycle it woke too late to answer: on a loaded machine either is a different plant input,
-// not rounding. Up to 3 attempts; if none keeps the cycle the test is skipped, saying so.
+// miss counter over the task, remote.counters.krc_missed_answers_in_task = 0) and the supervisor did not stop the
+// remote for timing (watchdog: it woke a cycle too late; stale joint measurement: krc-sim itself stalled for 20 ms):
+// on a loaded machine either is a different plant input, not rounding. Up to 3 attempts; if none keeps the cycle the
+// test is skipped, saying so.
 //
 // Bounded: krc-sim ends itself after --duration-s 40 (and on SIGINT once the remote run is done); the remote
 // run ends with its task, or within 0.2 s of krc-sim going away (the FRI link timeout). About 10 s of wall time
@@ -39,6 +40,7 @@
 
 #include "app/run_summary.hpp"
 #include "io/udp_socket.hpp"
+#include "task/supervisor.hpp"
 
 namespace {
 
@@ -171,7 +173,7 @@ TEST_F(FriRun, DragRulerOverLoopbackMatchesTheInProcessRun) {
   ASSERT_EQ(code, 0) << text;
 
   // One attempt: krc-sim in a second process, the remote run against it. A cycle the machine could not keep (a
-  // missed answer held the last command, or the remote woke too late and the supervisor's watchdog stopped it) is
+  // missed answer held the last command, or the supervisor stopped the remote for timing) is
   // a different plant input, not wire rounding: that attempt does not compare, and the next one is tried.
   constexpr int kAttempts = 3;
   std::string timing_faults;
@@ -181,14 +183,18 @@ TEST_F(FriRun, DragRulerOverLoopbackMatchesTheInProcessRun) {
     const app::RunSummary b = app::read_run_summary(dir_ / ("remote" + std::to_string(attempt)) / "summary.json");
     ASSERT_TRUE(b.remote.has_value());
     const int missed = b.remote->counters["krc_missed_answers_in_task"].get<int>();
-    const bool watchdog = b.safety.supervisor_fault && b.safety.supervisor_fault->rfind("watchdog", 0) == 0;
-    if (missed == 0 && !watchdog) {
+    // The supervisor's timing stops: a cycle answered too late (watchdog) or no new measurement in 20 ms.
+    const bool timing_stop =
+        b.safety.supervisor_fault && (*b.safety.supervisor_fault == task::to_string(task::FaultCode::watchdog) ||
+                                      *b.safety.supervisor_fault == task::to_string(task::FaultCode::stale_joint));
+    if (missed == 0 && !timing_stop) {
       remote_ = dir_ / ("remote" + std::to_string(attempt));
       krc_text_ = r.text;
       break;
     }
     timing_faults += "attempt " + std::to_string(attempt) + ": " + std::to_string(missed) +
-                     " answers missed in the task" + (watchdog ? ", watchdog stop" : "") + "\n";
+                     " answers missed in the task" +
+                     (timing_stop ? ", timing stop: " + *b.safety.supervisor_fault : std::string()) + "\n";
   }
   if (remote_.empty())
     GTEST_SKIP() << "this machine could not keep the 3 ms cycle in " << kAttempts
