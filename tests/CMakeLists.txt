@@ -8,13 +8,19 @@ target_link_libraries(hfpc_alloc_counter PRIVATE hfpc_warnings)
 
 # hfpc_add_test(NAME SOURCES... LIBS libs...): one GoogleTest binary, registered test by test with ctest and
 # labelled with its folder under tests/ (model, control, ..., scenarios), so that a preset can pick layers.
+# SERIAL: ctest runs its tests alone (real-time exchanges between processes that a parallel load would disturb).
 function(hfpc_add_test name)
-  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
+  cmake_parse_arguments(ARG "SERIAL" "" "SOURCES;LIBS" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE ${ARG_LIBS} hfpc_alloc_counter GTest::gtest GTest::gtest_main hfpc_warnings)
   target_compile_definitions(${name} PRIVATE HFPC_SOURCE_DIR="${HFPC_SOURCE_DIR}")
   get_filename_component(layer ${CMAKE_CURRENT_SOURCE_DIR} NAME)
-  gtest_discover_tests(${name} WORKING_DIRECTORY ${HFPC_SOURCE_DIR} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${layer})
+  set(serial FALSE)
+  if(ARG_SERIAL)
+    set(serial TRUE)
+  endif()
+  gtest_discover_tests(${name} WORKING_DIRECTORY ${HFPC_SOURCE_DIR} DISCOVERY_TIMEOUT 60
+                       PROPERTIES LABELS ${layer} RUN_SERIAL ${serial})
 endfunction()
 
 file(GLOB HFPC_TEST_LAYERS LIST_DIRECTORIES true CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*)
