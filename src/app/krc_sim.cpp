@@ -17,7 +17,6 @@
 #include "io/fri_protocol.hpp"
 #include "io/krc_state_machine.hpp"
 #include "io/netft_rdt.hpp"
-#include "io/realtime.hpp"
 #include "io/statistics.hpp"
 #include "io/udp_socket.hpp"
 #include "model/kinematics.hpp"
@@ -185,9 +184,6 @@ int run_krc_sim(const KrcSimOptions& o) {
                  delay_was, o.plant_delay_cycles, loss_was);
   }
 
-  // A KRC is hard real time: SCHED_FIFO and locked memory where permitted, and say so when not.
-  const io::RealtimeSetup rt = io::enter_realtime(80);
-  if (!o.quiet) std::fprintf(stderr, "krc-sim: real time: %s\n", rt.message.c_str());
   io::KrcStateMachine krc(krc_config);
   io::RdtStreamer box(counts);
   io::fri::MsrData msr;
@@ -292,7 +288,6 @@ int run_krc_sim(const KrcSimOptions& o) {
       if (g_interrupt_requested.load()) break;
   }
 
-  io::leave_realtime(rt);
   if (!o.quiet) {
     const io::KrcCounters& c = krc.counters();
     const io::SampleSummary lat = io::summarize_samples(latencies_us);
