@@ -47,6 +47,9 @@ SuccessVerdict judge_success(const SuccessCriteria& criteria, const RunSummary& 
     at_most(name + ": max |error| [N]", max_abs, criteria.force_error_max_N);
     at_most(name + ": RMS error [N]", s.error_rms_N, criteria.force_error_rms_max_N);
   }
+  // The object criteria need the simulator's ground truth; on a real robot they are not judged (summary.json's
+  // "success" is then null, and the exit code says what could be judged).
+  if (!summary.ground_truth) return verdict;
   if (criteria.overhang_min_m)
     at_least("overhang [m]", summary.object.overhang_m.value_or(NAN), *criteria.overhang_min_m);
   if (criteria.displacement_min_m)

@@ -1,8 +1,8 @@
 // SPDX-License-Identifier: Apache-2.0
 #pragma once
-// The cycle of `hfpc run` on the simulated robot, as a CycleHandler of the control loop: the supervisor's input
-// filters, the contact task, the supervisor's verdict; then the record of the cycle (what the metrics need, the
-// ground-truth safety figures, the log.csv row). Nothing here allocates per cycle.
+// The cycle of `hfpc run`, as a CycleHandler of the control loop: the supervisor's input filters, the contact task,
+// the supervisor's verdict; then the record of the cycle (what the metrics need, the ground-truth safety figures
+// when a simulator gives them, the log.csv row). Nothing here allocates per cycle.
 #include <array>
 #include <cstdint>
 #include <limits>
@@ -25,8 +25,8 @@ struct CycleRecord {
   double t_s;
   double force_ref_N;
   double force_meas_N;
-  double force_true_N;
-  double force_true_norm_N;  ///< magnitude of the true contact force
+  double force_true_N;       ///< NaN without ground truth
+  double force_true_norm_N;  ///< magnitude of the true contact force; NaN without ground truth
   double xy_error_mm;
   double orientation_error_deg;
   double step_us;
@@ -56,11 +56,13 @@ struct RunExtremes {
 
 class ScenarioCycle final : public CycleHandler {
  public:
-  /// max_cycles: the records are reserved for that many cycles (more would allocate). log: nullptr writes no
-  /// log.csv; otherwise every log_every_n_cycles-th cycle gets its row (the records keep every cycle). The
-  /// progress bar totals the time so far plus what the task's phase plan has left, and shows the phase.
+  /// max_cycles: the records are reserved for that many cycles (more would allocate). truth: the simulated robot
+  /// whose ground truth is recorded, or nullptr for a real robot (the extremes' ground-truth figures stay unset).
+  /// log: nullptr writes no log.csv; otherwise every log_every_n_cycles-th cycle gets its row (the records keep
+  /// every cycle). The progress bar totals the time so far plus what the task's phase plan has left, and shows the
+  /// phase.
   ScenarioCycle(const model::RobotModel& model, task::ContactTask& task, task::Supervisor& supervisor,
-                const sim::SimulatedRobot& robot, RunLog* log, io::ProgressBar& progress, std::size_t max_cycles,
+                const sim::SimulatedRobot* truth, RunLog* log, io::ProgressBar& progress, std::size_t max_cycles,
                 const task::PhasePlan& plan, int log_every_n_cycles = 1);
 
   bool finished() const override { return task_.finished(); }
@@ -71,13 +73,14 @@ class ScenarioCycle final : public CycleHandler {
   const RunExtremes& extremes() const { return extremes_; }
 
  private:
-  void write_row(double t_s, const RobotCommand& sent, double step_us, const sim::GroundTruth& truth,
+  void record_truth(const sim::GroundTruth& truth);
+  void write_row(double t_s, const RobotCommand& sent, double step_us, const sim::GroundTruth* truth,
                  const Vector3& e_xyz);
 
   const model::RobotModel& model_;
   task::ContactTask& task_;
   task::Supervisor& supervisor_;
-  const sim::SimulatedRobot& robot_;
+  const sim::SimulatedRobot* truth_;
   RunLog* log_;
   std::uint64_t log_every_n_cycles_;
   io::ProgressBar& progress_;

@@ -36,3 +36,9 @@ target_compile_definitions(test_exit_codes PRIVATE HFPC_BINARY="$<TARGET_FILE:hf
 hfpc_add_test(test_run_folder SOURCES test_run_folder.cpp LIBS hfpc_app_lib)
 add_dependencies(test_run_folder hfpc)
 target_compile_definitions(test_run_folder PRIVATE HFPC_BINARY="$<TARGET_FILE:hfpc>")
+# io::FriRobot against a KRC and a Net F/T box played by the test on loopback.
+hfpc_add_test(test_fri_robot SOURCES test_fri_robot.cpp LIBS hfpc_app_lib)
+# `hfpc run --robot fri://... --ft netft://...` against `hfpc krc-sim` in a second process.
+hfpc_add_test(test_fri_run SERIAL SOURCES test_fri_run.cpp LIBS hfpc_app_lib)
+add_dependencies(test_fri_run hfpc)
+target_compile_definitions(test_fri_run PRIVATE HFPC_BINARY="$<TARGET_FILE:hfpc>")
