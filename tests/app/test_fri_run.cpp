@@ -144,7 +144,7 @@ Attempt run_against_krc_sim(const fs::path& dir, const std::string& calibration,
   while ((done = waitpid(krc, &status, WNOHANG)) == 0 && Clock::now() < deadline) std::this_thread::sleep_for(10ms);
   if (done == 0) kill(krc, SIGKILL);
   attempt.text = read_file(krc_out) + "\n" + remote_text;
-  attempt.ran = done == krc && remote_code == 0;
+  attempt.ran = done == krc && (remote_code == 0 || remote_code == 1);  // 1: a criterion missed or a safe stop
   if (done != krc) attempt.text += "\nkrc-sim did not stop within 10 s of SIGINT";
   return attempt;
 }
@@ -170,7 +170,9 @@ TEST_F(FriRun, DragRulerOverLoopbackMatchesTheInProcessRun) {
   std::tie(code, text) = run_hfpc("run scenarios/drag_ruler.yaml" + sets() + calibration +
                                       " --no-figures --quiet --out \"" + (dir_ / "inproc").string() + "\"",
                                   dir_ / "inproc.txt");
-  ASSERT_EQ(code, 0) << text;
+  // 5 cm of drag leave the ruler short of the edge: the run fails its overhang criterion (exit 1), and what is
+  // compared is how it ran.
+  ASSERT_TRUE(code == 0 || code == 1) << text;
 
   // One attempt: krc-sim in a second process, the remote run against it. A cycle the machine could not keep (a
   // missed answer held the last command, or the supervisor stopped the remote for timing) is
@@ -210,6 +212,7 @@ TEST_F(FriRun, DragRulerOverLoopbackMatchesTheInProcessRun) {
   const app::RunSummary a = app::read_run_summary(dir_ / "inproc" / "summary.json");
   const app::RunSummary b = app::read_run_summary(remote_ / "summary.json");
   constexpr double kForce_N = 0.05, kPosition_mm = 0.5;
+  EXPECT_FALSE(a.aborted) << (a.abort_reason ? *a.abort_reason : "");
   EXPECT_FALSE(b.aborted) << (b.abort_reason ? *b.abort_reason : "");
   EXPECT_EQ(a.phases.size(), b.phases.size());
   EXPECT_NEAR(a.force.error_min_N, b.force.error_min_N, kForce_N);
