@@ -27,11 +27,17 @@ struct RobotMeasurement {
   Wrench ft_raw_s = Wrench::Zero();              ///< raw F/T reading [f; tau] in the sensor frame {s}, N and Nm
   bool torque_saturated = false;                 ///< the last command was clipped at a joint torque limit
   bool joint_limit_hit = false;                  ///< a joint sits on its hard stop
+  /// The hand's motor (Pisa/IIT SoftHand, one motor): its position as closure, 0 open .. 1 closed (the free
+  /// hand's full closure), and its torque. Both 0 on a hand without a motor.
+  double hand_closure = 0.0;
+  double hand_motor_torque_Nm = 0.0;
 };
 
 /// Sent back by the controller: the additional joint torque tau_FRI (gravity is compensated by the robot).
 struct RobotCommand {
   JointVector tau_add_Nm = JointVector::Zero();
+  /// The hand motor's position reference, 0 open .. 1 closed; the hand rate-limits it and limits its current.
+  double hand_closure = 0.0;
 };
 
 }  // namespace hfpc

@@ -3,8 +3,9 @@
 # and 'sensing' never include it.
 find_package(PNG REQUIRED)
 find_library(HFPC_OSMESA_LIBRARY OSMesa REQUIRED)
+find_library(HFPC_TINYXML_LIBRARY tinyxml REQUIRED)
 add_library(hfpc_sim world_config.cpp mjcf_builder.cpp ft_sensor_model.cpp simulated_robot.cpp palm_down_ik.cpp
-                     offscreen_renderer.cpp fault_injection.cpp contact_filter.cpp)
+                     offscreen_renderer.cpp fault_injection.cpp contact_filter.cpp softhand.cpp)
 target_include_directories(hfpc_sim PUBLIC ${HFPC_SOURCE_DIR}/src)
-target_link_libraries(hfpc_sim PUBLIC hfpc_model hfpc_signal mujoco::mujoco PRIVATE hfpc_urdfdom PNG::PNG ${HFPC_OSMESA_LIBRARY}
+target_link_libraries(hfpc_sim PUBLIC hfpc_model hfpc_signal mujoco::mujoco PRIVATE hfpc_urdfdom PNG::PNG ${HFPC_OSMESA_LIBRARY} ${HFPC_TINYXML_LIBRARY}
                                                                         hfpc_warnings)

@@ -9,6 +9,7 @@
 #include <urdf_parser/urdf_parser.h>
 
 #include "model/collision_geometry.hpp"
+#include "sim/softhand.hpp"
 
 namespace hfpc::sim {
 namespace {
@@ -154,9 +155,11 @@ void visual_capsule(Xml& xml, const Vector3& a, const Vector3& b, double radius,
 }
 
 /// Collision bits. Bit 0: the ordinary world (pad, table, objects, floor). Bit 1: the arm's collision capsules,
-/// which only the obstacles (table, objects, button housing: conaffinity 3) accept, so MuJoCo never pairs a
-/// capsule with the pad, the floor or another capsule. Bit 2: self-collision (capsules accept capsules).
-constexpr const char* kObstacleCollision = " contype=\"1\" conaffinity=\"3\"";
+/// which only the obstacles (table, objects, button housing: conaffinity 11) accept, so MuJoCo never pairs a
+/// capsule with the pad, the floor or another capsule. Bit 2: self-collision (capsules accept capsules). Bit 3:
+/// the SoftHand's fingers, which touch only the obstacles (not the pad, the floor, the arm or each other).
+constexpr const char* kObstacleCollision = " contype=\"1\" conaffinity=\"11\"";
+constexpr const char* kFingerCollision = " contype=\"8\" conaffinity=\"0\"";
 
 /// The collision capsules fixed to URDF link `link` (whose frame is T_body_link in the body): contype 2 (6 with
 /// self-collision), conaffinity 0 (4 with self-collision), no margin: MuJoCo's collision detection pairs them
@@ -206,7 +209,51 @@ void emit_pad(Xml& xml, const WorldConfig& config, const Pose& T_hand_palm) {
   o << "</body>\n";
 }
 
-void emit_body(Xml& xml, const BodySpec& body, const WorldConfig& config, bool is_root) {
+/// The SoftHand's fingers (models/softhand.xml) fixed to the hand body at E: one body per joint, hinge at its
+/// origin, a capsule segment along its x axis, the joint's spring E (rest open) and the tendon's coefficient R.
+void emit_fingers(Xml& xml, const SoftHandModel& hand, const Pose& T_hand_palm) {
+  auto& o = xml.out();
+  for (const SoftHandFinger& f : hand.fingers) {
+    Pose T_parent_body = Pose::Identity();
+    T_parent_body.translation() = f.root_ee_m;
+    T_parent_body.linear() = f.R_ee_finger;
+    T_parent_body = T_hand_palm * T_parent_body;
+    for (const SoftHandJoint& j : f.joints) {
+      const std::string name = std::string(mjcf_names::finger_prefix) + j.name;
+      o << "<body name=\"" << name << '"';
+      xml.pose_attrs(T_parent_body);
+      o << ">\n<joint name=\"" << name << "\" type=\"hinge\" axis=\""
+        << (j.kind == FingerJointKind::abduction ? "0 0 -1" : "0 1 0") << "\" limited=\"true\" range=\"" << j.lower_rad
+        << ' ' << j.upper_rad << "\" stiffness=\"" << j.stiffness_Nm_per_rad << "\" springref=\"0\" damping=\""
+        << hand.damping_Nms_per_rad << "\" armature=\"" << hand.armature_kgm2 << "\"/>\n";
+      xml.inertial(hand.segment_inertia(j));
+      o << "<geom name=\"" << name << "\" type=\"capsule\"" << kFingerCollision << " group=\"1\" size=\""
+        << hand.radius_m << "\" fromto=\"0 0 0 " << j.length_m << " 0 0\" friction=\"" << hand.friction
+        << " 0.005 0.0001\" rgba=\"0.25 0.25 0.28 1\"/>\n";
+      T_parent_body = Pose::Identity();
+      T_parent_body.translation() = Vector3(j.length_m, 0.0, 0.0);
+    }
+    for (std::size_t k = 0; k < f.joints.size(); ++k) o << "</body>\n";
+  }
+}
+
+/// The synergy: a fixed tendon L = R' q and the motor, a position servo on L with its torque limit (the current
+/// limit); it only pulls, the springs open the hand. ctrl is the reference length, closure x L_closed.
+void emit_synergy(Xml& xml, const SoftHandModel& hand) {
+  auto& o = xml.out();
+  o << "<tendon>\n<fixed name=\"" << mjcf_names::hand_tendon << "\">\n";
+  for (int i = 0; i < hand.num_joints(); ++i)
+    o << "<joint joint=\"" << mjcf_names::finger_prefix << hand.joint(i).name << "\" coef=\"" << hand.joint(i).reduction
+      << "\"/>\n";
+  const SoftHandMotor& m = hand.motor;
+  o << "</fixed>\n</tendon>\n<actuator>\n<general name=\"" << mjcf_names::hand_motor << "\" tendon=\""
+    << mjcf_names::hand_tendon << "\" gaintype=\"fixed\" gainprm=\"" << m.servo_gain_Nm_per_rad
+    << "\" biastype=\"affine\" biasprm=\"0 " << -m.servo_gain_Nm_per_rad << ' ' << -m.servo_damping_Nms_per_rad
+    << "\" ctrllimited=\"true\" ctrlrange=\"0 " << hand.closed_tendon_length_rad()
+    << "\" forcelimited=\"true\" forcerange=\"0 " << m.tendon_torque_limit_Nm << "\"/>\n</actuator>\n";
+}
+
+void emit_body(Xml& xml, const BodySpec& body, const WorldConfig& config, bool is_root, const SoftHandModel* hand) {
   auto& o = xml.out();
   o << "<body name=\"" << body.name << '"';
   xml.pose_attrs(body.T_parent_body);
@@ -242,9 +289,12 @@ void emit_body(Xml& xml, const BodySpec& body, const WorldConfig& config, bool i
   for (const SiteSpec& s : body.sites) collision_capsules(xml, s.name, s.T_body_site, config);
   if (is_hand) {
     for (const SiteSpec& s : body.sites)
-      if (s.name == kPalmLink) emit_pad(xml, config, s.T_body_site);
+      if (s.name == kPalmLink) {
+        emit_pad(xml, config, s.T_body_site);
+        if (hand) emit_fingers(xml, *hand, s.T_body_site);
+      }
   }
-  for (const auto& c : body.children) emit_body(xml, *c, config, false);
+  for (const auto& c : body.children) emit_body(xml, *c, config, false, hand);
   o << "</body>\n";
 }
 
@@ -416,13 +466,21 @@ std::string build_world_mjcf(const WorldConfig& config) {
   }
   // Hand + pad together are the configured payload: take the pad out of the hand body.
   hand->inertia = subtract(hand->inertia, model::transform(pad_inertia_in_pad(config.pad), palm->T_body_site));
+  // The same for the fingers, open: the open hand is the payload the scenarios calibrate (report 4.3.1).
+  std::unique_ptr<SoftHandModel> softhand;
+  if (!config.softhand_path.empty()) {
+    softhand = std::make_unique<SoftHandModel>(SoftHandModel::from_file(config.resolved_softhand_path()));
+    const std::vector<double> open(static_cast<std::size_t>(softhand->num_joints()), 0.0);
+    hand->inertia = subtract(hand->inertia, model::transform(softhand->inertia_in_ee(open), palm->T_body_site));
+  }
 
   Xml xml;
   emit_header(xml, config);
-  emit_body(xml, root, config, true);
+  emit_body(xml, root, config, true, softhand.get());
   emit_object(xml, config);
   auto& o = xml.out();
   o << "</worldbody>\n";
+  if (softhand) emit_synergy(xml, *softhand);
   // The button head rests on its spring and stops, not on its base (static bodies escape MuJoCo's parent filter).
   o << "<contact>\n";
   if (config.object == ObjectKind::button)

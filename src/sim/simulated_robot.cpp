@@ -14,6 +14,7 @@
 
 #include "sim/contact_filter.hpp"
 #include "sim/mjcf_builder.hpp"
+#include "sim/softhand.hpp"
 
 namespace hfpc::sim {
 namespace {
@@ -127,6 +128,22 @@ SimulatedRobot::SimulatedRobot(const WorldConfig& config)
     // both have it; the pad (friction >= slip) keeps its grip on the object and the table.
     for (const int g : slip_geoms_) slip_geom_friction_.push_back(m_->geom_friction[3 * g]);
   }
+  body_is_hand_.assign(static_cast<std::size_t>(m_->nbody), 0);
+  body_is_hand_[static_cast<std::size_t>(hand_body_)] = 1;
+  body_is_hand_[static_cast<std::size_t>(pad_body_)] = 1;
+  const std::string finger_prefix = mjcf_names::finger_prefix;
+  for (int b = 0; b < m_->nbody; ++b) {
+    const char* name = mj_id2name(m_, mjOBJ_BODY, b);
+    if (name && std::string(name).rfind(finger_prefix, 0) == 0) body_is_hand_[static_cast<std::size_t>(b)] = 1;
+  }
+  if (!config_.softhand_path.empty()) {
+    const SoftHandModel hand = SoftHandModel::from_file(config_.resolved_softhand_path());
+    hand_motor_ = require_id(m_, mjOBJ_ACTUATOR, mjcf_names::hand_motor);
+    hand_tendon_ = require_id(m_, mjOBJ_TENDON, mjcf_names::hand_tendon);
+    hand_closed_length_ = hand.closed_tendon_length_rad();
+    hand_closure_step_ = config_.physics_timestep_s / hand.motor.closing_time_s;
+    hand_actuator_reduction_ = hand.motor.actuator_reduction;
+  }
   init_link_clearance_geoms();
   JointVector q0 = JointVector::Zero();
   reset(q0);
@@ -160,6 +177,7 @@ void SimulatedRobot::reset(const JointVector& q0) {
   for (JointVector& c : arrived_commands_) c.setZero();
   command_head_ = 0;
   last_arrived_Nm_.setZero();
+  hand_closure_cmd_ = hand_closure_pending_ = hand_closure_ref_ = 0.0;
   set_slip_friction(false);
   // The joint-torque loop starts settled on the gravity compensation.
   tau_applied_Nm_ = config_.plant.torque_time_constant_s > 0.0 ? gravity_Nm : JointVector::Zero();
@@ -176,7 +194,10 @@ void SimulatedRobot::reset(const JointVector& q0) {
   faults_.reset(config_.seed, ft_.output());
 }
 
-void SimulatedRobot::command(const RobotCommand& cmd) { tau_add_pending_Nm_ = cmd.tau_add_Nm; }
+void SimulatedRobot::command(const RobotCommand& cmd) {
+  tau_add_pending_Nm_ = cmd.tau_add_Nm;
+  hand_closure_pending_ = std::isfinite(cmd.hand_closure) ? std::clamp(cmd.hand_closure, 0.0, 1.0) : 0.0;
+}
 
 void SimulatedRobot::set_slip_friction(bool slipped) {
   for (std::size_t k = 0; k < slip_geoms_.size(); ++k) {
@@ -212,6 +233,11 @@ void SimulatedRobot::physics_step() {
     d_->qfrc_applied[arm_dof_[static_cast<std::size_t>(i)]] = tau_applied_Nm_[i];
   }
   update_friction();
+  if (hand_motor_ >= 0) {
+    // The hand's controller: its position reference moves towards the command at the closing rate.
+    hand_closure_ref_ += std::clamp(hand_closure_cmd_ - hand_closure_ref_, -hand_closure_step_, hand_closure_step_);
+    d_->ctrl[hand_motor_] = hand_closure_ref_ * hand_closed_length_;
+  }
   mj_step(m_, d_);
   // mj_step evaluated the sensors at the start of the step; one raw sample per physics step.
   ft_.sample(true_ft_reading_s());
@@ -232,6 +258,8 @@ void SimulatedRobot::step_cycle() {
   const JointVector& due =
       arrived_commands_[static_cast<std::size_t>((command_head_ - plant.command_delay_cycles + kSlots) % kSlots)];
   if (!faults_.skip_command()) tau_add_Nm_ = due;
+  // The hand has its own controller and link: its command acts from the next cycle.
+  hand_closure_cmd_ = hand_closure_pending_;
   for (int k = 0; k < substeps_; ++k) physics_step();
   ++cycle_;
   if (plant.timestamp_jitter_s > 0.0)
@@ -259,6 +287,10 @@ RobotMeasurement SimulatedRobot::measure() const {
   out.ft_raw_s = ft_.output();
   out.torque_saturated = saturated_;
   out.joint_limit_hit = limit_hit_;
+  if (hand_motor_ >= 0) {
+    out.hand_closure = d_->ten_length[hand_tendon_] / hand_closed_length_;
+    out.hand_motor_torque_Nm = d_->actuator_force[hand_motor_] / hand_actuator_reduction_;
+  }
   faults_.apply(out);
   return out;
 }
@@ -376,8 +408,8 @@ GroundTruth SimulatedRobot::ground_truth() const {
     const mjContact& con = d_->contact[c];
     const int body1 = m_->geom_bodyid[con.geom1];
     const int body2 = m_->geom_bodyid[con.geom2];
-    const bool hand1 = body1 == hand_body_ || body1 == pad_body_;
-    const bool hand2 = body2 == hand_body_ || body2 == pad_body_;
+    const bool hand1 = body_is_hand_[static_cast<std::size_t>(body1)] != 0;
+    const bool hand2 = body_is_hand_[static_cast<std::size_t>(body2)] != 0;
     if (hand1 == hand2) continue;
     if (con.efc_address < 0) continue;  // detected within a link's sensing margin only: no force
     mjtNum local[6];

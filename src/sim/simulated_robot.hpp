@@ -106,6 +106,12 @@ class SimulatedRobot {
   Wrench ft_filtered_noise_sigma() const { return ft_.filtered_noise_sigma(); }
   /// MuJoCo dof index of arm joint i.
   int arm_dof(int joint) const { return arm_dof_[static_cast<std::size_t>(joint)]; }
+  /// Whether the world has the SoftHand's fingers (WorldConfig::softhand_path), and its motor's reference after
+  /// the rate limit (closure 0..1).
+  bool has_softhand() const { return hand_motor_ >= 0; }
+  double hand_closure_reference() const { return hand_closure_ref_; }
+  /// The hand's tendon length at full closure of the free hand (the closure's unit), rad.
+  double hand_closed_tendon_length() const { return hand_closed_length_; }
 
  private:
   void physics_step();
@@ -146,6 +152,13 @@ class SimulatedRobot {
   std::vector<ClearancePair> clearance_pairs_;
   mutable std::vector<mjContact_> clearance_contacts_;  ///< mjMAXCONPAIR, sized at construction
   int pad_qpos_ = -1, button_qpos_ = -1;
+  /// Per MuJoCo body: part of the hand past the sensor (hand body, pad, fingers).
+  std::vector<char> body_is_hand_;
+  int hand_motor_ = -1, hand_tendon_ = -1;
+  double hand_closed_length_ = 1.0;
+  double hand_closure_step_ = 0.0;  ///< rate limit per physics step
+  double hand_actuator_reduction_ = 1.0;
+  double hand_closure_cmd_ = 0.0, hand_closure_pending_ = 0.0, hand_closure_ref_ = 0.0;
   std::uint64_t cycle_ = 0;
   JointVector tau_add_Nm_ = JointVector::Zero();
   JointVector tau_add_pending_Nm_ = JointVector::Zero();

@@ -2,6 +2,7 @@
 #include "sim/world_config.hpp"
 
 #include <cmath>
+#include <filesystem>
 #include <stdexcept>
 #include <string>
 
@@ -84,6 +85,12 @@ WorldConfig WorldConfig::effective() const {
   out.ft.force_drift_N_per_sqrt_s = 0.0;
   out.ft.torque_drift_Nm_per_sqrt_s = 0.0;
   return out;
+}
+
+std::string WorldConfig::resolved_softhand_path() const {
+  const std::filesystem::path hand = softhand_path;
+  if (hand.empty() || hand.is_absolute()) return hand.string();
+  return (std::filesystem::path(urdf_path).parent_path() / hand).string();
 }
 
 int WorldConfig::substeps() const { return static_cast<int>(std::lround(control_period_s / physics_timestep_s)); }

@@ -157,6 +157,11 @@ struct MismatchConfig {
 
 struct WorldConfig {
   std::string urdf_path = "models/lwr4plus.urdf";  ///< relative paths are resolved by the caller's cwd
+  /// The SoftHand's fingers (models/softhand.xml, sim/softhand.hpp) at the palm, a relative path taken from the
+  /// URDF's folder; "": the rigid hand without fingers (the hand body and its pad only, as before issue 12).
+  std::string softhand_path;
+  /// softhand_path as a file name ("" when there are no fingers).
+  std::string resolved_softhand_path() const;
   double physics_timestep_s = 0.001;
   /// The longest physics step validate() accepts (the scenario declaration's bound too: app/scenario_params.cpp).
   static constexpr double kMaxPhysicsTimestep_s = 0.002;
