@@ -51,6 +51,7 @@ world:
     pad_damping_N_s_m: 6.0        # pad damping (N s/m)
     pad_mass_kg: 0.002            # pad mass, part of the hand's (kg): a thin rubber layer
     friction: 1.0                 # palm rubber friction
+    model: softhand               # softhand: the Pisa/IIT SoftHand's fingers and motor (models/softhand.xml) | block: no fingers
   object:
     type: ruler                   # none | button | banana | ruler
     x_ws_m: -0.03                 # ruler centre, x in {ws} (m): its far end 7 cm from the edge
@@ -111,6 +112,21 @@ task:
     displacement_ws_m: [-0.15, 0.0]  # quintic x/y motion of the palm in {ws} (m)
     duration_s: 5.0               # (s)
     hold_s: 0.5                   # hold after the motion (s)
+  grasp:                          # after the drag (report 6.4): release, move over the overhang, close, lift, hold, put back, open
+    enabled: true                 # needs world.hand.model: softhand
+    palm_point_ws_m: [-0.285, 0.0, 0.006]  # palm centre E at the grasp, {ws} (m): fingers past the end, z the palm surface
+    heading_rad: 3.0              # ZYZ psi of the palm-down attitude at the grasp (rad): the fingers towards the edge
+    clearance_m: 0.04             # lift-off after the release, and above the grasp point for the move (m)
+    liftoff_duration_s: 1.0       # (s)
+    move_duration_s: 3.0          # to above the grasp point (s)
+    descend_duration_s: 1.5       # down to it (s)
+    closure: 1.0                  # hand motor reference while holding (0 open .. 1 closed)
+    close_s: 2.0                  # closing (about 1 s) and settling (s)
+    lift_height_m: 0.10           # (m)
+    lift_duration_s: 2.0          # lift, and the same to put it back (s)
+    hold_s: 3.0                   # (s)
+    place_force_N: 1.0            # put back: down under force control until the table is felt (N)
+    open_s: 1.5                   # opening on the table before the retreat (s)
   release:
     force_N: 0.3                  # ramp the force down to this before lifting (N)
     ramp_s: 0.5                   # (s)

@@ -29,10 +29,12 @@ struct PressingScene {
   std::vector<double> settled_qpos, settled_qvel;
 
   explicit PressingScene(sim::ObjectKind object = sim::ObjectKind::none,
-                         sim::PlantProfile profile = sim::PlantProfile::ideal, bool link_geometry = true)
-      : robot([object, profile, link_geometry] {
+                         sim::PlantProfile profile = sim::PlantProfile::ideal, bool link_geometry = true,
+                         bool softhand = false)
+      : robot([object, profile, link_geometry, softhand] {
           sim::WorldConfig config;
           config.urdf_path = std::string(HFPC_SOURCE_DIR) + "/models/lwr4plus.urdf";
+          if (softhand) config.softhand_path = std::string(HFPC_SOURCE_DIR) + "/models/softhand.xml";
           config.object = object;
           config.plant.profile = profile;
           config.link_geometry = link_geometry;
@@ -137,5 +139,19 @@ BENCHMARK(BM_TenSecondsPressing)
                    {0, 1}})
     ->Unit(benchmark::kMillisecond)
     ->Iterations(3);
+
+// Issue 12: the SoftHand's 19 finger joints, tendon and motor against the rigid hand, the scenarios' world
+// (realistic plant, link geometry, the ruler), side by side in one run (the hand may cost at most 1.5x).
+void BM_TenSecondsPressingHand(benchmark::State& state) {
+  const bool softhand = state.range(0) != 0;
+  PressingScene scene(sim::ObjectKind::ruler, sim::PlantProfile::realistic, true, softhand);
+  const int cycles = static_cast<int>(10.0 / scene.robot.config().control_period_s);
+  for (auto _ : state) {
+    for (int k = 0; k < cycles; ++k) scene.cycle();
+  }
+  state.SetLabel(softhand ? "ruler, realistic plant, SoftHand" : "ruler, realistic plant, rigid hand");
+  state.counters["realtime_factor"] = benchmark::Counter(10.0, benchmark::Counter::kIsIterationInvariantRate);
+}
+BENCHMARK(BM_TenSecondsPressingHand)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->Iterations(3);
 
 }  // namespace

@@ -59,7 +59,9 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   run_cmd->add_option("--calibration", calibration_file,
                       "calibration.yaml from `hfpc calibrate` (skips the calibration run; overrides calibration.file)");
-  run_cmd->add_flag("--render", run.render, "Also write snapshot.png, a rendered frame at the end of the task");
+  run_cmd->add_flag(
+      "--render", run.render,
+      "Also write snapshot.png, a rendered frame at the end of the task (with a grasp: 1 s into the hold)");
   run_cmd->add_flag(
       "--no-figures", [&](std::int64_t) { run.figures = false; }, "Do not render force.png and tracking.png");
   run_cmd->add_flag("--quiet", run.quiet, "No progress bar and no summary table");

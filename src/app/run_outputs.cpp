@@ -153,6 +153,11 @@ void print_run_table(const RunSummary& s, const std::filesystem::path& out_dir) 
   table.add_row({"orientation max [deg]", TextTable::number(s.tracking.orientation_max_deg, 2)});
   table.add_row({"object displacement [m]", TextTable::number(s.object.displacement_m, 3)});
   if (s.object.overhang_m) table.add_row({"overhang [m]", TextTable::number(*s.object.overhang_m, 3)});
+  if (s.grasp) {
+    table.add_row({"grasp", s.grasp->success ? "held" : "failed: " + s.grasp->reason.value_or("")});
+    table.add_row({"grasp lift / hold slip [m]",
+                   TextTable::number(s.grasp->lift_m, 3) + " / " + TextTable::number(s.grasp->hold_slip_m, 4)});
+  }
   table.add_row({"real-time factor", TextTable::number(s.realtime_factor, 1)});
   std::cout << s.scenario << " (" << s.controller << " controller)\n"
             << table.render() << "results in " << out_dir.string() << "/\n";

@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cmath>
 #include <iostream>
+#include <sstream>
 
 #include "app/control_loop.hpp"
 #include "app/payload_io.hpp"
@@ -153,6 +154,35 @@ bool meets_criteria(const Scenario& scenario, const task::ContactTask& task, boo
   return criteria;
 }
 
+/// The grasp's verdict (issue 12): lifted >= kGraspLiftMin_m, slipped < kGraspSlipMax_m during the hold, and put
+/// back on the table (within 1 cm of where it lay) without falling out of the hand.
+GraspSummary grasp_summary(const GraspTrack& g, const task::ContactTask& task) {
+  constexpr double kPutBackTolerance_m = 0.01;
+  GraspSummary s{g.attempted, false, g.lift_m, g.hold_slip_m, g.closure, g.motor_effort_max_Nm, std::nullopt};
+  std::ostringstream why;
+  why.precision(3);
+  if (!g.attempted) {
+    why << "the hand never closed: the run ended in phase " << task::to_string(task.phase())
+        << (task.safe_stopped() ? std::string(" (") + task.safe_stop_reason() + ")" : std::string());
+  } else if (g.dropped) {
+    why << "the object fell out of the hand before it was put back";
+  } else if (g.lift_m < kGraspLiftMin_m) {
+    why << "the object rose " << g.lift_m << " m, below " << kGraspLiftMin_m << " m: the hand did not hold it";
+  } else if (!(g.hold_slip_m < kGraspSlipMax_m)) {
+    why << "the object slipped " << g.hold_slip_m << " m in the hand during the hold (limit " << kGraspSlipMax_m
+        << " m)";
+  } else if (std::abs(g.last_z_m - g.rest_z_m) > kPutBackTolerance_m) {
+    why << "the object was not put back on the table (" << g.last_z_m - g.rest_z_m << " m from where it lay)";
+  } else if (task.phase() != task::Phase::done || task.safe_stopped()) {
+    why << "the run did not finish the grasp";
+  }
+  if (!why.str().empty() && g.attempted && task.safe_stopped())
+    why << " (the run stopped safely: " << task.safe_stop_reason() << ")";
+  s.success = why.str().empty();
+  if (!s.success) s.reason = why.str();
+  return s;
+}
+
 /// Everything a run leaves in memory when its loop has ended.
 struct FinishedRun {
   const Scenario& scenario;
@@ -196,6 +226,10 @@ RunSummary build_summary(const FinishedRun& run, std::vector<task::PhaseEvent>& 
     s.object.overhang_m = overhang_of_ruler(scenario.world, truth.T_ws_object);
   s.object.button_travel_max_m = run.cycle.extremes().max_button_travel_m;
   s.success = meets_criteria(scenario, run.task, !segments.empty(), s.object);
+  if (scenario.task.grasp.enabled) {
+    s.grasp = grasp_summary(run.cycle.grasp(), run.task);
+    s.success = s.success && s.grasp->success;
+  }
   std::vector<double> step_us;
   step_us.reserve(run.cycle.records().size());
   for (const CycleRecord& r : run.cycle.records()) step_us.push_back(r.step_us);
@@ -255,6 +289,13 @@ int run_scenario(const RunOptions& options) {
   const double dt = scenario.world.control_period_s;
   const auto max_cycles = static_cast<std::size_t>(scenario.max_duration_s / dt) + 16;
   ScenarioCycle cycle(model, task, supervisor, simulated, log, progress, max_cycles);
+  // With a grasp the snapshot shows the hand holding the object (issue 12), else the end of the task.
+  bool snapshot_taken = false;
+  if (options.render && scenario.task.grasp.enabled)
+    cycle.on_hold([&] {
+      render_snapshot(simulated, out, options.quiet);
+      snapshot_taken = true;
+    });
   LoopLimits limits;
   limits.max_duration_s = scenario.max_duration_s;
   limits.grace_s = kSafeStopGrace_s;
@@ -272,7 +313,7 @@ int run_scenario(const RunOptions& options) {
   io::write_json_atomic(out.file("summary.json"), to_json(summary));
 
   if (options.figures) render_figures(out_dir, scenario, phase_events, t_end, options.quiet);
-  if (options.render) render_snapshot(simulated, out, options.quiet);
+  if (options.render && !snapshot_taken) render_snapshot(simulated, out, options.quiet);
   if (!options.quiet) print_run_table(summary, out_dir);
   return 0;
 }

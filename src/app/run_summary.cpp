@@ -178,6 +178,14 @@ SafetySummary read_safety(const Reader& r) {
   return s;
 }
 
+json grasp_json(const std::optional<GraspSummary>& g) {
+  if (!g) return nullptr;
+  return {{"attempted", g->attempted},  {"success", g->success},
+          {"lift_m", num(g->lift_m)},   {"hold_slip_m", num(g->hold_slip_m)},
+          {"closure", num(g->closure)}, {"motor_effort_max", num(g->motor_effort_max)},
+          {"reason", opt(g->reason)}};
+}
+
 }  // namespace
 
 json to_json(const RunSummary& s) {
@@ -205,6 +213,7 @@ json to_json(const RunSummary& s) {
        {{"displacement_m", s.object.displacement_m},
         {"overhang_m", opt(s.object.overhang_m)},
         {"button_travel_max_m", s.object.button_travel_max_m}}},
+      {"grasp", grasp_json(s.grasp)},
       {"control_step_us",
        {{"median", s.control_step_us.median}, {"p99", s.control_step_us.p99}, {"max", s.control_step_us.max}}},
       {"calibration",
@@ -236,6 +245,12 @@ RunSummary run_summary_from_json(const json& j) {
   const Reader object = r.section("object");
   s.object = {object.number("displacement_m"), object.optional_number("overhang_m"),
               object.number("button_travel_max_m")};
+  if (const json* g = r.find("grasp"); g != nullptr && g->is_object()) {
+    const Reader gr = r.section("grasp");
+    s.grasp = GraspSummary{gr.boolean("attempted"),   gr.boolean("success"), gr.number("lift_m"),
+                           gr.number("hold_slip_m"),  gr.number("closure"),  gr.number("motor_effort_max"),
+                           gr.optional_text("reason")};
+  }
   const Reader steps = r.section("control_step_us");
   s.control_step_us = {steps.number("median"), steps.number("p99"), steps.number("max")};
   const Reader calibration = r.section("calibration");

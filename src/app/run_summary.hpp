@@ -44,6 +44,19 @@ struct ObjectSummary {
   double button_travel_max_m = 0.0;
 };
 
+/// The grasp after the drag (issue 12), from the ground truth: null in summary.json when the scenario has none.
+struct GraspSummary {
+  bool attempted = false;             ///< the hand started closing
+  bool success = false;               ///< lifted >= kGraspLiftMin_m, slipped < kGraspSlipMax_m in the hold, put back
+  double lift_m = 0.0;                ///< highest rise of the object above where it lay when the hand closed
+  double hold_slip_m = 0.0;           ///< largest motion of the object in the palm frame during the hold
+  double closure = 0.0;               ///< the hand's measured closure at the end of the hold
+  double motor_effort_max = 0.0;      ///< largest hand motor torque during the grasp (Nm)
+  std::optional<std::string> reason;  ///< why it failed; null on success
+};
+inline constexpr double kGraspLiftMin_m = 0.08;
+inline constexpr double kGraspSlipMax_m = 0.01;
+
 struct StepTimeSummary {
   double median = 0.0, p99 = 0.0, max = 0.0;  ///< wall-clock time of a cycle's update, us
 };
@@ -91,6 +104,7 @@ struct RunSummary {
   ForceSummary force;
   TrackingSummary tracking;
   ObjectSummary object;
+  std::optional<GraspSummary> grasp;
   StepTimeSummary control_step_us;
   CalibrationSummary calibration;
   SafetySummary safety;

@@ -122,6 +122,7 @@ void read_world(const Section& w, sim::WorldConfig& world) {
   world.pad.damping_N_s_m = pad.number("pad_damping_N_s_m");
   world.pad.mass_kg = pad.number("pad_mass_kg");
   world.pad.friction = pad.number("friction");
+  world.softhand_path = pad.choice("model") == "softhand" ? "softhand.xml" : "";
 
   read_object(w, world);
 
@@ -208,6 +209,22 @@ void read_motion(const Section& t, task::ContactTaskConfig& task) {
     task.drag_displacement_ws_m = vec<2>(drag, "displacement_ws_m");
     task.drag_duration_s = drag.number("duration_s");
     task.drag_hold_s = drag.number("hold_s");
+    const Section grasp = t.section("grasp", "task.kind: drag");
+    task::GraspConfig& g = task.grasp;
+    g.enabled = grasp.boolean("enabled");
+    g.palm_point_ws_m = vec<3>(grasp, "palm_point_ws_m");
+    g.heading_rad = grasp.number("heading_rad");
+    g.clearance_m = grasp.number("clearance_m");
+    g.liftoff_duration_s = grasp.number("liftoff_duration_s");
+    g.move_duration_s = grasp.number("move_duration_s");
+    g.descend_duration_s = grasp.number("descend_duration_s");
+    g.closure = grasp.number("closure");
+    g.close_s = grasp.number("close_s");
+    g.lift_height_m = grasp.number("lift_height_m");
+    g.lift_duration_s = grasp.number("lift_duration_s");
+    g.hold_s = grasp.number("hold_s");
+    g.place_force_N = grasp.number("place_force_N");
+    g.open_s = grasp.number("open_s");
   }
 }
 

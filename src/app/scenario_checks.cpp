@@ -70,6 +70,8 @@ void check_task_across(const io::ConfigReader& root, const Scenario& s) {
     at_key(root, "calibration.settle_max_s").fail("must be >= calibration.settle_hold_s");
   if (s.world.object == sim::ObjectKind::ruler && s.success.overhang_min_m && s.world.table.edge_x_ws_m >= 0.0)
     at_key(root, "world.table.edge_x_ws_m").fail("the ruler's edge must lie on the far side (< 0)");
+  if (s.task.grasp.enabled && s.world.softhand_path.empty())
+    at_key(root, "task.grasp.enabled").fail("a grasp needs the hand's fingers: world.hand.model softhand");
   const task::ContactTaskConfig& t = s.task;
   check(t.contact_detect_N < t.contact_force_N, "task.contact.detect_N", t.contact_detect_N,
         "< task.contact.force_N = " + num(t.contact_force_N) + " N");

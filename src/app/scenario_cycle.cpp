@@ -61,8 +61,52 @@ void ScenarioCycle::record(const CycleContext& cycle, const RobotCommand& sent, 
   for (int j = 0; j < kNumJoints; ++j)
     x.max_torque_ratio = std::max(x.max_torque_ratio, std::abs(sent.tau_add_Nm[j]) / model_.limits().torque_max_Nm[j]);
 
+  const bool holding_before = grasp_.hold_started;
+  track_grasp(truth);
+  if (grasp_.hold_started && !holding_before) hold_start_t_s_ = cycle.t_s;
+  if (on_hold_ && grasp_.hold_started && cycle.t_s - hold_start_t_s_ >= 1.0) {
+    on_hold_();
+    on_hold_ = nullptr;
+  }
   write_row(cycle.t_s, sent, step_us, truth, e_xyz);
   progress_.update(cycle.t_s);
+}
+
+void ScenarioCycle::track_grasp(const sim::GroundTruth& truth) {
+  using task::GraspStage;
+  // How far the object may fall below the palm while lifted before it counts as dropped.
+  constexpr double kDropHeight_m = 0.02;
+  GraspTrack& g = grasp_;
+  const task::TaskStatus& st = task_.status();
+  const Vector3 p_obj = truth.T_ws_object.translation();
+  g.last_z_m = p_obj.z();
+  const GraspStage stage = st.grasp_stage;
+  if (stage == GraspStage::none) return;
+  g.motor_effort_max_Nm = std::max(g.motor_effort_max_Nm, std::abs(measurement_.hand_motor_torque_Nm));
+  if (stage == GraspStage::close && !g.attempted) {
+    g.attempted = true;
+    g.rest_z_m = p_obj.z();
+  }
+  const Vector3 p_ee = st.x_ws.head<3>();
+  const bool lifted = stage == GraspStage::lift || stage == GraspStage::hold || stage == GraspStage::lower ||
+                      stage == GraspStage::place;
+  if (lifted && !g.lift_started) {
+    g.lift_started = true;
+    g.lift_start_drop_m = p_ee.z() - p_obj.z();
+  }
+  if (lifted) {
+    g.dropped = g.dropped || (p_ee.z() - p_obj.z()) - g.lift_start_drop_m >= kDropHeight_m;
+    if (stage == GraspStage::lift || stage == GraspStage::hold) g.lift_m = std::max(g.lift_m, p_obj.z() - g.rest_z_m);
+  }
+  if (stage == GraspStage::hold) {
+    const Vector3 p_obj_ee = model::zyz_to_rotation(st.x_ws.tail<3>()).transpose() * (p_obj - p_ee);
+    if (!g.hold_started) {
+      g.hold_started = true;
+      g.hold_start_p_ee_m = p_obj_ee;
+    }
+    g.hold_slip_m = std::max(g.hold_slip_m, (p_obj_ee - g.hold_start_p_ee_m).norm());
+    g.closure = measurement_.hand_closure;
+  }
 }
 
 void ScenarioCycle::write_row(double t_s, const RobotCommand& sent, double step_us, const sim::GroundTruth& truth,

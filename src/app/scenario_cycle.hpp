@@ -5,6 +5,7 @@
 // ground-truth safety figures, the log.csv row). Nothing here allocates per cycle.
 #include <array>
 #include <cstdint>
+#include <functional>
 #include <limits>
 #include <vector>
 
@@ -53,6 +54,23 @@ struct RunExtremes {
   }
 };
 
+/// The grasp after the drag (issue 12) cycle by cycle, from the ground truth (the object's pose) and the
+/// measurement (the palm from q, the hand's motor).
+struct GraspTrack {
+  bool attempted = false;  ///< the hand started closing
+  double rest_z_m = 0.0;   ///< the object's height then
+  double lift_m = 0.0;     ///< its highest rise above rest_z_m while lifted
+  bool lift_started = false;
+  double lift_start_drop_m = 0.0;  ///< the palm's height minus the object's when the lift began
+  bool dropped = false;            ///< the object fell 2 cm or more below the palm while lifted or held
+  bool hold_started = false;
+  Vector3 hold_start_p_ee_m = Vector3::Zero();  ///< the object in the palm frame when the hold began
+  double hold_slip_m = 0.0;
+  double closure = 0.0;  ///< the hand's measured closure in the last cycle of the hold
+  double motor_effort_max_Nm = 0.0;
+  double last_z_m = 0.0;  ///< the object's height in the last cycle
+};
+
 class ScenarioCycle final : public CycleHandler {
  public:
   /// max_cycles: the records are reserved for that many cycles (more would allocate).
@@ -65,8 +83,12 @@ class ScenarioCycle final : public CycleHandler {
 
   const std::vector<CycleRecord>& records() const { return records_; }
   const RunExtremes& extremes() const { return extremes_; }
+  const GraspTrack& grasp() const { return grasp_; }
+  /// Called once, 1 s into the grasp's hold (the snapshot of the hand holding the object; not a per-cycle path).
+  void on_hold(std::function<void()> callback) { on_hold_ = std::move(callback); }
 
  private:
+  void track_grasp(const sim::GroundTruth& truth);
   void write_row(double t_s, const RobotCommand& sent, double step_us, const sim::GroundTruth& truth,
                  const Vector3& e_xyz);
 
@@ -79,6 +101,9 @@ class ScenarioCycle final : public CycleHandler {
   RobotMeasurement measurement_;  ///< this cycle's, filtered
   std::vector<CycleRecord> records_;
   RunExtremes extremes_;
+  GraspTrack grasp_;
+  std::function<void()> on_hold_;
+  double hold_start_t_s_ = 0.0;
 };
 
 }  // namespace hfpc::app

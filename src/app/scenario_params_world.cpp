@@ -59,6 +59,11 @@ std::vector<io::ParamSpec> world_params() {
        .unit = "kg",
        .doc = "pad mass, taken out of the hand's"},
       {.path = "world.hand.friction", .lo = 0.0, .hi = 3.0, .doc = "palm rubber friction"},
+      {.path = "world.hand.model",
+       .type = T::choice,
+       .doc = "softhand: the Pisa/IIT SoftHand's 19 finger joints and its motor at the palm (models/softhand.xml); "
+              "block: the rigid hand without fingers",
+       .choices = "softhand|block"},
       {.path = "world.object.type",
        .type = T::choice,
        .doc = "the object on the table",

@@ -26,6 +26,36 @@ enum DragStage { drag_ramp = 0, drag_settle = 1, drag_move = 2, drag_hold = 3 };
 
 }  // namespace
 
+constexpr std::array<EnumName<GraspStage>, 10> kGraspStageNames{{{GraspStage::none, "none"},
+                                                                 {GraspStage::liftoff, "liftoff"},
+                                                                 {GraspStage::move, "move"},
+                                                                 {GraspStage::descend, "descend"},
+                                                                 {GraspStage::close, "close"},
+                                                                 {GraspStage::lift, "lift"},
+                                                                 {GraspStage::hold, "hold"},
+                                                                 {GraspStage::lower, "lower"},
+                                                                 {GraspStage::place, "place"},
+                                                                 {GraspStage::open, "open"}}};
+
+const char* to_string(GraspStage stage) { return enum_name(kGraspStageNames, stage); }
+
+void GraspConfig::validate() const {
+  constexpr Require grasp_require{"task::GraspConfig"};
+  grasp_require(palm_point_ws_m.allFinite(), "palm_point_ws_m", "finite");
+  grasp_require(std::isfinite(heading_rad), "heading_rad", "finite");
+  grasp_require(positive(clearance_m) && clearance_m <= 0.3, "clearance_m", "in (0, 0.3] m");
+  grasp_require(positive(liftoff_duration_s), "liftoff_duration_s", "> 0 s");
+  grasp_require(positive(move_duration_s), "move_duration_s", "> 0 s");
+  grasp_require(positive(descend_duration_s), "descend_duration_s", "> 0 s");
+  grasp_require(closure > 0.0 && closure <= 1.0, "closure", "in (0, 1]");
+  grasp_require(positive(close_s), "close_s", "> 0 s");
+  grasp_require(positive(lift_height_m) && lift_height_m <= 0.3, "lift_height_m", "in (0, 0.3] m");
+  grasp_require(positive(lift_duration_s), "lift_duration_s", "> 0 s");
+  grasp_require(non_negative(hold_s), "hold_s", ">= 0 s");
+  grasp_require(positive(place_force_N) && place_force_N <= 10.0, "place_force_N", "in (0, 10] N");
+  grasp_require(positive(open_s), "open_s", "> 0 s");
+}
+
 constexpr std::array<EnumName<ControlMode>, 3> kControlModeNames{
     {{ControlMode::hybrid, "hybrid"}, {ControlMode::report, "report"}, {ControlMode::position, "position"}}};
 
@@ -86,6 +116,8 @@ void ContactTaskConfig::validate() const {
   require(positive(retreat_height_m) && retreat_height_m <= 0.5, "retreat_height_m", "in (0, 0.5] m");
   require(positive(retreat_duration_s), "retreat_duration_s", "> 0 s");
   require(non_negative(safe_stop_hold_s), "safe_stop_hold_s", ">= 0 s");
+  require(!grasp.enabled || kind == TaskKind::drag, "grasp.enabled", "false for a press task (a grasp follows a drag)");
+  if (grasp.enabled) grasp.validate();
   require(positive(baseline_hand_stiffness_N_m), "baseline_hand_stiffness_N_m", "> 0 N/m");
   require(positive(baseline_press_duration_s), "baseline_press_duration_s", "> 0 s");
   require(non_negative(report_force_gain), "report_force_gain", ">= 0 (1/kg)");
@@ -155,6 +187,7 @@ control::Outcome ContactTask::start(double t_s, const RobotMeasurement& measurem
   last_t_s_ = t_s;
   finished_ = false;
   safe_stop_reason_ = nullptr;
+  grasp_stage_ = GraspStage::none;
   rates_.reset(measurement.q_msr_rad);
   rates_started_ = true;
   fill_status(measurement);
@@ -299,6 +332,88 @@ void ContactTask::begin_retreat(double t_s) {
   }
 }
 
+void ContactTask::grasp_stage(double t_s, GraspStage stage, const Vector6& goal_ws, double duration_s) {
+  grasp_stage_ = stage;
+  grasp_stage_duration_s_ = duration_s;
+  stage_start_s_ = t_s;
+  hybrid_.set_pose_target(t_s, goal_ws, duration_s);
+}
+
+void ContactTask::begin_grasp(double t_s) {
+  enter(t_s, Phase::grasp, "contact force released");
+  current_force_ref_N_ = std::numeric_limits<double>::quiet_NaN();
+  // Position control of every DoF from here (bumpless from the present reference).
+  hybrid_.set_force_integral(false);
+  hybrid_.set_force_selection(kNoForce);
+  const GraspConfig& g = config_.grasp;
+  grasp_pose_ws_ << g.palm_point_ws_m, g.heading_rad, std::numbers::pi / 2.0, 0.0;
+  Vector6 up = hybrid_.status().x_ws;
+  up(2) += g.clearance_m;
+  grasp_stage(t_s, GraspStage::liftoff, up, g.liftoff_duration_s);
+}
+
+void ContactTask::begin_place(double t_s) {
+  grasp_stage_ = GraspStage::place;
+  grasp_stage_duration_s_ = config_.contact_timeout_s;
+  stage_start_s_ = t_s;
+  contact_cycles_ = 0;
+  // As at the first contact (begin_contact): hold x, y and the attitude, drive z by the force law.
+  hybrid_.set_pose_target(t_s, hybrid_.status().x_ref_ws, 0.1);
+  hybrid_.set_force_selection(kForceZ);
+  hybrid_.set_pressing_force(t_s, config_.grasp.place_force_N, config_.contact_force_ramp_s);
+  hybrid_.set_force_integral(true);
+  hybrid_.set_force_integral_limit(config_.contact_integral_limit_m_s2);
+  current_force_ref_N_ = config_.grasp.place_force_N;
+}
+
+void ContactTask::update_place(double t_s, double pressing_N) {
+  contact_cycles_ = pressing_N >= config_.contact_detect_N ? contact_cycles_ + 1 : 0;
+  if (contact_cycles_ >= config_.contact_detect_cycles) {
+    grasp_stage_ = GraspStage::open;
+    grasp_stage_duration_s_ = config_.grasp.open_s;
+    stage_start_s_ = t_s;
+  } else if (t_s - stage_start_s_ >= config_.contact_timeout_s) {
+    request_safe_stop(t_s, "no contact while putting the object back");
+  }
+}
+
+void ContactTask::update_grasp(double t_s) {
+  const GraspConfig& g = config_.grasp;
+  if (grasp_stage_ == GraspStage::place) return;
+  if (t_s - stage_start_s_ < grasp_stage_duration_s_) return;
+  Vector6 above = grasp_pose_ws_;
+  above(2) += g.clearance_m;
+  Vector6 lifted = grasp_pose_ws_;
+  lifted(2) += g.lift_height_m;
+  switch (grasp_stage_) {
+    case GraspStage::liftoff:
+      grasp_stage(t_s, GraspStage::move, above, g.move_duration_s);
+      break;
+    case GraspStage::move:
+      grasp_stage(t_s, GraspStage::descend, grasp_pose_ws_, g.descend_duration_s);
+      break;
+    case GraspStage::descend:
+      grasp_stage(t_s, GraspStage::close, grasp_pose_ws_, g.close_s);
+      break;
+    case GraspStage::close:
+      grasp_stage(t_s, GraspStage::lift, lifted, g.lift_duration_s);
+      break;
+    case GraspStage::lift:
+      grasp_stage(t_s, GraspStage::hold, lifted, g.hold_s);
+      break;
+    case GraspStage::hold:
+      grasp_stage(t_s, GraspStage::lower, above, g.lift_duration_s);
+      break;
+    case GraspStage::lower:
+      begin_place(t_s);
+      break;
+    default:
+      grasp_stage_ = GraspStage::none;
+      begin_retreat(t_s);
+      break;
+  }
+}
+
 void ContactTask::request_safe_stop(double t_s, const char* reason) {
   if (safe_stopped() || finished_ || phase_ == Phase::done) return;
   safe_stop_reason_ = reason;
@@ -344,6 +459,8 @@ void ContactTask::fill_status(const RobotMeasurement& measurement) {
                                      : current_force_ref_N_;
   status_.qd_estimate_rad_s = rates_.velocity();
   status_.in_window = segment_open_;
+  status_.grasp_stage = phase_ == Phase::grasp ? grasp_stage_ : GraspStage::none;
+  status_.hand_closure_cmd = command_.hand_closure;
 }
 
 const RobotCommand& ContactTask::update(double t_s, double dt_s, const RobotMeasurement& measurement) {
@@ -391,7 +508,16 @@ const RobotCommand& ContactTask::update(double t_s, double dt_s, const RobotMeas
       update_task(t_s);
       break;
     case Phase::release:
-      if (in_phase >= config_.release_ramp_s) begin_retreat(t_s);
+      if (in_phase >= config_.release_ramp_s) {
+        if (config_.grasp.enabled && !safe_stopped())
+          begin_grasp(t_s);
+        else
+          begin_retreat(t_s);
+      }
+      break;
+    case Phase::grasp:
+      if (grasp_stage_ == GraspStage::place) update_place(t_s, pressing_N);
+      update_grasp(t_s);
       break;
     case Phase::retreat:
       if (in_phase >= config_.retreat_duration_s) {
@@ -419,6 +545,8 @@ const RobotCommand& ContactTask::update(double t_s, double dt_s, const RobotMeas
           ? hybrid_.update(t_s, dt_s, measurement, compensator_->contact_wrench_s(), &contact_wrench_unfiltered_s_)
           : approach_.update(t_s, dt_s, measurement);
   command_ = command;
+  const bool holding = phase_ == Phase::grasp && grasp_stage_ >= GraspStage::close && grasp_stage_ <= GraspStage::place;
+  command_.hand_closure = holding ? config_.grasp.closure : 0.0;
   fill_status(measurement);
   return command_;
 }

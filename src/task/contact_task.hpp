@@ -41,6 +41,34 @@ struct ForceSetpoint {
   double hold_s = 2.0;   ///< hold after the ramp
 };
 
+/// The grasp after a drag (report section 6.4, figure 13): with the force released, lift the palm off, move it
+/// under position control over the part that sticks out past the edge, close the hand, lift, hold, put the object
+/// back and open. The hand's motor is commanded through RobotCommand::hand_closure.
+struct GraspConfig {
+  bool enabled = false;
+  /// Where E goes for the grasp, in {ws}: over the overhang, z the height of the palm surface there.
+  Vector3 palm_point_ws_m = Vector3(-0.30, -0.033, 0.004);
+  double heading_rad = 1.5707963267948966;  ///< ZYZ psi of the palm-down attitude at the grasp
+  double clearance_m = 0.04;                ///< lift-off height after the release, and above the grasp point
+  double liftoff_duration_s = 1.0;
+  double move_duration_s = 3.0;     ///< to above the grasp point, turning to heading_rad
+  double descend_duration_s = 1.5;  ///< down to the grasp point
+  double closure = 1.0;             ///< motor reference while holding (0 open .. 1 closed)
+  double close_s = 2.0;             ///< closing (the hand's rate limit: about 1 s) and settling
+  double lift_height_m = 0.10;
+  double lift_duration_s = 2.0;
+  double hold_s = 3.0;
+  /// Putting the object back: down to clearance_m above the grasp point, then under force control (z) at this
+  /// force until the compensated force shows the table (task.contact detection), within contact_timeout_s.
+  double place_force_N = 1.0;
+  double open_s = 1.5;  ///< opening on the table, still pressing place_force_N, before the retreat
+  void validate() const;
+};
+
+/// Stages of Phase::grasp, in order (TaskStatus::grasp_stage).
+enum class GraspStage : std::uint8_t { none, liftoff, move, descend, close, lift, hold, lower, place, open };
+const char* to_string(GraspStage stage);
+
 struct ContactTaskConfig {
   TaskKind kind = TaskKind::drag;
   ControlMode mode = ControlMode::hybrid;
@@ -77,6 +105,7 @@ struct ContactTaskConfig {
   double retreat_height_m = 0.08;
   double retreat_duration_s = 1.5;
   double safe_stop_hold_s = 0.3;  ///< hold (position control, damping) before the safe-stop retreat
+  GraspConfig grasp{};            ///< drag only
 
   double baseline_hand_stiffness_N_m = 1500.0;  ///< position mode: stiffness the controller believes
   double baseline_press_duration_s = 2.0;       ///< position mode: quintic from hover to the pressing depth
@@ -124,6 +153,8 @@ struct TaskStatus {
   double surface_height_error_m = 0.0;
   bool torque_saturated = false;
   control::ControlReason control_reason = control::ControlReason::ok;
+  GraspStage grasp_stage = GraspStage::none;
+  double hand_closure_cmd = 0.0;  ///< what the task sends to the hand's motor
 };
 
 class ContactTask {
@@ -162,6 +193,13 @@ class ContactTask {
   void update_task(double t_s);
   void begin_release(double t_s);
   void begin_retreat(double t_s);
+  void begin_grasp(double t_s);
+  void update_grasp(double t_s);
+  /// The next grasp stage from now, with its pose target (position control of every DoF) over duration_s.
+  void grasp_stage(double t_s, GraspStage stage, const Vector6& goal_ws, double duration_s);
+  /// Stage place: force control of z at place_force_N, the rest held; then open once the table is felt.
+  void begin_place(double t_s);
+  void update_place(double t_s, double pressing_N);
   /// Re-plan to pressing `force_N` over ramp_s: the force reference (hybrid) or the pressing depth (position).
   void press(double t_s, double force_N, double ramp_s);
   void start_setpoint(double t_s, std::size_t index);
@@ -190,6 +228,9 @@ class ContactTask {
   RobotMeasurement last_measurement_;
   double stage_start_s_ = 0.0;
   int stage_ = 0;
+  GraspStage grasp_stage_ = GraspStage::none;
+  double grasp_stage_duration_s_ = 0.0;
+  Vector6 grasp_pose_ws_ = Vector6::Zero();  ///< E at the grasp point
   std::size_t setpoint_index_ = 0;
   int contact_cycles_ = 0;
   bool rates_started_ = false;

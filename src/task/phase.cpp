@@ -6,10 +6,11 @@
 namespace hfpc::task {
 
 namespace {
-constexpr std::array<EnumName<Phase>, 7> kPhaseNames{{{Phase::approach, "approach"},
+constexpr std::array<EnumName<Phase>, 8> kPhaseNames{{{Phase::approach, "approach"},
                                                       {Phase::contact, "contact"},
                                                       {Phase::task, "task"},
                                                       {Phase::release, "release"},
+                                                      {Phase::grasp, "grasp"},
                                                       {Phase::retreat, "retreat"},
                                                       {Phase::done, "done"},
                                                       {Phase::safe_stop, "safe_stop"}}};

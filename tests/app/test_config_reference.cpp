@@ -94,6 +94,18 @@ TEST(ConfigReference, IntegerKeysComeFromTheDeclaration) {
   EXPECT_FALSE(scenario_param_is_integer("no.such.key"));
 }
 
+// Issue 12: the grasp's keys exist for drags only, and a grasp needs the hand's fingers; both errors name the key.
+TEST(ConfigReference, GraspNeedsADragAndTheSoftHand) {
+  const std::string press = load_error(kSource + "/scenarios/press_button.yaml", {"task.grasp.enabled=true"});
+  EXPECT_NE(press.find("task.grasp.enabled"), std::string::npos) << press;
+  const std::string block = load_error(kRuler, {"world.hand.model=block"});
+  EXPECT_NE(block.find("task.grasp.enabled"), std::string::npos) << block;
+  EXPECT_NE(block.find("world.hand.model softhand"), std::string::npos) << block;
+  const std::string closure = load_error(kRuler, {"task.grasp.closure=0"});
+  EXPECT_NE(closure.find("--set task.grasp.closure: 0 is out of range"), std::string::npos) << closure;
+  EXPECT_EQ(load_error(kRuler, {"world.hand.model=block", "task.grasp.enabled=false"}), "no error");
+}
+
 // Issue 14's three disagreements: one bound each, one message naming the --set argument, the bound and the unit.
 TEST(ConfigReference, OneBoundAndOneMessagePerKey) {
   for (const char* mass : {"0.5", "0.2", "0.1"}) {

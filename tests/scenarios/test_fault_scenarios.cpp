@@ -35,6 +35,7 @@ RunSummary run_ruler(const std::string& name, std::vector<std::string> overrides
   // realistic plant's friction (whose +-1 N in this drag is reported in the README and tested in
   // test_scenarios.cpp).
   overrides.push_back("world.plant.profile=ideal");
+  overrides.push_back("task.grasp.enabled=false");  // the faults act on the drag; the grasp has its own test
   RunOptions options;
   options.scenario_file = std::string(HFPC_SOURCE_DIR) + "/scenarios/drag_ruler.yaml";
   options.out_dir = std::filesystem::temp_directory_path() / ("hfpc_fault_" + name);

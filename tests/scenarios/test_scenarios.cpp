@@ -31,8 +31,12 @@ std::filesystem::path fresh_dir(const std::string& name) {
   return dir;
 }
 
-RunSummary run(const std::string& scenario, const std::vector<std::string>& overrides = {},
+RunSummary run(const std::string& scenario, std::vector<std::string> overrides = {},
                task::ControlMode mode = task::ControlMode::hybrid) {
+  // The drag tests measure the drag: the grasp after it (17 s of robot time) has its own tests below.
+  bool grasp_set = false;
+  for (const std::string& o : overrides) grasp_set = grasp_set || o.rfind("task.grasp.", 0) == 0;
+  if (scenario == "drag_ruler" && !grasp_set) overrides.emplace_back("task.grasp.enabled=false");
   RunOptions options;
   options.scenario_file = std::string(HFPC_SOURCE_DIR) + "/scenarios/" + scenario + ".yaml";
   std::string tag;
@@ -224,6 +228,37 @@ int run_binary(const std::string& args) {
   return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
 
+// Issue 12: after the drag the SoftHand closes on the part that sticks out, lifts it 10 cm, holds it 3 s and puts
+// it back; success is lifted >= 8 cm, < 1 cm of slip in the hold, put back without a drop (run_scenario.cpp).
+TEST(RealisticPlant, DragRulerThenGraspLiftsHoldsAndPutsItBack) {
+  const RunSummary s = run("drag_ruler", {"task.grasp.enabled=true"});
+  expect_safe_completion(s, 0.4);
+  ASSERT_TRUE(s.grasp.has_value());
+  EXPECT_TRUE(s.grasp->attempted);
+  EXPECT_TRUE(s.grasp->success) << s.grasp->reason.value_or("");
+  EXPECT_GE(s.grasp->lift_m, kGraspLiftMin_m);
+  EXPECT_LT(s.grasp->hold_slip_m, kGraspSlipMax_m);
+  EXPECT_GT(s.grasp->motor_effort_max, 0.0);
+  bool grasp_phase = false;
+  for (const PhaseEventSummary& e : s.phases) grasp_phase = grasp_phase || e.to == "grasp";
+  EXPECT_TRUE(grasp_phase);
+}
+
+// The card (issue 12's motivating case): the drag works, the grasp does not yet (README); what is asserted is the
+// drag, and that a failed grasp says why.
+TEST(RealisticPlant, DragCardSticksOutAndAFailedGraspSaysWhy) {
+  const RunSummary s = run("drag_card");
+  ASSERT_TRUE(s.object.overhang_m.has_value());
+  EXPECT_GE(*s.object.overhang_m, 0.03);
+  EXPECT_GE(s.force.error_min_N, -0.4);
+  EXPECT_LE(s.force.error_max_N, 0.4);
+  EXPECT_FALSE(s.safety.unsafe);
+  ASSERT_TRUE(s.grasp.has_value());
+  EXPECT_TRUE(s.grasp->attempted);
+  EXPECT_EQ(s.success, s.grasp->success);
+  EXPECT_EQ(s.grasp->reason.has_value(), !s.grasp->success);
+}
+
 TEST(ScenarioInput, BadInputExitsWith2AndWritesNothing) {
   const std::filesystem::path out = fresh_dir("bad_input");
   const std::string scenario = std::string(HFPC_SOURCE_DIR) + "/scenarios/drag_ruler.yaml";
@@ -242,6 +277,12 @@ TEST(ScenarioInput, BadInputExitsWith2AndWritesNothing) {
   EXPECT_EQ(run_binary("run " + scenario + " --set world.sensor.sample_rate_Hz=5000" + common), 2);
   const std::string press = std::string(HFPC_SOURCE_DIR) + "/scenarios/press_button.yaml";
   EXPECT_EQ(run_binary("run " + press + " --set task.contact_point_ws_m=[-1.0,1.0,1.0]" + common), 2);
+  // The hand (issue 12): a grasp on the press scenario, without fingers, or out of range.
+  EXPECT_EQ(run_binary("run " + press + " --set task.grasp.enabled=true" + common), 2);
+  EXPECT_EQ(run_binary("run " + scenario + " --set world.hand.model=block" + common), 2);
+  EXPECT_EQ(run_binary("run " + scenario + " --set world.hand.model=glove" + common), 2);
+  EXPECT_EQ(run_binary("run " + scenario + " --set task.grasp.closure=1.5" + common), 2);
+  EXPECT_EQ(run_binary("run " + scenario + " --set task.grasp.lift_height_m=0" + common), 2);
   EXPECT_FALSE(std::filesystem::exists(out)) << "a rejected run wrote " << out.string();
 }
 

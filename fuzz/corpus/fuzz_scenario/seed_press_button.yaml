@@ -50,6 +50,7 @@ world:
     pad_damping_N_s_m: 6.0        # pad damping (N s/m)
     pad_mass_kg: 0.002            # pad mass, part of the hand's (kg): a thin rubber layer
     friction: 1.0                 # palm rubber friction
+    model: softhand               # softhand: the Pisa/IIT SoftHand's fingers and motor (models/softhand.xml) | block: no fingers
   object:
     type: button                  # none | button | banana | ruler
     x_ws_m: 0.0                   # button axis, x in {ws} (m); base 4 cm, head 1.5 cm high
