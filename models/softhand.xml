@@ -22,8 +22,9 @@
         (the file's grams; it multiplies them by its own gr_to_Kg = 0.01 to make Gazebo stable, not used here),
         the phalanx width 14 mm (MeshLab bounding box) as the capsule diameter, the fingertip's 32.3 mm length
         of which 0.030 m past its joint (0.013 m rolling offset plus the tip: an estimate);
-    - hfpc's own choices, not in that description: the roots 0.014 m behind the palm surface (7 mm clear of the
-      pad's face, so the open fingers stay off the table while the pad presses), the fingers along the hand's
+    - hfpc's own choices, not in that description: the roots 0.022 m behind the palm surface (15 mm clear of the
+      pad's face, so the open fingers stay off the table while the pad presses, down to a 300 N/m pad at 3-5 N),
+      the fingers along the hand's
       axis z_ee and the thumb along +y_ee when open, the motor's tendon torque limit 3 Nm (twice the 1.57 Nm
       that closes a free hand), the 1 s closing time of the SoftHand's datasheet class, the servo gains, the
       joint damping and the armature (reflected motor inertia) that keep the fingers stable at a 0.5 ms step,
@@ -33,7 +34,7 @@
   <motor actuator_reduction="4.5" tendon_torque_limit_Nm="3.0" servo_gain_Nm_per_rad="50.0"
          servo_damping_Nms_per_rad="0.05" closing_time_s="1.0"/>
   <dynamics damping_Nms_per_rad="0.05" armature_kgm2="0.001" friction="1.0" radius_m="0.007"/>
-  <finger name="thumb" root_ee_m="-0.014 0.0296 0.0046" direction_ee="0 1 0" flexion_axis_ee="0 0 -1">
+  <finger name="thumb" root_ee_m="-0.022 0.0296 0.0046" direction_ee="0 1 0" flexion_axis_ee="0 0 -1">
     <joint name="abd" kind="abduction" reduction="1.3" stiffness_Nm_per_rad="1.0" lower_rad="0.0" upper_rad="1.5708"
            length_m="0.0225" mass_kg="0.009"/>
     <joint name="inner" kind="flexion" reduction="1.0" stiffness_Nm_per_rad="1.0" lower_rad="0.0" upper_rad="1.5708"
@@ -41,7 +42,7 @@
     <joint name="outer" kind="flexion" reduction="1.0" stiffness_Nm_per_rad="1.0" lower_rad="0.0" upper_rad="1.5708"
            length_m="0.030" mass_kg="0.010"/>
   </finger>
-  <finger name="index" root_ee_m="-0.014 0.0195 0.043" direction_ee="0 0 1" flexion_axis_ee="0 1 0">
+  <finger name="index" root_ee_m="-0.022 0.0195 0.043" direction_ee="0 0 1" flexion_axis_ee="0 1 0">
     <joint name="abd" kind="abduction" reduction="-0.2" stiffness_Nm_per_rad="1.0" lower_rad="-0.5236"
            upper_rad="0.5236" length_m="0.009" mass_kg="0.009"/>
     <joint name="inner" kind="flexion" reduction="1.0" stiffness_Nm_per_rad="1.0" lower_rad="0.0" upper_rad="1.5708"
@@ -51,7 +52,7 @@
     <joint name="outer" kind="flexion" reduction="1.0" stiffness_Nm_per_rad="1.0" lower_rad="0.0" upper_rad="1.5708"
            length_m="0.030" mass_kg="0.010"/>
   </finger>
-  <finger name="middle" root_ee_m="-0.014 0.0 0.050" direction_ee="0 0 1" flexion_axis_ee="0 1 0">
+  <finger name="middle" root_ee_m="-0.022 0.0 0.050" direction_ee="0 0 1" flexion_axis_ee="0 1 0">
     <joint name="abd" kind="abduction" reduction="0.001" stiffness_Nm_per_rad="1.0" lower_rad="-0.5236"
            upper_rad="0.5236" length_m="0.009" mass_kg="0.009"/>
     <joint name="inner" kind="flexion" reduction="1.0" stiffness_Nm_per_rad="1.0" lower_rad="0.0" upper_rad="1.5708"
@@ -61,7 +62,7 @@
     <joint name="outer" kind="flexion" reduction="1.0" stiffness_Nm_per_rad="1.0" lower_rad="0.0" upper_rad="1.5708"
            length_m="0.030" mass_kg="0.010"/>
   </finger>
-  <finger name="ring" root_ee_m="-0.014 -0.0195 0.043" direction_ee="0 0 1" flexion_axis_ee="0 1 0">
+  <finger name="ring" root_ee_m="-0.022 -0.0195 0.043" direction_ee="0 0 1" flexion_axis_ee="0 1 0">
     <joint name="abd" kind="abduction" reduction="0.2" stiffness_Nm_per_rad="1.0" lower_rad="-0.5236"
            upper_rad="0.5236" length_m="0.009" mass_kg="0.009"/>
     <joint name="inner" kind="flexion" reduction="1.0" stiffness_Nm_per_rad="1.0" lower_rad="0.0" upper_rad="1.5708"
@@ -71,7 +72,7 @@
     <joint name="outer" kind="flexion" reduction="1.0" stiffness_Nm_per_rad="1.0" lower_rad="0.0" upper_rad="1.5708"
            length_m="0.030" mass_kg="0.010"/>
   </finger>
-  <finger name="little" root_ee_m="-0.014 -0.039 0.033" direction_ee="0 0 1" flexion_axis_ee="0 1 0">
+  <finger name="little" root_ee_m="-0.022 -0.039 0.033" direction_ee="0 0 1" flexion_axis_ee="0 1 0">
     <joint name="abd" kind="abduction" reduction="0.4" stiffness_Nm_per_rad="1.0" lower_rad="-0.5236"
            upper_rad="0.5236" length_m="0.009" mass_kg="0.009"/>
     <joint name="inner" kind="flexion" reduction="1.0" stiffness_Nm_per_rad="1.0" lower_rad="0.0" upper_rad="1.5708"

@@ -223,7 +223,7 @@ void read_motion(const Section& t, task::ContactTaskConfig& task) {
     g.lift_height_m = grasp.number("lift_height_m");
     g.lift_duration_s = grasp.number("lift_duration_s");
     g.hold_s = grasp.number("hold_s");
-    g.place_force_N = grasp.number("place_force_N");
+    g.place_speed_m_s = grasp.number("place_speed_m_s");
     g.open_s = grasp.number("open_s");
   }
 }

@@ -146,12 +146,12 @@ std::vector<io::ParamSpec> task_params() {
        .doc = "lift, and the same to put it back",
        .when = kDrag},
       {.path = "task.grasp.hold_s", .lo = 0.0, .hi = 30.0, .unit = "s", .doc = "hold lifted", .when = kDrag},
-      {.path = "task.grasp.place_force_N",
-       .lo = 0.1,
-       .hi = 10.0,
-       .unit = "N",
-       .doc = "putting it back: down under force control at this force until the table is felt "
-              "(task.contact.detect_N, within task.contact.timeout_s)",
+      {.path = "task.grasp.place_speed_m_s",
+       .lo = 0.001,
+       .hi = 0.1,
+       .unit = "m/s",
+       .doc = "putting it back: from 1.5 cm above the grasp point down at this mean speed until the table is felt "
+              "(task.contact.detect_N), at most 3 cm below it",
        .when = kDrag},
       {.path = "task.grasp.open_s",
        .lo = 0.1,

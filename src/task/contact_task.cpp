@@ -52,7 +52,7 @@ void GraspConfig::validate() const {
   grasp_require(positive(lift_height_m) && lift_height_m <= 0.3, "lift_height_m", "in (0, 0.3] m");
   grasp_require(positive(lift_duration_s), "lift_duration_s", "> 0 s");
   grasp_require(non_negative(hold_s), "hold_s", ">= 0 s");
-  grasp_require(positive(place_force_N) && place_force_N <= 10.0, "place_force_N", "in (0, 10] N");
+  grasp_require(positive(place_speed_m_s) && place_speed_m_s <= 0.1, "place_speed_m_s", "in (0, 0.1] m/s");
   grasp_require(positive(open_s), "open_s", "> 0 s");
 }
 
@@ -353,27 +353,26 @@ void ContactTask::begin_grasp(double t_s) {
 }
 
 void ContactTask::begin_place(double t_s) {
-  grasp_stage_ = GraspStage::place;
-  grasp_stage_duration_s_ = config_.contact_timeout_s;
-  stage_start_s_ = t_s;
+  const GraspConfig& g = config_.grasp;
+  // A guarded move: position control of every DoF, slowly down past the grasp height, stopped at the first touch.
+  Vector6 goal = hybrid_.status().x_ref_ws;
+  goal(2) = grasp_pose_ws_(2) - GraspConfig::kPlaceOvertravel_m;
+  const double duration_s = (hybrid_.status().x_ref_ws(2) - goal(2)) / g.place_speed_m_s;
+  grasp_stage(t_s, GraspStage::place, goal, duration_s);
   contact_cycles_ = 0;
-  // As at the first contact (begin_contact): hold x, y and the attitude, drive z by the force law.
-  hybrid_.set_pose_target(t_s, hybrid_.status().x_ref_ws, 0.1);
-  hybrid_.set_force_selection(kForceZ);
-  hybrid_.set_pressing_force(t_s, config_.grasp.place_force_N, config_.contact_force_ramp_s);
-  hybrid_.set_force_integral(true);
-  hybrid_.set_force_integral_limit(config_.contact_integral_limit_m_s2);
-  current_force_ref_N_ = config_.grasp.place_force_N;
 }
 
 void ContactTask::update_place(double t_s, double pressing_N) {
   contact_cycles_ = pressing_N >= config_.contact_detect_N ? contact_cycles_ + 1 : 0;
   if (contact_cycles_ >= config_.contact_detect_cycles) {
-    grasp_stage_ = GraspStage::open;
-    grasp_stage_duration_s_ = config_.grasp.open_s;
-    stage_start_s_ = t_s;
-  } else if (t_s - stage_start_s_ >= config_.contact_timeout_s) {
-    request_safe_stop(t_s, "no contact while putting the object back");
+    // Open under force control of z at the release force: as the grip lets go, the squeezed pad pushes the object
+    // onto the table, and the hand gives way instead of pressing the pad's spring force into it.
+    grasp_stage(t_s, GraspStage::open, hybrid_.status().x_ref_ws, config_.grasp.open_s);
+    hybrid_.set_force_selection(kForceZ);
+    hybrid_.set_pressing_force(t_s, config_.release_force_N, config_.contact_force_ramp_s);
+    current_force_ref_N_ = config_.release_force_N;
+  } else if (t_s - stage_start_s_ >= grasp_stage_duration_s_) {
+    request_safe_stop(t_s, "no table felt while putting the object back");
   }
 }
 
@@ -401,9 +400,12 @@ void ContactTask::update_grasp(double t_s) {
     case GraspStage::lift:
       grasp_stage(t_s, GraspStage::hold, lifted, g.hold_s);
       break;
-    case GraspStage::hold:
-      grasp_stage(t_s, GraspStage::lower, above, g.lift_duration_s);
+    case GraspStage::hold: {
+      Vector6 low = grasp_pose_ws_;
+      low(2) += GraspConfig::kPlaceStartHeight_m;
+      grasp_stage(t_s, GraspStage::lower, low, g.lift_duration_s);
       break;
+    }
     case GraspStage::lower:
       begin_place(t_s);
       break;

@@ -58,10 +58,13 @@ struct GraspConfig {
   double lift_height_m = 0.10;
   double lift_duration_s = 2.0;
   double hold_s = 3.0;
-  /// Putting the object back: down to clearance_m above the grasp point, then under force control (z) at this
-  /// force until the compensated force shows the table (task.contact detection), within contact_timeout_s.
-  double place_force_N = 1.0;
-  double open_s = 1.5;  ///< opening on the table, still pressing place_force_N, before the retreat
+  /// Putting the object back: down under position control to kPlaceStartHeight_m above the grasp point, then a
+  /// guarded move down at this mean speed until the compensated force shows the table (task.contact.detect_N for
+  /// task.contact detection's cycles), at most kPlaceOvertravel_m below the grasp point.
+  double place_speed_m_s = 0.01;
+  static constexpr double kPlaceStartHeight_m = 0.015;
+  static constexpr double kPlaceOvertravel_m = 0.03;
+  double open_s = 1.5;  ///< opening on the table, the palm held where it felt the table, before the retreat
   void validate() const;
 };
 
@@ -197,7 +200,7 @@ class ContactTask {
   void update_grasp(double t_s);
   /// The next grasp stage from now, with its pose target (position control of every DoF) over duration_s.
   void grasp_stage(double t_s, GraspStage stage, const Vector6& goal_ws, double duration_s);
-  /// Stage place: force control of z at place_force_N, the rest held; then open once the table is felt.
+  /// Stage place: the guarded move down; then open once the table is felt.
   void begin_place(double t_s);
   void update_place(double t_s, double pressing_N);
   /// Re-plan to pressing `force_N` over ramp_s: the force reference (hybrid) or the pressing depth (position).

@@ -72,6 +72,7 @@ TEST(RunSummary, RoundTripsThroughJsonAndKeepsTheLayout) {
                           "force",
                           "tracking",
                           "object",
+                          "grasp",
                           "control_step_us",
                           "calibration",
                           "safety",
@@ -80,8 +81,9 @@ TEST(RunSummary, RoundTripsThroughJsonAndKeepsTheLayout) {
                           "table_height_offset_m",
                           "phases"})
     EXPECT_TRUE(j.contains(key)) << key;
-  EXPECT_EQ(j.size(), 20u);
+  EXPECT_EQ(j.size(), 21u);
   EXPECT_TRUE(j["abort_reason"].is_null());
+  EXPECT_TRUE(j["grasp"].is_null());  // no grasp in this run
   EXPECT_TRUE(j["force"]["segments"][0]["true_error_rms_N"].is_null());
   EXPECT_EQ(j["safety"].size(), 15u);
   EXPECT_TRUE(j["safety"]["supervisor_fault"].is_null());
@@ -92,6 +94,22 @@ TEST(RunSummary, RoundTripsThroughJsonAndKeepsTheLayout) {
   EXPECT_EQ(back.safety.closest_link, "link_5");
   EXPECT_DOUBLE_EQ(*back.object.overhang_m, 0.078);
   EXPECT_TRUE(std::isnan(back.force.segments.at(0).true_error_rms_N));
+}
+
+TEST(RunSummary, GraspRoundTripsWithItsReason) {
+  RunSummary s;
+  s.grasp = GraspSummary{true, false, 0.02, 0.004, 0.93, 0.667, std::string("the object rose 0.02 m")};
+  const nlohmann::json j = to_json(s);
+  EXPECT_EQ(j["grasp"].size(), 7u);
+  EXPECT_EQ(j["grasp"]["reason"], "the object rose 0.02 m");
+  const RunSummary back = run_summary_from_json(j);
+  ASSERT_TRUE(back.grasp.has_value());
+  EXPECT_TRUE(back.grasp->attempted);
+  EXPECT_FALSE(back.grasp->success);
+  EXPECT_DOUBLE_EQ(back.grasp->lift_m, 0.02);
+  EXPECT_DOUBLE_EQ(back.grasp->motor_effort_max, 0.667);
+  EXPECT_EQ(back.grasp->reason, "the object rose 0.02 m");
+  EXPECT_EQ(to_json(back)["grasp"], j["grasp"]);
 }
 
 TEST(RunSummary, AnEarlierSummaryReadsWithItsGapsNamed) {

@@ -129,7 +129,7 @@ task:
     lift_height_m: 0.10           # (m)
     lift_duration_s: 2.0          # lift, and the same to put it back (s)
     hold_s: 3.0                   # (s)
-    place_force_N: 1.0            # put back: down under force control until the table is felt (N)
+    place_speed_m_s: 0.01         # put back: a guarded move down at this speed until the table is felt (m/s)
     open_s: 1.5                   # opening on the table before the retreat (s)
   release:
     force_N: 0.3                  # ramp the force down to this before lifting (N)
