@@ -167,6 +167,11 @@ void print_run_table(const RunSummary& s, const std::filesystem::path& out_dir) 
   if (s.ground_truth) {
     table.add_row({"object displacement [m]", TextTable::number(s.object.displacement_m, 3)});
     if (s.object.overhang_m) table.add_row({"overhang [m]", TextTable::number(*s.object.overhang_m, 3)});
+    if (s.grasp) {
+      table.add_row({"grasp", s.grasp->success ? "held" : "failed: " + s.grasp->reason.value_or("")});
+      table.add_row({"grasp lift / hold slip [m]",
+                     TextTable::number(s.grasp->lift_m, 3) + " / " + TextTable::number(s.grasp->hold_slip_m, 4)});
+    }
   } else {
     table.add_row({"ground truth", "none (a real robot)"});
   }

@@ -47,6 +47,9 @@ SuccessVerdict judge_success(const SuccessCriteria& criteria, const RunSummary& 
     at_most(name + ": max |error| [N]", max_abs, criteria.force_error_max_N);
     at_most(name + ": RMS error [N]", s.error_rms_N, criteria.force_error_rms_max_N);
   }
+  if (summary.grasp)
+    verdict.criteria.push_back(
+        {"grasp: lifted, held and put back", summary.grasp->success ? 1.0 : 0.0, 1.0, ">=", summary.grasp->success});
   // The object criteria need the simulator's ground truth; on a real robot they are not judged (summary.json's
   // "success" is then null, and the exit code says what could be judged).
   if (!summary.ground_truth) return verdict;
