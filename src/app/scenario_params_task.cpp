@@ -155,9 +155,10 @@ std::vector<io::ParamSpec> task_params() {
        .when = kDrag},
       {.path = "task.grasp.open_s",
        .lo = 0.1,
-       .hi = 10.0,
+       .hi = 30.0,
        .unit = "s",
-       .doc = "opening on the table before the retreat",
+       .doc = "opening on the table before the retreat: the hand's closure reference ramps linearly from the "
+              "measured closure to open over this time, z force-controlled at task.release.force_N",
        .when = kDrag},
       {.path = "task.release.force_N",
        .lo = 0.0,

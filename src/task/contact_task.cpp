@@ -188,6 +188,7 @@ control::Outcome ContactTask::start(double t_s, const RobotMeasurement& measurem
   finished_ = false;
   safe_stop_reason_ = nullptr;
   grasp_stage_ = GraspStage::none;
+  open_from_closure_ = 0.0;
   rates_.reset(measurement.q_msr_rad);
   rates_started_ = true;
   fill_status(measurement);
@@ -362,9 +363,10 @@ void ContactTask::begin_place(double t_s) {
   contact_cycles_ = 0;
 }
 
-void ContactTask::update_place(double t_s, double pressing_N) {
+void ContactTask::update_place(double t_s, double pressing_N, double hand_closure) {
   contact_cycles_ = pressing_N >= config_.contact_detect_N ? contact_cycles_ + 1 : 0;
   if (contact_cycles_ >= config_.contact_detect_cycles) {
+    open_from_closure_ = std::clamp(hand_closure, 0.0, config_.grasp.closure);
     // Open under force control of z at the release force: as the grip lets go, the squeezed pad pushes the object
     // onto the table, and the hand gives way instead of pressing the pad's spring force into it.
     grasp_stage(t_s, GraspStage::open, hybrid_.status().x_ref_ws, config_.grasp.open_s);
@@ -374,6 +376,16 @@ void ContactTask::update_place(double t_s, double pressing_N) {
   } else if (t_s - stage_start_s_ >= grasp_stage_duration_s_) {
     request_safe_stop(t_s, "no table felt while putting the object back");
   }
+}
+
+double ContactTask::hand_closure_reference(double t_s) const {
+  if (phase_ != Phase::grasp) return 0.0;
+  if (grasp_stage_ >= GraspStage::close && grasp_stage_ <= GraspStage::place) return config_.grasp.closure;
+  if (grasp_stage_ != GraspStage::open) return 0.0;
+  // From where the grip stopped the fingers down to open, linearly: the squeezed pad unloads as slowly as the
+  // fingers let go, and the force-controlled z follows it up.
+  const double s = std::clamp((t_s - stage_start_s_) / config_.grasp.open_s, 0.0, 1.0);
+  return open_from_closure_ * (1.0 - s);
 }
 
 void ContactTask::update_grasp(double t_s) {
@@ -518,7 +530,7 @@ const RobotCommand& ContactTask::update(double t_s, double dt_s, const RobotMeas
       }
       break;
     case Phase::grasp:
-      if (grasp_stage_ == GraspStage::place) update_place(t_s, pressing_N);
+      if (grasp_stage_ == GraspStage::place) update_place(t_s, pressing_N, measurement.hand_closure);
       update_grasp(t_s);
       break;
     case Phase::retreat:
@@ -547,8 +559,7 @@ const RobotCommand& ContactTask::update(double t_s, double dt_s, const RobotMeas
           ? hybrid_.update(t_s, dt_s, measurement, compensator_->contact_wrench_s(), &contact_wrench_unfiltered_s_)
           : approach_.update(t_s, dt_s, measurement);
   command_ = command;
-  const bool holding = phase_ == Phase::grasp && grasp_stage_ >= GraspStage::close && grasp_stage_ <= GraspStage::place;
-  command_.hand_closure = holding ? config_.grasp.closure : 0.0;
+  command_.hand_closure = hand_closure_reference(t_s);
   fill_status(measurement);
   return command_;
 }

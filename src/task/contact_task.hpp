@@ -64,7 +64,9 @@ struct GraspConfig {
   double place_speed_m_s = 0.01;
   static constexpr double kPlaceStartHeight_m = 0.015;
   static constexpr double kPlaceOvertravel_m = 0.03;
-  double open_s = 1.5;  ///< opening on the table, the palm held where it felt the table, before the retreat
+  /// Opening on the table before the retreat: the closure reference ramps linearly from the measured closure to 0
+  /// over this time, z force-controlled at the release force (x, y, attitude held where the table was felt).
+  double open_s = 4.0;
   void validate() const;
 };
 
@@ -202,7 +204,9 @@ class ContactTask {
   void grasp_stage(double t_s, GraspStage stage, const Vector6& goal_ws, double duration_s);
   /// Stage place: the guarded move down; then open once the table is felt.
   void begin_place(double t_s);
-  void update_place(double t_s, double pressing_N);
+  void update_place(double t_s, double pressing_N, double hand_closure);
+  /// The hand motor's reference: the grasp's closure from close to place, then the opening ramp, else open.
+  double hand_closure_reference(double t_s) const;
   /// Re-plan to pressing `force_N` over ramp_s: the force reference (hybrid) or the pressing depth (position).
   void press(double t_s, double force_N, double ramp_s);
   void start_setpoint(double t_s, std::size_t index);
@@ -234,6 +238,7 @@ class ContactTask {
   GraspStage grasp_stage_ = GraspStage::none;
   double grasp_stage_duration_s_ = 0.0;
   Vector6 grasp_pose_ws_ = Vector6::Zero();  ///< E at the grasp point
+  double open_from_closure_ = 0.0;           ///< the measured closure where the opening ramp starts
   std::size_t setpoint_index_ = 0;
   int contact_cycles_ = 0;
   bool rates_started_ = false;

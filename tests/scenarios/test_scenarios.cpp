@@ -236,9 +236,11 @@ TEST(RealisticPlant, DragRulerThenGraspLiftsHoldsAndPutsItBack) {
   EXPECT_FALSE(s.aborted);
   EXPECT_GE(s.force.error_min_N, -0.4);
   EXPECT_LE(s.force.error_max_N, 0.4);
-  // Not asserted: the true contact force stays below the supervisor's 15 N limit. When the hand lets go of the
-  // ruler on the table it peaks at about 16 N for some 30 ms (README, "The grasp"), not solved yet.
-  EXPECT_LE(s.safety.max_true_force_N, 20.0);
+  // Safe through the whole grasp: the hand opens slowly on the table (task.grasp.open_s), so the pad the grip
+  // squeezed unloads as the force-controlled z gives way. The true force stays within twice the 3 N set point
+  // (5.8 N at seeds 1-3, README "The grasp"; it was 15-21 N, unsafe, when the hand let go at once).
+  EXPECT_FALSE(s.safety.unsafe);
+  EXPECT_LE(s.safety.max_true_force_N, 2.0 * 3.0);
   ASSERT_TRUE(s.grasp.has_value());
   EXPECT_TRUE(s.grasp->attempted);
   EXPECT_TRUE(s.grasp->success) << s.grasp->reason.value_or("");

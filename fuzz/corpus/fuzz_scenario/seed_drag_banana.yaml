@@ -124,7 +124,7 @@ task:
     lift_duration_s: 2.0          # lift, and the same to put it back (s)
     hold_s: 3.0                   # (s)
     place_speed_m_s: 0.01         # put back: a guarded move down at this speed until the table is felt (m/s)
-    open_s: 1.5                   # opening on the table before the retreat (s)
+    open_s: 4.0                   # opening on the table: the closure ramped from the measured one to open (s)
   release:
     force_N: 0.3                  # ramp the force down to this before lifting (N)
     ramp_s: 0.5                   # (s)
