@@ -187,5 +187,7 @@ supervisor:                       # safety limits checked every cycle (issue 7);
   q_glitch_rad: 0.0005            # single-cycle encoder glitches above this are rejected (rad)
   link_clearance_min_m: 0.02      # links 1-7, wrist, F/T sensor at least this far from the believed table (m); 0: off
 
-success:
+success:                          # all must hold, and the task complete without a safe stop (exit code 0)
+  force_error_max_N: 0.6          # every force window: max |set point - measured force| (N)
+  force_error_rms_max_N: 0.15     # ... and its RMS (N), as in drag_ruler
   overhang_min_m: 0.03            # the card must stick out this far past the edge (m)

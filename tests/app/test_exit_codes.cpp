@@ -126,10 +126,10 @@ TEST(ExitCodes, PositionBaselineFailsPressButtonOnItsForceTargets) {
 TEST(ExitCodes, SigintInACalibrationTourExits130AndWritesNoCalibration) {
   const fs::path out = fs::temp_directory_path() / "hfpc_exit_codes_sigint_calibration";
   fs::remove_all(out);
-  // The report's 60 poses: a tour of minutes of simulated time, so the interrupt lands in it (or before it, which
-  // the tour's first cycle sees just the same).
-  std::vector<std::string> args = {HFPC_BINARY,    "calibrate", "--quiet", "--pose-set", "report60",
-                                   "--pose-count", "60",        "--out",   out.string()};
+  // The report's 60 poses with 5000 samples each: a tour of many minutes of simulated time however fast the
+  // machine, so the interrupt lands in it (or before it, which the tour's first cycle sees just the same).
+  std::vector<std::string> args = {HFPC_BINARY, "calibrate", "--quiet", "--pose-set", "report60",  "--pose-count",
+                                   "60",        "--samples", "5000",    "--out",      out.string()};
   std::vector<char*> argv;
   for (std::string& a : args) argv.push_back(a.data());
   argv.push_back(nullptr);

@@ -45,7 +45,7 @@ run_step("configuring examples/ with find_package(hfpc)" ${CMAKE_COMMAND} -S ${S
          ${WORK_DIR}/example -DCMAKE_PREFIX_PATH=${prefix} -DCMAKE_BUILD_TYPE=Release ${launcher})
 run_step("building examples/" ${CMAKE_COMMAND} --build ${WORK_DIR}/example -j2)
 run_step("running the example" ${CMAKE_COMMAND} -E env --unset=HFPC_DATA_DIR ${WORK_DIR}/example/press_example)
-if(NOT step_output MATCHES "largest force error in the windows: [0-9.]+ N")
+if(NOT step_output MATCHES "largest force error in the windows: -?[0-9.]+ N")
   message(FATAL_ERROR "the example printed no force error:\n${step_output}")
 endif()
 message(STATUS "install + find_package(hfpc) + example: ok\n${step_output}")

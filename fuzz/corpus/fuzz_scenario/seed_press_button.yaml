@@ -139,7 +139,7 @@ controller:
   ft_filter_cutoff_Hz: 8.0        # the report's F/T low-pass (6.1.1), here in software; the observer gets the unfiltered wrench (Hz; 0: off)
   disturbance_observer:           # momentum observer cancelling residual friction (docs/control.md)
     K_o: 100.0                    # observer bandwidth (1/s); 0: off
-    joints: [1, 2, 3, 4, 5, 6, 7] # joints whose estimate is cancelled (1-7)
+    joints: [5, 6, 7]             # joints whose estimate is cancelled (1-7); the drags: all (docs/control.md)
     limit_Nm: 1.0                 # clamp of the cancelling torque per joint (Nm)
     command_delay_cycles: 1       # a command acts this many cycles after the next (FRI: 1)
   approach:                       # joint-space computed torque of section 5
@@ -164,5 +164,7 @@ supervisor:                       # safety limits checked every cycle (issue 7);
   q_glitch_rad: 0.0005            # single-cycle encoder glitches above this are rejected (rad)
   link_clearance_min_m: 0.02      # links 1-7, wrist, F/T sensor at least this far from the believed table (m); 0: off
 
-success:
+success:                          # all must hold, and the task complete without a safe stop (exit code 0)
+  force_error_max_N: 0.4          # every force window: max |set point - measured force| (N)
+  force_error_rms_max_N: 0.2      # ... and its RMS (N); hybrid, realistic plant: 0.16 / 0.07 N measured on seeds 1-3
   button_travel_min_m: 0.001      # the head must go down at least this far (m)
