@@ -120,7 +120,9 @@ int main(int argc, char** argv) {
   run_cmd->add_option("--ft-counts-per-Nm", run.ft_counts_per_Nm, "Net F/T torque scale, counts/Nm")
       ->capture_default_str()
       ->check(CLI::Range(1.0, 1e10));
-  run_cmd->add_flag("--render", run.render, "Also write snapshot.png, a rendered frame at the end of the task");
+  run_cmd->add_flag(
+      "--render", run.render,
+      "Also write snapshot.png, a rendered frame at the end of the task (with a grasp: 1 s into the hold)");
   run_cmd->add_flag(
       "--no-figures", [&](std::int64_t) { run.figures = false; }, "Do not render force.png and tracking.png");
   run_cmd->add_flag("--quiet", run.quiet, "No progress bar and no summary table");

@@ -6,19 +6,23 @@
 namespace hfpc::task {
 
 double PhasePlan::total_s() const {
-  return of(Phase::approach) + of(Phase::contact) + of(Phase::task) + of(Phase::release) + of(Phase::retreat);
+  return of(Phase::approach) + of(Phase::contact) + of(Phase::task) + of(Phase::release) + of(Phase::grasp) +
+         of(Phase::retreat);
 }
 
 double PhasePlan::remaining_s(Phase phase, double in_phase_s) const {
   const double rest_of_phase = std::max(0.0, of(phase) - in_phase_s);
   switch (phase) {
     case Phase::approach:
-      return rest_of_phase + of(Phase::contact) + of(Phase::task) + of(Phase::release) + of(Phase::retreat);
+      return rest_of_phase + of(Phase::contact) + of(Phase::task) + of(Phase::release) + of(Phase::grasp) +
+             of(Phase::retreat);
     case Phase::contact:
-      return rest_of_phase + of(Phase::task) + of(Phase::release) + of(Phase::retreat);
+      return rest_of_phase + of(Phase::task) + of(Phase::release) + of(Phase::grasp) + of(Phase::retreat);
     case Phase::task:
-      return rest_of_phase + of(Phase::release) + of(Phase::retreat);
+      return rest_of_phase + of(Phase::release) + of(Phase::grasp) + of(Phase::retreat);
     case Phase::release:
+      return rest_of_phase + of(Phase::grasp) + of(Phase::retreat);
+    case Phase::grasp:
     case Phase::safe_stop:
       return rest_of_phase + of(Phase::retreat);
     case Phase::retreat:
@@ -46,6 +50,14 @@ PhasePlan plan_phases(const ContactTaskConfig& c) {
   }
   set(Phase::task, task_s);
   set(Phase::release, c.release_ramp_s);
+  if (c.grasp.enabled) {
+    // The place stage is a guarded move at place_speed_m_s from above to below the grasp point, which ends
+    // earlier where the table is felt: the plan counts it whole.
+    constexpr double kPlaceTravel_m = GraspConfig::kPlaceStartHeight_m + GraspConfig::kPlaceOvertravel_m;
+    const GraspConfig& g = c.grasp;
+    set(Phase::grasp, g.liftoff_duration_s + g.move_duration_s + g.descend_duration_s + g.close_s +
+                          2.0 * g.lift_duration_s + g.hold_s + kPlaceTravel_m / g.place_speed_m_s + g.open_s);
+  }
   set(Phase::retreat, c.retreat_duration_s);
   set(Phase::safe_stop, c.safe_stop_hold_s);
   return plan;

@@ -85,6 +85,7 @@ TEST(RunSummary, RoundTripsThroughJsonAndKeepsTheLayout) {
                           "force",
                           "tracking",
                           "object",
+                          "grasp",
                           "control_step_us",
                           "calibration",
                           "safety",
@@ -94,11 +95,12 @@ TEST(RunSummary, RoundTripsThroughJsonAndKeepsTheLayout) {
                           "phases",
                           "ground_truth"})
     EXPECT_TRUE(j.contains(key)) << key;
-  EXPECT_EQ(j.size(), 27u);
+  EXPECT_EQ(j.size(), 28u);
   EXPECT_EQ(j["success_criteria"][1]["criterion"], "overhang [m]");
   EXPECT_EQ(j["success_criteria"][1]["relation"], ">=");
   EXPECT_TRUE(j["ground_truth"].get<bool>());
   EXPECT_TRUE(j["abort_reason"].is_null());
+  EXPECT_TRUE(j["grasp"].is_null());  // no grasp in this run
   EXPECT_TRUE(j["force"]["segments"][0]["true_error_rms_N"].is_null());
   EXPECT_EQ(j["safety"].size(), 15u);
   EXPECT_TRUE(j["safety"]["supervisor_fault"].is_null());
@@ -153,6 +155,22 @@ TEST(RunSummary, WithoutGroundTruthTheTrueFiguresAreAbsentNotZero) {
   EXPECT_FALSE(back.remote->memory_locked);
   EXPECT_TRUE(std::isnan(back.force.true_error_rms_N));  // read as unknown
   EXPECT_TRUE(back.missing.count("object.displacement_m") == 1);
+}
+
+TEST(RunSummary, GraspRoundTripsWithItsReason) {
+  RunSummary s;
+  s.grasp = GraspSummary{true, false, 0.02, 0.004, 0.93, 0.667, std::string("the object rose 0.02 m")};
+  const nlohmann::json j = to_json(s);
+  EXPECT_EQ(j["grasp"].size(), 7u);
+  EXPECT_EQ(j["grasp"]["reason"], "the object rose 0.02 m");
+  const RunSummary back = run_summary_from_json(j);
+  ASSERT_TRUE(back.grasp.has_value());
+  EXPECT_TRUE(back.grasp->attempted);
+  EXPECT_FALSE(back.grasp->success);
+  EXPECT_DOUBLE_EQ(back.grasp->lift_m, 0.02);
+  EXPECT_DOUBLE_EQ(back.grasp->motor_effort_max, 0.667);
+  EXPECT_EQ(back.grasp->reason, "the object rose 0.02 m");
+  EXPECT_EQ(to_json(back)["grasp"], j["grasp"]);
 }
 
 TEST(RunSummary, AnEarlierSummaryReadsWithItsGapsNamed) {
