@@ -16,6 +16,7 @@
 #include "app/sim_calibration.hpp"
 #include "sensing/payload.hpp"
 #include "sim/simulated_robot.hpp"
+#include "support/robot_files.hpp"
 
 namespace hfpc::app {
 namespace {
@@ -45,13 +46,13 @@ sensing::PayloadParameters true_hand(const sim::SimulatedRobot& robot) {
 }
 
 std::vector<SeedResult> calibrate_over_seeds(const std::vector<std::string>& overrides) {
-  const model::RobotModel model = model::RobotModel::from_urdf_file(HFPC_SOURCE_DIR "/models/lwr4plus.urdf");
+  const model::RobotModel model = model::RobotModel::from_urdf_file(hfpc::test::lwr_urdf_path());
   std::vector<SeedResult> results;
   for (int seed = 1; seed <= kSeeds; ++seed) {
     std::vector<std::string> with_seed = overrides;
     with_seed.push_back("world.seed=" + std::to_string(seed));
     Scenario scenario = load_scenario(std::string(HFPC_SOURCE_DIR) + "/scenarios/press_button.yaml", with_seed, model);
-    scenario.world.urdf_path = HFPC_SOURCE_DIR "/models/lwr4plus.urdf";
+    scenario.world.urdf_path = hfpc::test::lwr_urdf_path();
     sim::SimulatedRobot robot(scenario.world);
     robot.reset(scenario.initial_q_rad);
     robot.ft_bias();  // as hfpc run: bias with the hand still and free at the start

@@ -15,6 +15,7 @@
 #include "io/fri_robot.hpp"
 #include "model/robot_model.hpp"
 #include "support/alloc_counter.hpp"
+#include "support/robot_files.hpp"
 #include "task/supervisor.hpp"
 
 namespace {
@@ -185,8 +186,7 @@ TEST(FriRobot, TheSupervisorStopsWhenQualityDropsBelowBadAndNoTorqueGoesOut) {
   FakeRobotSide side;
   FriRobot robot(side.robot_config());
   side.attach(robot);
-  const model::RobotModel model =
-      model::RobotModel::from_urdf_file(std::string(HFPC_SOURCE_DIR) + "/models/lwr4plus.urdf");
+  const model::RobotModel model = model::RobotModel::from_urdf_file(hfpc::test::lwr_urdf_path());
   task::Supervisor supervisor;
   supervisor.configure(model, task::SupervisorConfig{});
   RobotCommand command;
@@ -219,8 +219,7 @@ TEST(FriRobot, AStalledFtStreamRepeatsTheLastRecordUntilTheSupervisorStops) {
   FakeRobotSide side;
   FriRobot robot(side.robot_config());
   side.attach(robot);
-  const model::RobotModel model =
-      model::RobotModel::from_urdf_file(std::string(HFPC_SOURCE_DIR) + "/models/lwr4plus.urdf");
+  const model::RobotModel model = model::RobotModel::from_urdf_file(hfpc::test::lwr_urdf_path());
   task::SupervisorConfig config;
   config.ft_stale_cycles = 5;
   task::Supervisor supervisor;

@@ -20,6 +20,7 @@
 #include "app/run_summary.hpp"
 #include "app/scenario.hpp"
 #include "model/robot_model.hpp"
+#include "support/robot_files.hpp"
 #include "task/phase_plan.hpp"
 
 namespace {
@@ -102,8 +103,7 @@ TEST_F(RunFolder, SummaryRecordsWhatWasRun) {
 
 TEST_F(RunFolder, ResolvedScenarioLoadsToTheScenarioThatRan) {
   ASSERT_EQ(exit_code_, app::kExitSuccess);
-  const model::RobotModel model =
-      model::RobotModel::from_urdf_file(std::string(HFPC_SOURCE_DIR) + "/models/lwr4plus.urdf");
+  const model::RobotModel model = model::RobotModel::from_urdf_file(hfpc::test::lwr_urdf_path());
   const app::Scenario resolved = app::load_scenario(dir_ / "out" / "scenario.resolved.yaml", {}, model);
   const app::Scenario direct =
       app::load_scenario(scenario_, {"calibration.poses=6", "world.table.friction=0.45", "world.seed=7"}, model);
@@ -140,8 +140,7 @@ TEST_F(RunFolder, LogIsDecimated) {
 
 TEST_F(RunFolder, ProgressPrintsOneLinePerPhaseTotalledByThePlan) {
   ASSERT_EQ(exit_code_, app::kExitSuccess);
-  const model::RobotModel model =
-      model::RobotModel::from_urdf_file(std::string(HFPC_SOURCE_DIR) + "/models/lwr4plus.urdf");
+  const model::RobotModel model = model::RobotModel::from_urdf_file(hfpc::test::lwr_urdf_path());
   const app::Scenario scenario = app::load_scenario(scenario_, {}, model);
   const task::ContactTaskConfig& c = scenario.task;
   // The plan summed by hand from the scenario's timings (docs/task.md's exit rules).

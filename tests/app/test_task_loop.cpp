@@ -34,7 +34,7 @@ namespace {
 void expect_heap_free_drag(bool ground_truth) {
   const model::RobotModel model = model::RobotModel::from_urdf_file(hfpc::test::lwr_urdf_path());
   Scenario scenario = load_scenario(std::string(HFPC_SOURCE_DIR) + "/scenarios/drag_ruler.yaml", {}, model);
-  scenario.world.urdf_path = HFPC_SOURCE_DIR "/models/lwr4plus.urdf";
+  scenario.world.urdf_path = hfpc::test::lwr_urdf_path();
   ASSERT_GT(scenario.task.ft_filter_cutoff_Hz, 0.0) << "the scenario's software F/T filter is what this covers";
   ASSERT_GT(scenario.task.hybrid.observer_gain_per_s, 0.0);
   ASSERT_TRUE(scenario.task.hybrid.stiffness_scheduling);
@@ -98,9 +98,9 @@ TEST(TaskLoop, EveryCycleOfADragIsHeapFree) { expect_heap_free_drag(true); }
 TEST(TaskLoop, EveryCycleWithoutGroundTruthIsHeapFree) { expect_heap_free_drag(false); }
 
 TEST(TaskLoop, TheTareLoopIsHeapFree) {
-  const model::RobotModel model = model::RobotModel::from_urdf_file(HFPC_SOURCE_DIR "/models/lwr4plus.urdf");
+  const model::RobotModel model = model::RobotModel::from_urdf_file(hfpc::test::lwr_urdf_path());
   Scenario scenario = load_scenario(std::string(HFPC_SOURCE_DIR) + "/scenarios/press_button.yaml", {}, model);
-  scenario.world.urdf_path = HFPC_SOURCE_DIR "/models/lwr4plus.urdf";
+  scenario.world.urdf_path = hfpc::test::lwr_urdf_path();
   sim::SimulatedRobot simulated(scenario.world);
   simulated.reset(scenario.initial_q_rad);
   simulated.ft_bias();

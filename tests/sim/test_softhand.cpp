@@ -13,22 +13,21 @@
 #include "sim/softhand.hpp"
 #include "sim_test_support.hpp"
 #include "support/alloc_counter.hpp"
+#include "support/robot_files.hpp"
 
 namespace hfpc::sim::test {
 namespace {
 
-std::string softhand_file() { return std::string(HFPC_SOURCE_DIR) + "/models/softhand.xml"; }
-
 WorldConfig hand_config() {
   WorldConfig c = test_config();
-  c.softhand_path = softhand_file();
+  c.softhand_path = hfpc::test::softhand_path();
   return c;
 }
 
 /// The world of hand_config() without gravity: the arm stays where it is put and the fingers feel only the
 /// tendon, their springs and their limits.
 struct Weightless {
-  SoftHandModel hand = SoftHandModel::from_file(softhand_file());
+  SoftHandModel hand = SoftHandModel::from_file(hfpc::test::softhand_path());
   mjModel* m = load_mjcf_string(build_world_mjcf(hand_config()));
   mjData* d = nullptr;
   int motor = mj_name2id(m, mjOBJ_ACTUATOR, mjcf_names::hand_motor);
@@ -64,7 +63,7 @@ struct Weightless {
 };
 
 TEST(SoftHand, DescriptionHasFiveFingersNineteenJointsAndTheUpstreamSynergy) {
-  const SoftHandModel hand = SoftHandModel::from_file(softhand_file());
+  const SoftHandModel hand = SoftHandModel::from_file(hfpc::test::softhand_path());
   ASSERT_EQ(hand.fingers.size(), 5u);
   ASSERT_EQ(hand.num_joints(), 19);
   EXPECT_EQ(hand.fingers[0].joints.size(), 3u);  // the thumb
@@ -188,7 +187,7 @@ TEST(SoftHand, RobotInterfaceRateLimitsTheClosureAndReportsTheMotor) {
   RobotCommand cmd;
   cmd.hand_closure = 1.0;
   robot.command(cmd);
-  const SoftHandModel hand = SoftHandModel::from_file(softhand_file());
+  const SoftHandModel hand = SoftHandModel::from_file(hfpc::test::softhand_path());
   const double period_s = robot.config().control_period_s;
   const int cycles = static_cast<int>(std::lround(0.3 / period_s));
   for (int k = 0; k < cycles; ++k) robot.step_cycle();

@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: Apache-2.0
 #pragma once
-// The robot description the tests and benchmarks use, named once.
+// The robot and hand descriptions the tests and benchmarks use, named once.
 #include <string>
 
 #include "model/robot_model.hpp"
@@ -15,5 +15,8 @@ inline const model::RobotModel& lwr_model() {
   static const model::RobotModel model = model::RobotModel::from_urdf_file(lwr_urdf_path());
   return model;
 }
+
+/// The Pisa/IIT SoftHand description of the source tree.
+inline std::string softhand_path() { return std::string(HFPC_SOURCE_DIR) + "/models/softhand.xml"; }
 
 }  // namespace hfpc::test
