@@ -268,8 +268,7 @@ RunSummary build_summary(const FinishedRun& run, std::vector<task::PhaseEvent>& 
   s.calibration_sim_time_s = run.payload.calibration_time_s;
   s.force = metrics.force;
   s.tracking = metrics.tracking;
-  const SuccessCriteria& criteria = scenario.success;
-  s.success_needs_ground_truth = criteria.overhang_min_m || criteria.displacement_min_m || criteria.button_travel_min_m;
+  s.success_needs_ground_truth = needs_ground_truth(scenario.success);
   if (run.robot != nullptr) {
     const sim::GroundTruth truth = run.robot->ground_truth();
     s.object.displacement_m = (truth.T_ws_object.translation() - run.T_ws_object_start.translation()).head<2>().norm();

@@ -25,6 +25,10 @@ bool SuccessVerdict::success() const {
          std::all_of(criteria.begin(), criteria.end(), [](const CriterionSummary& c) { return c.met; });
 }
 
+bool needs_ground_truth(const SuccessCriteria& criteria) {
+  return criteria.overhang_min_m || criteria.displacement_min_m || criteria.button_travel_min_m;
+}
+
 SuccessVerdict judge_success(const SuccessCriteria& criteria, const RunSummary& summary, bool task_completed) {
   SuccessVerdict verdict;
   // A NaN value (a figure that could not be computed) never meets its limit.
@@ -47,9 +51,7 @@ SuccessVerdict judge_success(const SuccessCriteria& criteria, const RunSummary& 
     at_most(name + ": max |error| [N]", max_abs, criteria.force_error_max_N);
     at_most(name + ": RMS error [N]", s.error_rms_N, criteria.force_error_rms_max_N);
   }
-  if (summary.grasp)
-    verdict.criteria.push_back(
-        {"grasp: lifted, held and put back", summary.grasp->success ? 1.0 : 0.0, 1.0, ">=", summary.grasp->success});
+  if (summary.grasp) at_least("grasp: lifted, held and put back", summary.grasp->success ? 1.0 : 0.0, 1.0);
   // The object criteria need the simulator's ground truth; on a real robot they are not judged (summary.json's
   // "success" is then null, and the exit code says what could be judged).
   if (!summary.ground_truth) return verdict;

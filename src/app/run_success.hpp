@@ -21,6 +21,10 @@ struct SuccessVerdict {
 /// windows; each window (press: every set point's hold, drag: the drag) within success.force_error_max_N and
 /// success.force_error_rms_max_N of its set point (set point - measured, the compensated F/T the task controls on);
 /// then the object criteria the scenario sets (overhang, displacement, button travel).
+/// Whether a criterion of the scenario is on the object (overhang, displacement, button travel): those need the
+/// simulator's ground truth, and judge_success leaves them out without it.
+bool needs_ground_truth(const SuccessCriteria& criteria);
+
 SuccessVerdict judge_success(const SuccessCriteria& criteria, const RunSummary& summary, bool task_completed);
 
 }  // namespace hfpc::app
