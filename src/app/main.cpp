@@ -8,7 +8,7 @@
 #include <string>
 
 #include "app/calibrate.hpp"
-#include "app/cli_checks.hpp"
+#include "app/cli_commands.hpp"
 #include "app/config_command.hpp"
 #include "app/data_dir.hpp"
 #include "app/exit_codes.hpp"
@@ -83,80 +83,10 @@ int main(int argc, char** argv) {
       "  hfpc calibrate --out runs/calibration\n  hfpc model-check\n"
       "  hfpc krc-sim scenarios/drag_ruler.yaml --fri-port 49938 --ft-port 49152 --duration-s 60");
 
-  hfpc::app::RunOptions run;
-  std::string controller = "hybrid";
-  std::uint64_t seed = 0;
-  std::string out_dir, calibration_file;
-  CLI::App* run_cmd = app.add_subcommand("run",
-                                         "Run a scenario: calibrate the F/T payload, approach, contact, task, "
-                                         "release, retreat; write log.csv, summary.json and figures");
-  run_cmd->add_option("scenario", run.scenario_file, "Scenario file (scenarios/*.yaml)")->required();
-  run_cmd->add_option("--out", out_dir, "Output directory (default runs/<scenario name>)");
-  run_cmd->add_option("--set", run.overrides,
-                      "Override a scenario key by its dotted path, e.g. --set world.table.height_offset_m=0.005 "
-                      "(repeatable; the key must exist)");
-  CLI::Option* seed_opt =
-      run_cmd->add_option("--seed", seed, "Random seed of the simulated sensor (overrides world.seed)")
-          ->check(hfpc::app::seed_range());
-  run_cmd
-      ->add_option("--controller", controller,
-                   "hybrid: the report's hybrid impedance structure with integral force action (docs/control.md); "
-                   "report: the report's controller exactly (eq. 8 with controller.report gains, no integral); "
-                   "position: pure position control on all six DoFs (the baseline the report argues against)")
-      ->check(CLI::IsMember({"hybrid", "report", "position"}))
-      ->capture_default_str();
-  run_cmd->add_option("--calibration", calibration_file,
-                      "calibration.yaml from `hfpc calibrate` (skips the calibration run; overrides calibration.file)");
-  std::string robot_url, ft_url;
-  run_cmd->add_option("--robot", robot_url,
-                      "fri://HOST:PORT: drive the robot behind FRI 1.0 (HOST:PORT: this PC's address on the KRC link "
-                      "and the port the KRC sends to, e.g. fri://192.168.0.1:49938; `hfpc krc-sim` on "
-                      "fri://127.0.0.1:49938); needs --ft and --calibration; no ground truth. Default: the "
-                      "in-process simulator. docs/fri.md");
-  run_cmd->add_option("--ft", ft_url, "netft://HOST[:PORT]: the ATI Net F/T box (RDT, port 49152 by default)");
-  run_cmd->add_option("--ft-counts-per-N", run.ft_counts_per_N, "Net F/T force scale (the box's calibration page)")
-      ->capture_default_str()
-      ->check(CLI::Range(1.0, 1e10));
-  run_cmd->add_option("--ft-counts-per-Nm", run.ft_counts_per_Nm, "Net F/T torque scale, counts/Nm")
-      ->capture_default_str()
-      ->check(CLI::Range(1.0, 1e10));
-  run_cmd->add_flag(
-      "--render", run.render,
-      "Also write snapshot.png, a rendered frame at the end of the task (with a grasp: 1 s into the hold)");
-  run_cmd->add_flag(
-      "--no-figures", [&](std::int64_t) { run.figures = false; }, "Do not render force.png and tracking.png");
-  run_cmd->add_flag("--quiet", run.quiet, "No progress bar and no summary table");
-  std::string run_log_mode = "full";
-  run_cmd
-      ->add_option("--log", run_log_mode,
-                   "log.csv: full (every cycle), decimate:N (every Nth cycle) or none (no log.csv, no figures); "
-                   "summary.json always comes from every cycle")
-      ->capture_default_str();
-
+  hfpc::app::RunCommandLine run;
+  CLI::App* run_cmd = hfpc::app::add_run_command(app, run);
   hfpc::app::CalibrateOptions cal;
-  CLI::App* cal_cmd = app.add_subcommand(
-      "calibrate",
-      "Identify the F/T payload (mass, centre of mass, offsets; report section 4.3) from still poses of "
-      "the simulated robot, or offline from a CSV of recorded readings; writes calibration.yaml/json");
-  cal_cmd->add_option("--out", cal.out_dir, "Output directory")->capture_default_str();
-  cal_cmd->add_option("--poses", cal.poses_file,
-                      "Pose list (.yaml with `poses:` [and `unit: deg`] or .csv with q1..q7) instead of --pose-set");
-  cal_cmd
-      ->add_option("--pose-set", cal.pose_set,
-                   "optimal: poses chosen for information (D-optimal); report60: the report's 60-pose set")
-      ->capture_default_str();
-  cal_cmd->add_option("--pose-count", cal.pose_count, "Number of poses of --pose-set (report60: its first N)")
-      ->capture_default_str()
-      ->check(CLI::Range(3, 60));
-  cal_cmd->add_option("--from-csv", cal.csv_file,
-                      "Identify offline from recorded readings (columns q1..q7 or gx,gy,gz, then fx,fy,fz,tx,ty,tz)");
-  cal_cmd->add_option("--seed", cal.seed, "Random seed of the simulated sensor")
-      ->capture_default_str()
-      ->check(hfpc::app::seed_range());
-  cal_cmd->add_option("--samples", cal.samples_per_pose, "Samples averaged per pose")
-      ->capture_default_str()
-      ->check(CLI::Range(1, 100000));
-  cal_cmd->add_flag("--quiet", cal.quiet, "No progress bar");
+  CLI::App* cal_cmd = hfpc::app::add_calibrate_command(app, cal);
 
   std::string urdf_path;  // default: the data folder's (app/data_dir.hpp), found when the command runs
   CLI::App* model_cmd = app.add_subcommand("model-check", "Print the robot's frames, masses and mass matrix");
@@ -174,17 +104,7 @@ int main(int argc, char** argv) {
   if (const int parsed = parse_command_line(app, argc, argv); parsed >= 0) return parsed;
   std::signal(SIGINT, on_sigint);
   try {
-    if (run_cmd->parsed()) {
-      if (!out_dir.empty()) run.out_dir = out_dir;
-      if (!calibration_file.empty()) run.calibration_file = calibration_file;
-      if (!robot_url.empty()) run.robot_url = robot_url;
-      if (!ft_url.empty()) run.ft_url = ft_url;
-      if (run.robot_url && run.render) throw hfpc::io::ConfigError("--render needs the simulator (not with --robot)");
-      if (seed_opt->count() > 0) run.seed = seed;
-      run.log = hfpc::app::parse_run_log_mode(run_log_mode);
-      run.controller = hfpc::task::control_mode_from_string(controller);
-      return hfpc::app::run_scenario(run);
-    }
+    if (run_cmd->parsed()) return hfpc::app::run_scenario(hfpc::app::run_options(run));
     if (cal_cmd->parsed()) return hfpc::app::run_calibrate(cal);
     if (sweep_cmd->parsed()) return hfpc::app::run_sweep(sweep);
     if (krc_sim_cmd->parsed()) return hfpc::app::run_krc_sim(krc_sim);

@@ -1,8 +1,6 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "app/sweep.hpp"
 
-#include <fcntl.h>
-#include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -33,6 +31,8 @@
 #include "app/scenario.hpp"
 #include "app/scenario_params.hpp"
 #include "app/sim_calibration.hpp"
+#include "app/sweep_process.hpp"
+#include "app/sweep_results.hpp"
 #include "io/atomic_file.hpp"
 #include "io/calibration_file.hpp"
 #include "io/config.hpp"
@@ -41,18 +41,10 @@
 #include "io/version.hpp"
 #include "sim/simulated_robot.hpp"
 
-extern char** environ;
-
 namespace hfpc::app {
 namespace {
 
 using json = nlohmann::json;
-
-std::string format_value(double value) {
-  char text[32];
-  std::snprintf(text, sizeof text, "%.6g", value);
-  return text;
-}
 
 std::string run_name(int index) {
   char text[16];
@@ -86,234 +78,6 @@ Scenario check_ranges(const SweepOptions& options, std::vector<VaryRange>& range
     range.integer = scenario_param_is_integer(range.key);
   }
   return base;
-}
-
-// A small progress bar of its own: runs done out of N, failures, and the time left.
-class SweepProgress {
- public:
-  SweepProgress(int total, bool enabled) : total_(total), enabled_(enabled && ::isatty(STDERR_FILENO) != 0) {}
-  void update(int done, int failed) {
-    if (!enabled_) return;
-    const double elapsed_s = std::chrono::duration<double>(Clock::now() - start_).count();
-    const int width = 30;
-    const int filled = total_ > 0 ? width * done / total_ : width;
-    std::string bar(static_cast<std::size_t>(filled), '#');
-    bar.append(static_cast<std::size_t>(width - filled), '.');
-    char text[160];
-    if (done > 0) {
-      const double left_s = elapsed_s / done * (total_ - done);
-      std::snprintf(text, sizeof text, "\r[%s] %d / %d runs  %d failed  %.0f s left   ", bar.c_str(), done, total_,
-                    failed, left_s);
-    } else {
-      std::snprintf(text, sizeof text, "\r[%s] %d / %d runs   ", bar.c_str(), done, total_);
-    }
-    std::fputs(text, stderr);
-    std::fflush(stderr);
-  }
-  void finish() {
-    if (enabled_) std::fputs("\n", stderr);
-  }
-
- private:
-  using Clock = std::chrono::steady_clock;
-  int total_;
-  bool enabled_;
-  Clock::time_point start_ = Clock::now();
-};
-
-pid_t spawn_run(const std::vector<std::string>& args, const std::filesystem::path& log_path) {
-  std::vector<char*> argv;
-  for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-  argv.push_back(nullptr);
-  posix_spawn_file_actions_t actions;
-  posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, log_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  posix_spawn_file_actions_adddup2(&actions, STDOUT_FILENO, STDERR_FILENO);
-  pid_t pid = 0;
-  const int error = posix_spawn(&pid, "/proc/self/exe", &actions, nullptr, argv.data(), environ);
-  posix_spawn_file_actions_destroy(&actions);
-  if (error != 0) throw std::runtime_error("sweep: cannot start a run: " + std::string(std::strerror(error)));
-  return pid;
-}
-
-// What one run left behind, reduced to the sweep's columns.
-struct RunResult {
-  int index = 0;
-  std::uint64_t seed = 0;
-  std::vector<double> values;
-  int exit_code = -1;  ///< the process's; -1 killed by a signal
-  bool has_summary = false;
-  bool success = false;
-  bool aborted = false;
-  std::string abort_reason;
-  double force_error_max_abs_N = NAN;
-  double force_error_rms_N = NAN;
-  double true_error_max_abs_N = NAN;
-  double peak_N = NAN;
-  double position_rms_mm = NAN;
-  double position_max_mm = NAN;
-  double orientation_max_deg = NAN;
-  double displacement_m = NAN;
-  double overhang_m = NAN;
-  double realtime_factor = NAN;
-  double max_abs_torque_ratio = NAN;
-  std::optional<bool> nan_torque;
-  double safety_limit_N = NAN;
-  std::optional<bool> unsafe;         ///< empty: some safety field is missing and the known ones are all fine
-  double min_link_clearance_m = NAN;  ///< safety.min_link_clearance_m (ground truth)
-  double link_contacts = NAN;         ///< safety.link_contacts: cycles with a link contact
-  std::string closest_link;
-};
-
-/// A run that ran its task and wrote its summary: succeeded (0), failed its criteria or stopped safely (1), or
-/// interrupted after its safe stop (130). Anything else (bad input, a crash, a signal) is a failed run.
-bool finished_run(const RunResult& r) {
-  return r.has_summary &&
-         (r.exit_code == kExitSuccess || r.exit_code == kExitFailed || r.exit_code == kExitInterrupted);
-}
-
-void read_summary(const std::filesystem::path& file, RunResult& r) {
-  RunSummary s;
-  try {
-    s = read_run_summary(file);
-  } catch (const io::OutputError&) {
-    return;
-  }
-  r.has_summary = true;
-  r.success = s.success;
-  r.aborted = s.aborted;
-  if (s.abort_reason) r.abort_reason = *s.abort_reason;
-  const double e_min = s.force.error_min_N;
-  const double e_max = s.force.error_max_N;
-  r.force_error_max_abs_N = std::max(std::abs(e_min), std::abs(e_max));
-  if (std::isnan(e_min) || std::isnan(e_max)) r.force_error_max_abs_N = NAN;
-  r.force_error_rms_N = s.force.error_rms_N;
-  r.true_error_max_abs_N = std::max(std::abs(s.force.true_error_min_N), std::abs(s.force.true_error_max_N));
-  r.peak_N = s.force.peak_N;
-  r.position_rms_mm = s.tracking.position_rms_mm;
-  r.position_max_mm = s.tracking.position_max_mm;
-  r.orientation_max_deg = s.tracking.orientation_max_deg;
-  r.displacement_m = s.object.displacement_m;
-  r.overhang_m = s.object.overhang_m.value_or(NAN);
-  r.realtime_factor = s.realtime_factor;
-  r.max_abs_torque_ratio = s.safety.max_abs_torque_ratio;
-  r.safety_limit_N = s.safety.safety_limit_N;
-  if (s.has("safety.nan_torque")) r.nan_torque = s.safety.nan_torque;
-  r.min_link_clearance_m = s.safety.min_link_clearance_m;
-  if (s.has("safety.link_contacts")) r.link_contacts = static_cast<double>(s.safety.link_contacts);
-  if (s.safety.closest_link) r.closest_link = *s.safety.closest_link;
-  // The run's own verdict, by the same rule (older summaries lack some figures: then unknown unless already unsafe).
-  r.unsafe = unsafe_verdict(r.nan_torque, r.max_abs_torque_ratio, r.peak_N, r.safety_limit_N, r.aborted);
-}
-
-std::string csv_number(double value) { return std::isfinite(value) ? format_value(value) : ""; }
-
-std::string csv_text(const std::string& text) {
-  std::string quoted = "\"";
-  for (char c : text) quoted += c == '"' ? std::string("\"\"") : std::string(1, c);
-  return quoted + "\"";
-}
-
-std::string tri_state(const std::optional<bool>& value) { return value ? (*value ? "true" : "false") : "unknown"; }
-
-std::string sweep_csv(const std::vector<VaryRange>& ranges, const std::vector<RunResult>& results) {
-  std::ostringstream csv;
-  csv << "run,seed";
-  for (const VaryRange& r : ranges) csv << "," << r.key;
-  csv << ",exit_code,success,aborted,abort_reason,force_error_max_abs_N,force_error_rms_N,true_error_max_abs_N,"
-         "peak_N,position_rms_mm,position_max_mm,orientation_max_deg,displacement_m,overhang_m,realtime_factor,"
-         "max_abs_torque_ratio,nan_torque,safety_limit_N,unsafe,min_link_clearance_m,link_contacts,closest_link\n";
-  for (const RunResult& r : results) {
-    csv << r.index << "," << r.seed;
-    for (double v : r.values) csv << "," << format_value(v);
-    csv << "," << r.exit_code << "," << (r.success ? "true" : "false") << "," << (r.aborted ? "true" : "false") << ","
-        << csv_text(r.abort_reason) << "," << csv_number(r.force_error_max_abs_N) << ","
-        << csv_number(r.force_error_rms_N) << "," << csv_number(r.true_error_max_abs_N) << "," << csv_number(r.peak_N)
-        << "," << csv_number(r.position_rms_mm) << "," << csv_number(r.position_max_mm) << ","
-        << csv_number(r.orientation_max_deg) << "," << csv_number(r.displacement_m) << "," << csv_number(r.overhang_m)
-        << "," << csv_number(r.realtime_factor) << "," << csv_number(r.max_abs_torque_ratio) << ","
-        << tri_state(r.nan_torque) << "," << csv_number(r.safety_limit_N) << "," << tri_state(r.unsafe) << ","
-        << csv_number(r.min_link_clearance_m) << "," << csv_number(r.link_contacts) << "," << csv_text(r.closest_link)
-        << "\n";
-  }
-  return csv.str();
-}
-
-json distribution(const std::vector<RunResult>& results, double RunResult::*field) {
-  std::vector<double> values;
-  for (const RunResult& r : results)
-    if (std::isfinite(r.*field)) values.push_back(r.*field);
-  if (values.empty()) return {{"median", nullptr}, {"p95", nullptr}, {"max", nullptr}, {"count", 0}};
-  return {{"median", io::percentile(values, 50.0)},
-          {"p95", io::percentile(values, 95.0)},
-          {"max", *std::max_element(values.begin(), values.end())},
-          {"count", values.size()}};
-}
-
-json sweep_json(const SweepOptions& options, const std::string& scenario_name, const std::vector<VaryRange>& ranges,
-                const std::vector<RunResult>& results, const std::filesystem::path& calibration, bool interrupted) {
-  int finished = 0, succeeded = 0, aborted = 0, unsafe = 0, unknown = 0, failed = 0;
-  double peak_not_aborted_N = NAN;
-  double min_clearance_m = NAN;  // the smallest true link clearance over all runs, its run and link
-  int min_clearance_run = -1;
-  std::string min_clearance_link;
-  int runs_with_link_contact = 0;
-  std::set<std::string> missing;
-  for (const RunResult& r : results) {
-    if (!finished_run(r)) {
-      ++failed;
-      continue;
-    }
-    ++finished;
-    succeeded += r.success ? 1 : 0;
-    aborted += r.aborted ? 1 : 0;
-    if (r.unsafe.value_or(false)) ++unsafe;
-    if (!r.unsafe) ++unknown;
-    if (!r.aborted && std::isfinite(r.peak_N))
-      peak_not_aborted_N = std::isnan(peak_not_aborted_N) ? r.peak_N : std::max(peak_not_aborted_N, r.peak_N);
-    if (std::isnan(r.max_abs_torque_ratio)) missing.insert("safety.max_abs_torque_ratio");
-    if (!r.nan_torque) missing.insert("safety.nan_torque");
-    if (std::isnan(r.safety_limit_N)) missing.insert("safety.safety_limit_N");
-    if (std::isfinite(r.min_link_clearance_m) &&
-        (std::isnan(min_clearance_m) || r.min_link_clearance_m < min_clearance_m)) {
-      min_clearance_m = r.min_link_clearance_m;
-      min_clearance_run = r.index;
-      min_clearance_link = r.closest_link;
-    }
-    if (std::isfinite(r.link_contacts) && r.link_contacts > 0) ++runs_with_link_contact;
-  }
-  json vary = json::array();
-  for (const VaryRange& r : ranges)
-    vary.push_back({{"key", r.key}, {"lo", r.lo}, {"hi", r.hi}, {"integer", r.integer}});
-  return {
-      {"hfpc", io::hfpc_version_json()},
-      {"scenario", scenario_name},
-      {"scenario_file", options.scenario_file.string()},
-      {"controller", options.controller},
-      {"seed", options.seed},
-      {"vary", vary},
-      {"overrides", options.overrides},
-      {"calibration_file", calibration.string()},
-      {"requested_runs", options.runs},
-      {"interrupted", interrupted},
-      {"runs", finished},
-      {"failed_runs", failed},
-      {"success_rate", finished > 0 ? json(static_cast<double>(succeeded) / finished) : json(nullptr)},
-      {"succeeded", succeeded},
-      {"aborted", aborted},
-      {"unsafe", unsafe},
-      {"unsafe_unknown", unknown},
-      {"safety_fields_missing", missing},
-      {"force_error_max_abs_N", distribution(results, &RunResult::force_error_max_abs_N)},
-      {"peak_N", distribution(results, &RunResult::peak_N)},
-      {"peak_N_max_not_aborted", io::number_or_null(peak_not_aborted_N)},
-      {"true_error_max_abs_N", distribution(results, &RunResult::true_error_max_abs_N)},
-      {"position_max_mm", distribution(results, &RunResult::position_max_mm)},
-      {"min_link_clearance_m", io::number_or_null(min_clearance_m)},
-      {"min_link_clearance_run", min_clearance_run >= 0 ? json(min_clearance_run) : json(nullptr)},
-      {"min_link_clearance_link", min_clearance_link.empty() ? json(nullptr) : json(min_clearance_link)},
-      {"runs_with_link_contact", runs_with_link_contact},
-  };
 }
 
 // Calibrates once on the base scenario (the drawn values are not applied: the hand hangs free, and a varied
@@ -440,21 +204,22 @@ CLI::App* add_sweep_command(CLI::App& app, SweepOptions& options) {
   return cmd;
 }
 
-int run_sweep(const SweepOptions& options) {
-  // Everything is checked before anything is written or run.
+namespace {
+
+/// Checks every option and range before anything is written or run (bad input: io::ConfigError); the base
+/// scenario.
+Scenario check_sweep(const SweepOptions& options, std::vector<VaryRange>& ranges, const model::RobotModel& model) {
   if (options.runs < 1) throw io::ConfigError("--n: at least one run");
-  const RunLogMode log_mode = parse_run_log_mode(options.log);
+  parse_run_log_mode(options.log);
   const io::ParamSpec* seed_spec = find_scenario_param("world.seed");
   if (seed_spec != nullptr && static_cast<double>(options.seed) + options.runs - 1 > seed_spec->hi)
     throw io::ConfigError("--seed " + std::to_string(options.seed) + " with --n " + std::to_string(options.runs) +
                           ": the last run's seed would pass world.seed's bound " + bound_text(*seed_spec));
-  std::vector<VaryRange> ranges;
   for (const std::string& v : options.vary) ranges.push_back(parse_vary(v));
   for (std::size_t a = 0; a < ranges.size(); ++a)
     for (std::size_t b = a + 1; b < ranges.size(); ++b)
       if (ranges[a].key == ranges[b].key) throw io::ConfigError("--vary " + ranges[a].key + ": given twice");
-  const model::RobotModel model = model::RobotModel::from_urdf_file(robot_urdf_path());
-  const Scenario base = check_ranges(options, ranges, model);
+  Scenario base = check_ranges(options, ranges, model);
   if (options.calibration_file) {
     try {
       io::read_calibration_yaml(*options.calibration_file);
@@ -462,12 +227,13 @@ int run_sweep(const SweepOptions& options) {
       throw io::ConfigError(e.what());
     }
   }
-  const std::filesystem::path out_dir =
-      options.out_dir ? *options.out_dir : std::filesystem::path("runs") / ("sweep_" + base.name);
-  const int jobs = options.jobs > 0 ? options.jobs : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+  return base;
+}
 
-  clear_earlier_sweep(out_dir, options.quiet);
-  io::OutputDir out(out_dir);
+/// The calibration every run uses: --calibration, the scenario's calibration.file, or one made now on the base
+/// scenario (empty when that fails, after saying why).
+std::filesystem::path sweep_calibration(const SweepOptions& options, const Scenario& base,
+                                        const std::filesystem::path& out_dir, const model::RobotModel& model) {
   std::filesystem::path calibration;
   if (options.calibration_file) {
     calibration = std::filesystem::absolute(*options.calibration_file);
@@ -478,9 +244,70 @@ int run_sweep(const SweepOptions& options) {
       calibration = calibrate_once(base, out_dir / "calibration", model, options.quiet);
     } catch (const std::exception& e) {
       std::cerr << "hfpc sweep: calibration failed: " << e.what() << "\n";
-      return 1;
+      return {};
     }
   }
+
+  return calibration;
+}
+
+/// The command line of run `r`: `hfpc run` on the scenario with the drawn values as --set overrides.
+std::vector<std::string> run_arguments(const SweepOptions& options, const RunResult& r,
+                                       const std::filesystem::path& run_dir, const std::filesystem::path& calibration,
+                                       const std::vector<VaryRange>& ranges, const RunLogMode& log_mode) {
+  std::vector<std::string> args = {"hfpc",
+                                   "run",
+                                   options.scenario_file.string(),
+                                   "--out",
+                                   run_dir.string(),
+                                   "--seed",
+                                   std::to_string(r.seed),
+                                   "--controller",
+                                   options.controller,
+                                   "--calibration",
+                                   calibration.string(),
+                                   "--quiet",
+                                   "--no-figures",
+                                   "--log",
+                                   log_mode.text()};
+  for (const std::string& o : with_values(options.overrides, ranges, r.values)) {
+    args.push_back("--set");
+    args.push_back(o);
+  }
+  for (const std::string& o : with_values(options.overrides, ranges, r.values)) {
+    args.push_back("--set");
+    args.push_back(o);
+  }
+  return args;
+}
+
+void print_sweep_result(const nlohmann::json& summary, int runs_started, int runs, bool interrupted,
+                        const std::filesystem::path& out_dir) {
+  std::cerr << "hfpc sweep: " << summary["runs"] << " runs, success rate " << summary["success_rate"] << ", "
+            << summary["aborted"] << " aborted, " << summary["unsafe"] << " unsafe, " << summary["failed_runs"]
+            << " failed; peak force max " << summary["peak_N"]["max"] << " N\n";
+  if (!summary["safety_fields_missing"].empty())
+    std::cerr << "hfpc sweep: the runs' summary.json lack " << summary["safety_fields_missing"].dump()
+              << ": unsafe is unknown for " << summary["unsafe_unknown"] << " runs\n";
+  if (interrupted) std::cerr << "hfpc sweep: interrupted after " << runs_started << " of " << runs << " runs\n";
+  std::cerr << "hfpc sweep: results in " << out_dir.string() << "/sweep.csv and sweep.json\n";
+}
+
+}  // namespace
+
+int run_sweep(const SweepOptions& options) {
+  std::vector<VaryRange> ranges;
+  const model::RobotModel model = model::RobotModel::from_urdf_file(robot_urdf_path());
+  const Scenario base = check_sweep(options, ranges, model);
+  const RunLogMode log_mode = parse_run_log_mode(options.log);
+  const std::filesystem::path out_dir =
+      options.out_dir ? *options.out_dir : std::filesystem::path("runs") / ("sweep_" + base.name);
+  const int jobs = options.jobs > 0 ? options.jobs : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+
+  clear_earlier_sweep(out_dir, options.quiet);
+  io::OutputDir out(out_dir);
+  const std::filesystem::path calibration = sweep_calibration(options, base, out_dir, model);
+  if (calibration.empty()) return kExitFailed;
 
   std::vector<RunResult> results(static_cast<std::size_t>(options.runs));
   std::map<pid_t, int> running;
@@ -519,26 +346,7 @@ int run_sweep(const SweepOptions& options) {
       r.values = draw_values(ranges, options.seed, next);
       const std::filesystem::path run_dir = out_dir / run_name(next);
       std::filesystem::create_directories(run_dir);
-      std::vector<std::string> args = {"hfpc",
-                                       "run",
-                                       options.scenario_file.string(),
-                                       "--out",
-                                       run_dir.string(),
-                                       "--seed",
-                                       std::to_string(r.seed),
-                                       "--controller",
-                                       options.controller,
-                                       "--calibration",
-                                       calibration.string(),
-                                       "--quiet",
-                                       "--no-figures",
-                                       "--log",
-                                       log_mode.text()};
-      for (const std::string& o : with_values(options.overrides, ranges, r.values)) {
-        args.push_back("--set");
-        args.push_back(o);
-      }
-      running[spawn_run(args, run_dir / "run.log")] = next;
+      running[spawn_run(run_arguments(options, r, run_dir, calibration, ranges, log_mode), run_dir / "run.log")] = next;
       ++next;
     } else {
       reap_one();
@@ -551,16 +359,7 @@ int run_sweep(const SweepOptions& options) {
   out.write_text("sweep.csv", sweep_csv(ranges, results));
   const json summary = sweep_json(options, base.name, ranges, results, calibration, interrupted);
   io::write_json_atomic(out.file("sweep.json"), summary);
-  if (!options.quiet) {
-    std::cerr << "hfpc sweep: " << summary["runs"] << " runs, success rate " << summary["success_rate"] << ", "
-              << summary["aborted"] << " aborted, " << summary["unsafe"] << " unsafe, " << summary["failed_runs"]
-              << " failed; peak force max " << summary["peak_N"]["max"] << " N\n";
-    if (!summary["safety_fields_missing"].empty())
-      std::cerr << "hfpc sweep: the runs' summary.json lack " << summary["safety_fields_missing"].dump()
-                << ": unsafe is unknown for " << summary["unsafe_unknown"] << " runs\n";
-    if (interrupted) std::cerr << "hfpc sweep: interrupted after " << next << " of " << options.runs << " runs\n";
-    std::cerr << "hfpc sweep: results in " << out_dir.string() << "/sweep.csv and sweep.json\n";
-  }
+  if (!options.quiet) print_sweep_result(summary, next, options.runs, interrupted, out_dir);
   if (interrupted) return kExitInterrupted;
   return failed > 0 ? kExitFailed : kExitSuccess;
 }

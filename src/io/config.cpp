@@ -6,7 +6,13 @@
 #include <fstream>
 #include <sstream>
 
+#include "io/config_text.hpp"
+
 namespace hfpc::io {
+
+using config_text::join_path;
+using config_text::list_text;
+using config_text::map_keys;
 
 struct ConfigReader::State {
   std::string source_name;
@@ -15,10 +21,6 @@ struct ConfigReader::State {
 };
 
 namespace {
-
-std::string join_path(const std::string& parent, std::string_view key) {
-  return parent.empty() ? std::string(key) : parent + "." + std::string(key);
-}
 
 std::string format_number(double value) {
   std::ostringstream out;
@@ -29,12 +31,6 @@ std::string format_number(double value) {
 std::string range_text(double lo, double hi, std::string_view unit) {
   std::string text = "[" + format_number(lo) + ", " + format_number(hi) + "]";
   if (!unit.empty()) text += " " + std::string(unit);
-  return text;
-}
-
-std::string list_text(const std::vector<std::string>& items) {
-  std::string text;
-  for (const auto& item : items) text += (text.empty() ? "" : ", ") + item;
   return text;
 }
 
@@ -54,44 +50,6 @@ std::size_t edit_distance(std::string_view a, std::string_view b) {
 }
 
 // One step of a dotted override path: a map key or a sequence index.
-struct PathStep {
-  std::string key;
-  std::optional<std::size_t> index;
-};
-
-std::vector<PathStep> split_override_path(std::string_view path, std::string_view original) {
-  std::vector<PathStep> steps;
-  std::size_t pos = 0;
-  while (pos <= path.size()) {
-    const std::size_t dot = std::min(path.find('.', pos), path.size());
-    std::string_view token = path.substr(pos, dot - pos);
-    const std::size_t bracket = token.find('[');
-    const std::string_view name = token.substr(0, bracket);
-    if (name.empty())
-      throw ConfigError("--set " + std::string(original) + ": empty key in path '" + std::string(path) + "'");
-    steps.push_back({std::string(name), std::nullopt});
-    std::string_view rest = bracket == std::string_view::npos ? std::string_view{} : token.substr(bracket);
-    while (!rest.empty()) {
-      const std::size_t close = rest.find(']');
-      if (rest.front() != '[' || close == std::string_view::npos || close == 1)
-        throw ConfigError("--set " + std::string(original) + ": malformed index in '" + std::string(token) + "'");
-      const std::string digits(rest.substr(1, close - 1));
-      if (!std::all_of(digits.begin(), digits.end(), [](char c) { return c >= '0' && c <= '9'; }))
-        throw ConfigError("--set " + std::string(original) + ": malformed index in '" + std::string(token) + "'");
-      steps.push_back({"", static_cast<std::size_t>(std::stoul(digits))});
-      rest = rest.substr(close + 1);
-    }
-    pos = dot + 1;
-  }
-  return steps;
-}
-
-std::vector<std::string> map_keys(const YAML::Node& node) {
-  std::vector<std::string> keys;
-  for (const auto& entry : node) keys.push_back(entry.first.as<std::string>());
-  return keys;
-}
-
 }  // namespace
 
 std::string bound_text(const ParamSpec& spec) {
@@ -139,60 +97,6 @@ ConfigDocument load_config_file(const std::filesystem::path& path) {
   std::ostringstream text;
   text << in.rdbuf();
   return parse_config_text(text.str(), path.string());
-}
-
-void apply_override(ConfigDocument& doc, std::string_view key_equals_value) {
-  const std::size_t equals = key_equals_value.find('=');
-  if (equals == std::string_view::npos || equals == 0)
-    throw ConfigError("--set " + std::string(key_equals_value) + ": expected KEY=VALUE");
-  const std::string_view key = key_equals_value.substr(0, equals);
-  const std::string value_text(key_equals_value.substr(equals + 1));
-  const std::vector<PathStep> steps = split_override_path(key, key_equals_value);
-
-  YAML::Node parent = doc.root;
-  std::string walked;
-  for (std::size_t i = 0; i < steps.size(); ++i) {
-    const PathStep& step = steps[i];
-    const YAML::Node& const_parent = parent;
-    YAML::Node next;
-    if (step.index) {
-      if (!const_parent.IsSequence() || *step.index >= const_parent.size())
-        throw ConfigError(doc.source_name + ": --set " + std::string(key) + ": unknown key '" + walked + "[" +
-                          std::to_string(*step.index) + "]'" +
-                          (const_parent.IsSequence() ? " (list has " + std::to_string(const_parent.size()) + " entries)"
-                                                     : " (not a list)"));
-      next = const_parent[*step.index];
-      walked += "[" + std::to_string(*step.index) + "]";
-    } else {
-      const std::string here = join_path(walked, step.key);
-      if (!const_parent.IsMap() || !const_parent[step.key])
-        throw ConfigError(doc.source_name + ": --set " + std::string(key) + ": unknown key '" + here + "'" +
-                          (const_parent.IsMap() ? " (known: " + list_text(map_keys(const_parent)) + ")" : ""));
-      next = const_parent[step.key];
-      walked = here;
-    }
-    if (i + 1 == steps.size()) {
-      YAML::Node value;
-      try {
-        value = YAML::Load(value_text);
-      } catch (const YAML::ParserException& e) {
-        throw ConfigError("--set " + std::string(key_equals_value) + ": malformed value: " + e.msg);
-      }
-      if (!value.IsDefined() || value.IsNull())
-        throw ConfigError("--set " + std::string(key_equals_value) + ": empty value for '" + walked + "'");
-      if (step.index)
-        parent[*step.index] = value;
-      else
-        parent[step.key] = value;
-      doc.overridden_paths.insert(walked);
-    } else {
-      parent.reset(next);
-    }
-  }
-}
-
-void apply_overrides(ConfigDocument& doc, const std::vector<std::string>& key_equals_values) {
-  for (const auto& item : key_equals_values) apply_override(doc, item);
 }
 
 ConfigReader::ConfigReader(const ConfigDocument& doc)

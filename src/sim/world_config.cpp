@@ -95,18 +95,9 @@ std::string WorldConfig::resolved_softhand_path() const {
 
 int WorldConfig::substeps() const { return static_cast<int>(std::lround(control_period_s / physics_timestep_s)); }
 
-void WorldConfig::validate() const {
-  // Invariants for a C++ user filling this struct. A scenario file's bounds are declared in
-  // app/scenario_params.cpp, within these (shared upper ends: kMaxPhysicsTimestep_s, PadConfig::kMaxMass_kg).
-  require(
-      std::isfinite(physics_timestep_s) && physics_timestep_s >= 1e-5 && physics_timestep_s <= kMaxPhysicsTimestep_s,
-      "physics_timestep_s", "[1e-5, " + num(kMaxPhysicsTimestep_s) + "] s", physics_timestep_s);
-  require(std::isfinite(control_period_s) && control_period_s >= physics_timestep_s && control_period_s <= 0.1,
-          "control_period_s", "[physics_timestep_s, 0.1] s", control_period_s);
-  const double ratio = control_period_s / physics_timestep_s;
-  require(link_geometry || !self_collision, "self_collision", "false without link_geometry (nothing to collide)", 1.0);
-  require(std::abs(ratio - std::round(ratio)) < 1e-9 * ratio, "control_period_s",
-          "a whole multiple of physics_timestep_s", control_period_s);
+namespace {
+
+void validate_plant(const PlantConfig& plant, double control_period_s) {
   in_range7("plant.joint_coulomb_Nm", plant.joint_coulomb_Nm, 0.0, 20.0, "[0, 20] Nm");
   if (!(plant.joint_friction_scale >= 0.0 && plant.joint_friction_scale <= 10.0))
     throw std::invalid_argument("sim::WorldConfig: plant.joint_friction_scale = " +
@@ -138,7 +129,9 @@ void WorldConfig::validate() const {
           "plant.joint_torque_noise_sigma_Nm", "[0, 10] Nm", plant.joint_torque_noise_sigma_Nm);
   require(std::isfinite(plant.joint_torque_offset_Nm) && std::abs(plant.joint_torque_offset_Nm) <= 10.0,
           "plant.joint_torque_offset_Nm", "[-10, 10] Nm", plant.joint_torque_offset_Nm);
+}
 
+void validate_table_and_pad(const TableConfig& table, const PadConfig& pad) {
   finite3("table.p_ws_b_m", table.p_ws_b_m);
   finite("table.height_offset_m", table.height_offset_m);
   require(std::isfinite(table.edge_x_ws_m) && table.p_ws_b_m.x() + table.edge_x_ws_m < table.robot_side_x_b_m,
@@ -158,7 +151,9 @@ void WorldConfig::validate() const {
   positive("pad.half_length_m", pad.half_length_m);
   positive("pad.travel_m", pad.travel_m);
   non_negative("pad.friction", pad.friction);
+}
 
+void validate_objects(const ButtonConfig& button, const BananaConfig& banana, const RulerConfig& ruler) {
   pose("button.pose", button.pose);
   positive("button.base_radius_m", button.base_radius_m);
   positive("button.base_height_m", button.base_height_m);
@@ -184,7 +179,9 @@ void WorldConfig::validate() const {
   positive("ruler.width_m", ruler.width_m);
   positive("ruler.thickness_m", ruler.thickness_m);
   non_negative("ruler.friction", ruler.friction);
+}
 
+void validate_ft(const FtSensorConfig& ft, double physics_timestep_s) {
   non_negative3("ft.force_noise_sigma_N", ft.force_noise_sigma_N);
   non_negative3("ft.torque_noise_sigma_Nm", ft.torque_noise_sigma_Nm);
   require(std::isfinite(ft.filter_cutoff_Hz) && ft.filter_cutoff_Hz < 0.25 / physics_timestep_s, "ft.filter_cutoff_Hz",
@@ -200,6 +197,26 @@ void WorldConfig::validate() const {
   require(std::isfinite(ft.latency_s) && ft.latency_s >= 0.0 && ft.latency_s <= 0.01 &&
               ft.latency_s <= FtSensorConfig::kMaxLatencySteps * physics_timestep_s,
           "ft.latency_s", "[0, 0.01] s and at most 127 physics steps", ft.latency_s);
+}
+
+}  // namespace
+
+void WorldConfig::validate() const {
+  // Invariants for a C++ user filling this struct. A scenario file's bounds are declared in
+  // app/scenario_params.cpp, within these (shared upper ends: kMaxPhysicsTimestep_s, PadConfig::kMaxMass_kg).
+  require(
+      std::isfinite(physics_timestep_s) && physics_timestep_s >= 1e-5 && physics_timestep_s <= kMaxPhysicsTimestep_s,
+      "physics_timestep_s", "[1e-5, " + num(kMaxPhysicsTimestep_s) + "] s", physics_timestep_s);
+  require(std::isfinite(control_period_s) && control_period_s >= physics_timestep_s && control_period_s <= 0.1,
+          "control_period_s", "[physics_timestep_s, 0.1] s", control_period_s);
+  const double ratio = control_period_s / physics_timestep_s;
+  require(link_geometry || !self_collision, "self_collision", "false without link_geometry (nothing to collide)", 1.0);
+  require(std::abs(ratio - std::round(ratio)) < 1e-9 * ratio, "control_period_s",
+          "a whole multiple of physics_timestep_s", control_period_s);
+  validate_plant(plant, control_period_s);
+  validate_table_and_pad(table, pad);
+  validate_objects(button, banana, ruler);
+  validate_ft(ft, physics_timestep_s);
 
   require(std::isfinite(mismatch.link_mass_scale) && mismatch.link_mass_scale > 0.0 && mismatch.link_mass_scale <= 10.0,
           "mismatch.link_mass_scale", "(0, 10]", mismatch.link_mass_scale);
