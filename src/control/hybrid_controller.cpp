@@ -13,12 +13,6 @@ namespace hfpc::control {
 
 namespace {
 
-constexpr Require require{"HybridControllerConfig"};
-
-void require_nonnegative(const Vector6& v, const char* field) {
-  require(v.allFinite() && (v.array() >= 0.0).all(), field, "finite and >= 0 for every DoF");
-}
-
 Vector6 mask_to_vector(const DofMask& mask) {
   Vector6 v;
   for (int i = 0; i < 6; ++i) v(i) = mask[static_cast<std::size_t>(i)] ? 1.0 : 0.0;
@@ -26,43 +20,6 @@ Vector6 mask_to_vector(const DofMask& mask) {
 }
 
 }  // namespace
-
-void HybridGains::validate() const {
-  require_nonnegative(stiffness, "gains.stiffness");
-  require_nonnegative(damping, "gains.damping");
-  require_nonnegative(force_gain, "gains.force_gain");
-  require_nonnegative(force_damping, "gains.force_damping");
-  require_nonnegative(force_integral_gain, "gains.force_integral_gain");
-  require(std::isfinite(internal_motion.k_p_z) && internal_motion.k_p_z >= 0.0, "gains.internal_motion.k_p_z", ">= 0");
-  require(std::isfinite(internal_motion.k_p_att) && internal_motion.k_p_att >= 0.0, "gains.internal_motion.k_p_att",
-          ">= 0");
-  require(std::isfinite(internal_motion.k_d) && internal_motion.k_d >= 0.0, "gains.internal_motion.k_d", ">= 0");
-}
-
-void HybridControllerConfig::validate() const {
-  gains.validate();
-  require(p_ws_b_m.allFinite(), "p_ws_b_m", "finite");
-  require(std::isnan(link4_height_offset_m) || std::isfinite(link4_height_offset_m), "link4_height_offset_m",
-          "finite or NaN (offset at activation)");
-  require(std::isnan(link5_phi_des_rad) || std::isfinite(link5_phi_des_rad), "link5_phi_des_rad",
-          "finite or NaN (value at activation)");
-  require(std::isfinite(force_integral_limit_m_s2) && force_integral_limit_m_s2 >= 0.0, "force_integral_limit_m_s2",
-          "finite and >= 0 (m/s^2)");
-  require(gain_time_constant_s >= 0.0 && gain_time_constant_s < 10.0, "gain_time_constant_s", "in [0, 10) s");
-  require(selection_switch_time_s >= 0.0 && selection_switch_time_s < 10.0, "selection_switch_time_s", "in [0, 10) s");
-  require(velocity_smoothing_alpha > 0.0 && velocity_smoothing_alpha <= 1.0, "velocity_smoothing_alpha", "in (0, 1]");
-  require(min_abs_sin_theta > 0.0 && min_abs_sin_theta < 1.0, "min_abs_sin_theta", "in (0, 1)");
-  require(min_lambda_eigenvalue > 0.0, "min_lambda_eigenvalue", "> 0");
-  require(max_torque_rate_Nm_per_s > 0.0, "max_torque_rate_Nm_per_s", "> 0 (Nm/s)");
-  require(hold_damping_Nms_per_rad >= 0.0, "hold_damping_Nms_per_rad", ">= 0");
-  require(std::isfinite(observer_gain_per_s) && observer_gain_per_s >= 0.0, "observer_gain_per_s", ">= 0 (1/s)");
-  require(std::isfinite(compensation_limit_Nm) && compensation_limit_Nm >= 0.0, "compensation_limit_Nm", ">= 0 (Nm)");
-  require(observer_command_delay_cycles >= 0 && observer_command_delay_cycles <= 3, "observer_command_delay_cycles",
-          "in [0, 3]");
-  require(std::isfinite(design_stiffness_N_m) && design_stiffness_N_m > 0.0, "design_stiffness_N_m", "> 0 N/m");
-  require(min_force_gain_scale > 0.0 && min_force_gain_scale <= 1.0, "min_force_gain_scale", "in (0, 1]");
-  stiffness_estimator.validate();
-}
 
 struct HybridController::Model {
   explicit Model(const model::RobotModel& robot_model) : robot(&robot_model), data(robot_model) {}
@@ -183,20 +140,7 @@ const RobotCommand& HybridController::hold(double dt_s, const JointVector& qd, C
   return command_;
 }
 
-const RobotCommand& HybridController::update(double t_s, double dt_s, const RobotMeasurement& measurement,
-                                             const Wrench& contact_wrench_s, const Wrench* observer_contact_wrench_s) {
-  if (!active_) {
-    command_.tau_add_Nm.setZero();
-    return command_;
-  }
-  const JointVector& q = measurement.q_msr_rad;
-  if (!q.allFinite() || !(dt_s > 0.0) || !std::isfinite(t_s))
-    return hold(dt_s, rates_.velocity(), ControlReason::non_finite);
-  rates_.update(q, dt_s);
-  const JointVector& qd = rates_.velocity();
-  if (!compute_terms(q, qd)) return hold(dt_s, qd, status_.reason);
-  last_t_s_ = t_s;
-
+void HybridController::filter_gains(double dt_s) {
   // Run-time changes: first-order filters on gains and the selection blend.
   first_order_toward(gains_.stiffness, gains_target_.stiffness, dt_s, config_.gain_time_constant_s);
   first_order_toward(gains_.damping, gains_target_.damping, dt_s, config_.gain_time_constant_s);
@@ -210,27 +154,20 @@ const RobotCommand& HybridController::update(double t_s, double dt_s, const Robo
   first_order_toward(gains_.internal_motion.k_d, gains_target_.internal_motion.k_d, dt_s, config_.gain_time_constant_s);
   const double max_blend_step = config_.selection_switch_time_s > 0.0 ? dt_s / config_.selection_switch_time_s : 1.0;
   force_weight_ += (force_weight_target_ - force_weight_).cwiseMax(-max_blend_step).cwiseMin(max_blend_step);
+}
 
-  // Contact wrench: w_S of eq. 9/18 is the hand on the environment at S, base axes (model/robot_io.hpp).
-  const Wrench w_S_b = hand_wrench_at_s_b(m_->terms, contact_wrench_s);
-  if (!w_S_b.allFinite()) return hold(dt_s, qd, ControlReason::non_finite);
-  const Vector6 force_ws = dual_force_ws(m_->terms, m_->table, w_S_b, op_.x_ws.tail<3>());
-
-  pose_traj_.sample(t_s, ref_);
-  Vector6 force_ref, force_ref_rate;
-  force_traj_.sample(t_s, force_ref, force_ref_rate);
-
+Vector6 HybridController::commanded_acceleration(const Vector6& force_ws, const Vector6& force_error, double dt_s,
+                                                 double& force_gain_scale) {
   // Eq. 8, every DoF with both laws, blended by the selection weight.
   Vector6 x_error = ref_.position - op_.x_ws;
   for (int i = 3; i < 6; ++i) x_error(i) = model::wrap_angle(x_error(i));
-  const Vector6 force_error = force_ref - force_ws;
   Vector6 a_position = ref_.acceleration + gains_.damping.cwiseProduct(ref_.velocity - op_.xdot_ws) +
                        gains_.stiffness.cwiseProduct(x_error);
   for (int i = 0; i < 6; ++i) {
     if (config_.position_force_feedback[static_cast<std::size_t>(i)]) a_position(i) -= force_ws(i);
   }
   // Stiffness scheduling: K_f and K_i along z scaled by design / estimated stiffness (stiffer contacts only).
-  double force_gain_scale = 1.0;
+  force_gain_scale = 1.0;
   if (config_.stiffness_scheduling && force_weight_(2) >= 1.0) {
     const double k_N_m = stiffness_.update(op_.x_ws(2), -force_ws(2));
     force_gain_scale = std::clamp(config_.design_stiffness_N_m / k_N_m, config_.min_force_gain_scale, 1.0);
@@ -253,12 +190,12 @@ const RobotCommand& HybridController::update(double t_s, double dt_s, const Robo
   // Eq. 8's force law plus the integral: a = -B_f xd + K_f (F_des - F) + a_I.
   const Vector6 a_force =
       -gains_.force_damping.cwiseProduct(op_.xdot_ws) + force_gain.cwiseProduct(force_error) + force_integral_m_s2_;
-  const Vector6 a_cmd =
-      force_weight_.cwiseProduct(a_force) + (Vector6::Ones() - force_weight_).cwiseProduct(a_position);
+  return force_weight_.cwiseProduct(a_force) + (Vector6::Ones() - force_weight_).cwiseProduct(a_position);
+}
 
-  const double z_l4_des = m_->terms.T_b_ee.translation().z() + l4_offset_m_;
-  const JointVector gamma_0 = internal_motion_torque(m_->terms, qd, z_l4_des, l5_phi_des_rad_, gains_.internal_motion,
-                                                     config_.min_abs_sin_theta, im_);
+JointVector HybridController::disturbance_compensation(const JointVector& qd, const Wrench& w_S_b,
+                                                       const Wrench* observer_contact_wrench_s, double dt_s,
+                                                       JointVector& disturbance_Nm) {
   // Disturbance compensation: the command that acted and the sensed contact torque (environment on hand) are known.
   const Wrench w_S_observer_b = observer_contact_wrench_s != nullptr && observer_contact_wrench_s->allFinite()
                                     ? hand_wrench_at_s_b(m_->terms, *observer_contact_wrench_s)
@@ -269,8 +206,7 @@ const RobotCommand& HybridController::update(double t_s, double dt_s, const Robo
   const std::size_t n = recent_commands_Nm_.size();
   const JointVector& tau_acting_Nm =
       recent_commands_Nm_[(recent_head_ + n - static_cast<std::size_t>(config_.observer_command_delay_cycles)) % n];
-  const JointVector& disturbance_Nm =
-      observer_.update(m_->terms.mass_matrix, qd, tau_acting_Nm, tau_contact_Nm, m_->terms.coriolis, dt_s);
+  disturbance_Nm = observer_.update(m_->terms.mass_matrix, qd, tau_acting_Nm, tau_contact_Nm, m_->terms.coriolis, dt_s);
   // Cancelled while z is force-controlled (in contact), faded with the selection blend: in free space (before the
   // touch, in the retreat) the light wrist with the observer is not robust to two cycles of delay (docs/control.md).
   JointVector compensation_Nm = JointVector::Zero();
@@ -279,13 +215,13 @@ const RobotCommand& HybridController::update(double t_s, double dt_s, const Robo
       compensation_Nm(j) = -force_weight_(2) *
                            std::clamp(disturbance_Nm(j), -config_.compensation_limit_Nm, config_.compensation_limit_Nm);
   }
-  const JointVector tau =
-      inner_loop_torque(m_->terms.coriolis, m_->terms.J_s, matrices_, a_cmd, op_.J_A_dot_qd_ws, w_S_b, gamma_0) +
-      compensation_Nm;
-  if (!tau.allFinite()) return hold(dt_s, qd, ControlReason::non_finite);
+  return compensation_Nm;
+}
 
-  OutputLimitFlags flags;
-  command_.tau_add_Nm = limiter_.apply(tau, dt_s, flags);
+void HybridController::publish_status(const Vector6& a_cmd, const Vector6& force_ws, const Vector6& force_ref,
+                                      const Vector6& force_error, double z_l4_des, const OutputLimitFlags& flags,
+                                      const JointVector& disturbance_Nm, const JointVector& compensation_Nm,
+                                      double force_gain_scale) {
   status_.reason = ControlReason::ok;
   status_.x_ws = op_.x_ws;
   status_.xdot_ws = op_.xdot_ws;
@@ -308,6 +244,52 @@ const RobotCommand& HybridController::update(double t_s, double dt_s, const Robo
   status_.compensation_Nm = compensation_Nm;
   status_.contact_stiffness_N_m = stiffness_.stiffness_N_m();
   status_.force_gain_scale = force_gain_scale;
+}
+
+const RobotCommand& HybridController::update(double t_s, double dt_s, const RobotMeasurement& measurement,
+                                             const Wrench& contact_wrench_s, const Wrench* observer_contact_wrench_s) {
+  if (!active_) {
+    command_.tau_add_Nm.setZero();
+    return command_;
+  }
+  const JointVector& q = measurement.q_msr_rad;
+  if (!q.allFinite() || !(dt_s > 0.0) || !std::isfinite(t_s))
+    return hold(dt_s, rates_.velocity(), ControlReason::non_finite);
+  rates_.update(q, dt_s);
+  const JointVector& qd = rates_.velocity();
+  if (!compute_terms(q, qd)) return hold(dt_s, qd, status_.reason);
+  last_t_s_ = t_s;
+
+  filter_gains(dt_s);
+
+  // Contact wrench: w_S of eq. 9/18 is the hand on the environment at S, base axes (model/robot_io.hpp).
+  const Wrench w_S_b = hand_wrench_at_s_b(m_->terms, contact_wrench_s);
+  if (!w_S_b.allFinite()) return hold(dt_s, qd, ControlReason::non_finite);
+  const Vector6 force_ws = dual_force_ws(m_->terms, m_->table, w_S_b, op_.x_ws.tail<3>());
+
+  pose_traj_.sample(t_s, ref_);
+  Vector6 force_ref, force_ref_rate;
+  force_traj_.sample(t_s, force_ref, force_ref_rate);
+
+  const Vector6 force_error = force_ref - force_ws;
+  double force_gain_scale = 1.0;
+  const Vector6 a_cmd = commanded_acceleration(force_ws, force_error, dt_s, force_gain_scale);
+
+  const double z_l4_des = m_->terms.T_b_ee.translation().z() + l4_offset_m_;
+  const JointVector gamma_0 = internal_motion_torque(m_->terms, qd, z_l4_des, l5_phi_des_rad_, gains_.internal_motion,
+                                                     config_.min_abs_sin_theta, im_);
+  JointVector disturbance_Nm;
+  const JointVector compensation_Nm =
+      disturbance_compensation(qd, w_S_b, observer_contact_wrench_s, dt_s, disturbance_Nm);
+  const JointVector tau =
+      inner_loop_torque(m_->terms.coriolis, m_->terms.J_s, matrices_, a_cmd, op_.J_A_dot_qd_ws, w_S_b, gamma_0) +
+      compensation_Nm;
+  if (!tau.allFinite()) return hold(dt_s, qd, ControlReason::non_finite);
+
+  OutputLimitFlags flags;
+  command_.tau_add_Nm = limiter_.apply(tau, dt_s, flags);
+  publish_status(a_cmd, force_ws, force_ref, force_error, z_l4_des, flags, disturbance_Nm, compensation_Nm,
+                 force_gain_scale);
   return command_;
 }
 

@@ -126,8 +126,8 @@ class HybridController {
                              const Wrench& contact_wrench_s, const Wrench* observer_contact_wrench_s = nullptr);
   void deactivate();
   bool active() const { return active_; }
-  /// Take the cycle terms from another route (model/kdl_cycle_terms.hpp: KDL's solvers) instead of this library's
-  /// recursions: the whole-cycle cross-check and the benchmark's side-by-side route. Kept across configure().
+  /// Take the cycle terms from another route (tests/support/kdl_cycle_terms.hpp: KDL's solvers) instead of this
+  /// library's recursions: the whole-cycle cross-check and the benchmark's side-by-side route. Kept across configure().
   void set_cycle_terms_source(const model::CycleTermsSource& source) { terms_source_ = source; }
 
   /// Re-plan the pose reference (quintic from the current reference state) to x_goal_ws = [r; ZYZ].
@@ -158,6 +158,19 @@ class HybridController {
   struct Model;
   bool compute_terms(const JointVector& q, const JointVector& qd);
   const RobotCommand& hold(double dt_s, const JointVector& qd, ControlReason reason);
+  /// The run-time gain changes and the selection blend, one cycle of their first-order filters.
+  void filter_gains(double dt_s);
+  /// Eq. 8 on every DoF, both laws blended by the selection weight, with the integral force action and the
+  /// stiffness scheduling (its gain scale out).
+  Vector6 commanded_acceleration(const Vector6& force_ws, const Vector6& force_error, double dt_s,
+                                 double& force_gain_scale);
+  /// The momentum observer's joint torque to cancel (its estimate out), faded in with z under force control.
+  JointVector disturbance_compensation(const JointVector& qd, const Wrench& w_S_b,
+                                       const Wrench* observer_contact_wrench_s, double dt_s,
+                                       JointVector& disturbance_Nm);
+  void publish_status(const Vector6& a_cmd, const Vector6& force_ws, const Vector6& force_ref,
+                      const Vector6& force_error, double z_l4_des, const OutputLimitFlags& flags,
+                      const JointVector& disturbance_Nm, const JointVector& compensation_Nm, double force_gain_scale);
 
   std::unique_ptr<Model> m_;
   model::CycleTermsSource terms_source_{};

@@ -48,7 +48,10 @@ int count_distinct_directions(const std::vector<PoseSample>& samples, double ang
   return static_cast<int>(directions.size());
 }
 
-IdentificationResult identify_payload(const std::vector<PoseSample>& samples, const IdentificationOptions& options) {
+namespace {
+
+/// Every sample finite, with a gravity vector of about 1 g (IdentificationError naming the pose otherwise).
+void check_samples(const std::vector<PoseSample>& samples) {
   const int n = static_cast<int>(samples.size());
   for (int i = 0; i < n; ++i) {
     const PoseSample& s = samples[static_cast<std::size_t>(i)];
@@ -61,6 +64,45 @@ IdentificationResult identify_payload(const std::vector<PoseSample>& samples, co
                                 " has |g_s| = " + std::to_string(s.gravity_s.norm()) + " m/s^2; expected about 9.81");
     }
   }
+}
+
+/// The residual RMS per axis group and the parameters' standard deviations (report section 4.3).
+void estimate_uncertainty(const Eigen::MatrixXd& H, const Eigen::VectorXd& y, int n, IdentificationResult& result) {
+  // Residuals per sensor axis: the noise differs between axes (Mini45: fz noisier than fx, fy), so the
+  // parameter covariance is the least-squares sandwich (H'H)^-1 H' Sigma H (H'H)^-1 with Sigma the per-axis
+  // residual variances.
+  const Eigen::VectorXd residual = y - H * result.theta;
+  Vector6 axis_sq = Vector6::Zero();
+  for (int i = 0; i < n; ++i) axis_sq += residual.segment<6>(6 * i).cwiseAbs2();
+  result.residual_rms_N = std::sqrt(axis_sq.head<3>().sum() / (3.0 * n));
+  result.residual_rms_Nm = std::sqrt(axis_sq.tail<3>().sum() / (3.0 * n));
+
+  // Each axis' rows carry 10/6 of the fitted parameters on average.
+  const double dof_per_axis = n - kNumPayloadParameters / 6.0;
+  const Vector6 axis_var = axis_sq / dof_per_axis;
+  const Eigen::MatrixXd pseudo_inverse = (H.transpose() * H).inverse() * H.transpose();
+  for (int k = 0; k < kNumPayloadParameters; ++k) {
+    double var = 0.0;
+    for (int r = 0; r < 6 * n; ++r) var += pseudo_inverse(k, r) * pseudo_inverse(k, r) * axis_var(r % 6);
+    result.theta_std(k) = std::sqrt(var);
+  }
+  const double m = result.params.mass_kg;
+  result.mass_std_kg = result.theta_std(0);
+  for (int a = 0; a < 3; ++a) {
+    const double c = result.params.com_m(a);
+    result.com_std_m(a) =
+        std::sqrt(result.theta_std(1 + a) * result.theta_std(1 + a) + c * c * result.mass_std_kg * result.mass_std_kg) /
+        m;
+  }
+  result.force_offset_std_N = result.theta_std.segment<3>(4);
+  result.torque_offset_std_Nm = result.theta_std.segment<3>(7);
+}
+
+}  // namespace
+
+IdentificationResult identify_payload(const std::vector<PoseSample>& samples, const IdentificationOptions& options) {
+  check_samples(samples);
+  const int n = static_cast<int>(samples.size());
   const int distinct = count_distinct_directions(samples, options.distinct_direction_angle_rad);
   if (distinct < kMinDistinctDirections) {
     throw IdentificationError(refusal("the pose set cannot identify the parameters", distinct, n));
@@ -100,34 +142,7 @@ IdentificationResult identify_payload(const std::vector<PoseSample>& samples, co
   result.theta = qr.solve(y);
   result.params = PayloadParameters::from_theta(result.theta);
 
-  // Residuals per sensor axis: the noise differs between axes (Mini45: fz noisier than fx, fy), so the
-  // parameter covariance is the least-squares sandwich (H'H)^-1 H' Sigma H (H'H)^-1 with Sigma the per-axis
-  // residual variances.
-  const Eigen::VectorXd residual = y - H * result.theta;
-  Vector6 axis_sq = Vector6::Zero();
-  for (int i = 0; i < n; ++i) axis_sq += residual.segment<6>(6 * i).cwiseAbs2();
-  result.residual_rms_N = std::sqrt(axis_sq.head<3>().sum() / (3.0 * n));
-  result.residual_rms_Nm = std::sqrt(axis_sq.tail<3>().sum() / (3.0 * n));
-
-  // Each axis' rows carry 10/6 of the fitted parameters on average.
-  const double dof_per_axis = n - kNumPayloadParameters / 6.0;
-  const Vector6 axis_var = axis_sq / dof_per_axis;
-  const Eigen::MatrixXd pseudo_inverse = (H.transpose() * H).inverse() * H.transpose();
-  for (int k = 0; k < kNumPayloadParameters; ++k) {
-    double var = 0.0;
-    for (int r = 0; r < 6 * n; ++r) var += pseudo_inverse(k, r) * pseudo_inverse(k, r) * axis_var(r % 6);
-    result.theta_std(k) = std::sqrt(var);
-  }
-  const double m = result.params.mass_kg;
-  result.mass_std_kg = result.theta_std(0);
-  for (int a = 0; a < 3; ++a) {
-    const double c = result.params.com_m(a);
-    result.com_std_m(a) =
-        std::sqrt(result.theta_std(1 + a) * result.theta_std(1 + a) + c * c * result.mass_std_kg * result.mass_std_kg) /
-        m;
-  }
-  result.force_offset_std_N = result.theta_std.segment<3>(4);
-  result.torque_offset_std_Nm = result.theta_std.segment<3>(7);
+  estimate_uncertainty(H, y, n, result);
   const double mean_gravity_norm = [&] {
     double sum = 0.0;
     for (const PoseSample& s : samples) sum += s.gravity_s.norm();

@@ -179,10 +179,8 @@ void Supervisor::remember(const RobotMeasurement& raw, const RobotCommand& comma
   previous_tau_add_Nm_ = command.tau_add_Nm;
 }
 
-SupervisorVerdict Supervisor::evaluate(double dt_s, const RobotMeasurement& raw, const TaskStatus& status,
-                                       const RobotCommand& command) const {
-  const model::JointLimits& lim = model_->limits();
-
+SupervisorVerdict Supervisor::check_signals(double dt_s, const RobotMeasurement& raw,
+                                            const RobotCommand& command) const {
   // The robot ignores the command (FRI: MON, or quality below BAD): nothing else matters.
   if (!raw.torque_accepted) return fault(FaultCode::robot_not_commanding, -1, 0.0, 0.0);
   // Signals first: a limit check on corrupt data means nothing.
@@ -210,27 +208,12 @@ SupervisorVerdict Supervisor::evaluate(double dt_s, const RobotMeasurement& raw,
   if (config_.ft_stale_cycles > 0 && ft_repeat_count_ + 1 >= config_.ft_stale_cycles) {
     return fault(FaultCode::stale_ft, -1, ft_repeat_count_ + 1, config_.ft_stale_cycles);
   }
+  return SupervisorVerdict{};
+}
 
-  // What the controller reports.
-  switch (status.control_reason) {
-    case control::ControlReason::zyz_singularity:
-      return fault(FaultCode::zyz_singularity, -1, status.x_ws[4], 0.0);
-    case control::ControlReason::lambda_singular:
-      return fault(FaultCode::lambda_singular, -1, 0.0, 0.0);
-    case control::ControlReason::non_finite:
-      return fault(FaultCode::controller_non_finite, -1, 0.0, 0.0);
-    default:
-      break;
-  }
-
-  // Contact force.
-  const double force_N = std::max(std::abs(status.pressing_force_N), status.contact_wrench_ee_ws.head<3>().norm());
-  const double ref_N = status.pressing_force_ref_N;
-  const double force_limit_N =
-      std::isfinite(ref_N) ? std::max(config_.contact_force_factor * std::abs(ref_N), config_.contact_force_floor_N)
-                           : config_.contact_force_floor_N;
-  if (!(force_N <= force_limit_N)) return fault(FaultCode::contact_force, -1, force_N, force_limit_N);
-
+SupervisorVerdict Supervisor::check_joints(double dt_s, const RobotMeasurement& raw, const TaskStatus& status,
+                                           const RobotCommand& command) const {
+  const model::JointLimits& lim = model_->limits();
   // Joints: torque, saturation, torque rate, position margin, velocity.
   for (int i = 0; i < kNumJoints; ++i) {
     const double torque_limit_Nm = config_.torque_limit_fraction * lim.torque_max_Nm[i];
@@ -259,6 +242,34 @@ SupervisorVerdict Supervisor::evaluate(double dt_s, const RobotMeasurement& raw,
     const double qd_limit = config_.velocity_limit_fraction * lim.velocity_max_rad_s[i];
     if (!(std::abs(qd) <= qd_limit)) return fault(FaultCode::joint_velocity, i, qd, qd_limit);
   }
+  return SupervisorVerdict{};
+}
+
+SupervisorVerdict Supervisor::evaluate(double dt_s, const RobotMeasurement& raw, const TaskStatus& status,
+                                       const RobotCommand& command) const {
+  if (const SupervisorVerdict v = check_signals(dt_s, raw, command); !v.ok()) return v;
+
+  // What the controller reports.
+  switch (status.control_reason) {
+    case control::ControlReason::zyz_singularity:
+      return fault(FaultCode::zyz_singularity, -1, status.x_ws[4], 0.0);
+    case control::ControlReason::lambda_singular:
+      return fault(FaultCode::lambda_singular, -1, 0.0, 0.0);
+    case control::ControlReason::non_finite:
+      return fault(FaultCode::controller_non_finite, -1, 0.0, 0.0);
+    default:
+      break;
+  }
+
+  // Contact force.
+  const double force_N = std::max(std::abs(status.pressing_force_N), status.contact_wrench_ee_ws.head<3>().norm());
+  const double ref_N = status.pressing_force_ref_N;
+  const double force_limit_N =
+      std::isfinite(ref_N) ? std::max(config_.contact_force_factor * std::abs(ref_N), config_.contact_force_floor_N)
+                           : config_.contact_force_floor_N;
+  if (!(force_N <= force_limit_N)) return fault(FaultCode::contact_force, -1, force_N, force_limit_N);
+
+  if (const SupervisorVerdict v = check_joints(dt_s, raw, status, command); !v.ok()) return v;
 
   // Workspace box of the palm in {ws}.
   if (!(config_.workspace_after_approach_only && status.phase == Phase::approach)) {

@@ -136,6 +136,11 @@ class Supervisor {
  private:
   SupervisorVerdict evaluate(double dt_s, const RobotMeasurement& raw, const TaskStatus& status,
                              const RobotCommand& command) const;
+  /// The signals: the robot commanding, finite readings and command, fresh joint and F/T samples, the watchdog.
+  SupervisorVerdict check_signals(double dt_s, const RobotMeasurement& raw, const RobotCommand& command) const;
+  /// The joints: torque, saturation, torque rate, position margin, velocity.
+  SupervisorVerdict check_joints(double dt_s, const RobotMeasurement& raw, const TaskStatus& status,
+                                 const RobotCommand& command) const;
   void remember(const RobotMeasurement& raw, const RobotCommand& command);
   void update_link_clearance(const JointVector& q_rad, double table_height_error_m);
 
