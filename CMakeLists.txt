@@ -73,7 +73,7 @@ include(CMakePackageConfigHelpers)
 set(HFPC_INSTALL_CMAKEDIR ${CMAKE_INSTALL_LIBDIR}/cmake/hfpc)
 set(HFPC_INSTALL_DATADIR ${CMAKE_INSTALL_DATADIR}/hfpc)
 set(HFPC_EXPORTED_TARGETS hfpc_signal hfpc_model hfpc_control hfpc_sensing hfpc_io hfpc_sim hfpc_task hfpc_app_lib
-                          hfpc_kdl hfpc_urdfdom hfpc_warnings hfpc_strict_warnings)
+                          hfpc_urdfdom hfpc_warnings hfpc_strict_warnings)
 install(TARGETS hfpc RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(TARGETS ${HFPC_EXPORTED_TARGETS} EXPORT hfpcTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR} INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
@@ -86,6 +86,14 @@ write_basic_package_version_file(${CMAKE_BINARY_DIR}/hfpcConfigVersion.cmake COM
 install(FILES ${CMAKE_BINARY_DIR}/hfpcConfig.cmake ${CMAKE_BINARY_DIR}/hfpcConfigVersion.cmake
         DESTINATION ${HFPC_INSTALL_CMAKEDIR})
 
+# KDL 1.5, the second library the tests and the benchmarks check this library's kinematics and dynamics against
+# (tests/support/kdl_*.hpp); nothing under src/ uses it.
+if(HFPC_BUILD_TESTS OR HFPC_BUILD_BENCH)
+  add_library(hfpc_kdl_route STATIC tests/support/kdl_chain.cpp tests/support/kdl_cycle_terms.cpp)
+  target_include_directories(hfpc_kdl_route PUBLIC ${HFPC_SOURCE_DIR}/tests)
+  target_compile_definitions(hfpc_kdl_route PRIVATE HFPC_SOURCE_DIR="${HFPC_SOURCE_DIR}")
+  target_link_libraries(hfpc_kdl_route PUBLIC hfpc_model hfpc_kdl PRIVATE hfpc_urdfdom hfpc_warnings)
+endif()
 if(HFPC_BUILD_TESTS)
   enable_testing()
   find_package(GTest REQUIRED)

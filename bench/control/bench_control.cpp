@@ -13,7 +13,8 @@
 
 #include "control/approach_controller.hpp"
 #include "control/hybrid_controller.hpp"
-#include "model/kdl_cycle_terms.hpp"
+#include "support/kdl_chain.hpp"
+#include "support/kdl_cycle_terms.hpp"
 #include "support/robot_files.hpp"
 
 namespace {
@@ -73,11 +74,11 @@ void hybrid_cycles(benchmark::State& state, const hfpc::model::CycleTermsSource*
 void BM_HybridCycle(benchmark::State& state) { hybrid_cycles(state, nullptr); }
 BENCHMARK(BM_HybridCycle)->Iterations(100000)->Unit(benchmark::kMicrosecond);
 
-/// The same cycle, its model terms through KDL's solvers (model/kdl_cycle_terms.hpp): the KDL-based route.
+/// The same cycle, its model terms through KDL's solvers (tests/support/kdl_cycle_terms.hpp): the KDL-based route.
 void BM_HybridCycleKdlRoute(benchmark::State& state) {
   const hfpc::model::CycleFrames frames{lwr().frame_id("ft_sensor"), lwr().frame_id("palm"), lwr().frame_id("link_4"),
                                         lwr().frame_id("link_5")};
-  hfpc::model::KdlCycleTerms kdl(lwr(), frames);
+  hfpc::test::KdlCycleTerms kdl(lwr(), hfpc::test::lwr_kdl_chain(), frames);
   const hfpc::model::CycleTermsSource source = kdl.source();
   hybrid_cycles(state, &source);
 }

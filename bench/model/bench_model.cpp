@@ -10,6 +10,7 @@
 #include <string>
 
 #include "model/kinematics.hpp"
+#include "support/kdl_chain.hpp"
 #include "support/robot_files.hpp"
 
 namespace {
@@ -25,7 +26,7 @@ JointVector bench_qd() { return (JointVector() << 0.2, -0.3, 0.1, 0.4, -0.2, 0.3
 
 /// Segment count of the KDL chain up to and including the segment named `name`.
 int kdl_segments_to(const std::string& name) {
-  const KDL::Chain& chain = lwr().kdl_chain();
+  const KDL::Chain& chain = hfpc::test::lwr_kdl_chain();
   for (unsigned s = 0; s < chain.getNrOfSegments(); ++s)
     if (chain.getSegment(s).getName() == name) return static_cast<int>(s) + 1;
   return -1;
@@ -122,7 +123,7 @@ KDL::JntArray to_kdl(const JointVector& v) {
 }
 
 void BM_kdl_fk_palm(benchmark::State& state) {
-  KDL::ChainFkSolverPos_recursive fk(lwr().kdl_chain());
+  KDL::ChainFkSolverPos_recursive fk(hfpc::test::lwr_kdl_chain());
   const KDL::JntArray q = to_kdl(bench_q());
   KDL::Frame F;
   for (auto _ : state) {
@@ -133,7 +134,7 @@ void BM_kdl_fk_palm(benchmark::State& state) {
 BENCHMARK(BM_kdl_fk_palm);
 
 void BM_kdl_jacobian(benchmark::State& state, const char* frame_name) {
-  KDL::ChainJntToJacSolver solver(lwr().kdl_chain());
+  KDL::ChainJntToJacSolver solver(hfpc::test::lwr_kdl_chain());
   const KDL::JntArray q = to_kdl(bench_q());
   const int segments = kdl_segments_to(frame_name);
   KDL::Jacobian J(kNumJoints);
@@ -148,7 +149,7 @@ BENCHMARK_CAPTURE(BM_kdl_jacobian, link_4, "link_4");
 BENCHMARK_CAPTURE(BM_kdl_jacobian, link_5, "link_5");
 
 void BM_kdl_jdot_qd_palm(benchmark::State& state) {
-  KDL::ChainJntToJacDotSolver solver(lwr().kdl_chain());
+  KDL::ChainJntToJacDotSolver solver(hfpc::test::lwr_kdl_chain());
   solver.setRepresentation(KDL::ChainJntToJacDotSolver::HYBRID);
   KDL::JntArrayVel q(kNumJoints);
   q.q.data = bench_q();
@@ -162,7 +163,7 @@ void BM_kdl_jdot_qd_palm(benchmark::State& state) {
 BENCHMARK(BM_kdl_jdot_qd_palm);
 
 void BM_kdl_mass_matrix(benchmark::State& state) {
-  KDL::ChainDynParam dyn(lwr().kdl_chain(), KDL::Vector(0, 0, -9.81));
+  KDL::ChainDynParam dyn(hfpc::test::lwr_kdl_chain(), KDL::Vector(0, 0, -9.81));
   const KDL::JntArray q = to_kdl(bench_q());
   KDL::JntSpaceInertiaMatrix B(kNumJoints);
   for (auto _ : state) {
@@ -173,7 +174,7 @@ void BM_kdl_mass_matrix(benchmark::State& state) {
 BENCHMARK(BM_kdl_mass_matrix);
 
 void BM_kdl_coriolis(benchmark::State& state) {
-  KDL::ChainDynParam dyn(lwr().kdl_chain(), KDL::Vector(0, 0, -9.81));
+  KDL::ChainDynParam dyn(hfpc::test::lwr_kdl_chain(), KDL::Vector(0, 0, -9.81));
   const KDL::JntArray q = to_kdl(bench_q()), qd = to_kdl(bench_qd());
   KDL::JntArray c(kNumJoints);
   for (auto _ : state) {
@@ -184,7 +185,7 @@ void BM_kdl_coriolis(benchmark::State& state) {
 BENCHMARK(BM_kdl_coriolis);
 
 void BM_kdl_gravity(benchmark::State& state) {
-  KDL::ChainDynParam dyn(lwr().kdl_chain(), KDL::Vector(0, 0, -9.81));
+  KDL::ChainDynParam dyn(hfpc::test::lwr_kdl_chain(), KDL::Vector(0, 0, -9.81));
   const KDL::JntArray q = to_kdl(bench_q());
   KDL::JntArray g(kNumJoints);
   for (auto _ : state) {
@@ -196,11 +197,11 @@ BENCHMARK(BM_kdl_gravity);
 
 /// The same cycle set through KDL: FK and Jacobian of S, E, link 4, link 5, Jdot qd of E and S, B, C qd.
 void BM_kdl_cycle_terms(benchmark::State& state) {
-  KDL::ChainFkSolverPos_recursive fk(lwr().kdl_chain());
-  KDL::ChainJntToJacSolver jac(lwr().kdl_chain());
-  KDL::ChainJntToJacDotSolver jacdot(lwr().kdl_chain());
+  KDL::ChainFkSolverPos_recursive fk(hfpc::test::lwr_kdl_chain());
+  KDL::ChainJntToJacSolver jac(hfpc::test::lwr_kdl_chain());
+  KDL::ChainJntToJacDotSolver jacdot(hfpc::test::lwr_kdl_chain());
   jacdot.setRepresentation(KDL::ChainJntToJacDotSolver::HYBRID);
-  KDL::ChainDynParam dyn(lwr().kdl_chain(), KDL::Vector(0, 0, -9.81));
+  KDL::ChainDynParam dyn(hfpc::test::lwr_kdl_chain(), KDL::Vector(0, 0, -9.81));
   const int segments[4] = {kdl_segments_to("ft_sensor"), kdl_segments_to("palm"), kdl_segments_to("link_4"),
                            kdl_segments_to("link_5")};
   KDL::JntArrayVel qv(kNumJoints);

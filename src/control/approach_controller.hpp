@@ -49,8 +49,8 @@ struct IkSolution {
   double orientation_error_rad = 0.0;
 };
 
-/// IK of E to T_b_ee_goal with KDL's ChainIkSolverPos_LMA, seeded at q_seed and then at deterministic
-/// perturbations; solutions within margin of a joint limit are rejected. Configuration-time (allocates).
+/// IK of E to T_b_ee_goal by damped least squares on this library's kinematics, seeded at q_seed and then at
+/// deterministic perturbations; solutions within margin of a joint limit are rejected. Configuration-time (allocates).
 IkSolution solve_ik(const model::RobotModel& model, const Pose& T_b_ee_goal, const JointVector& q_seed,
                     const ApproachControllerConfig& config);
 

@@ -80,7 +80,8 @@ void compute_cycle_terms(const RobotModel& model, RobotData& data, const CycleFr
                          const JointVector& qd, CycleTerms& out);
 
 /// Where a controller takes its cycle terms from: compute_cycle_terms (this library) unless `compute` is set, as by
-/// model/kdl_cycle_terms.hpp's second-library route. A plain function and context: no allocation, no virtual call.
+/// tests/support/kdl_cycle_terms.hpp's second-library route. A plain function and context: no allocation, no virtual
+/// call.
 struct CycleTermsSource {
   void (*compute)(void* context, const JointVector& q, const JointVector& qd, CycleTerms& out) = nullptr;
   void* context = nullptr;

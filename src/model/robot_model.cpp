@@ -9,10 +9,6 @@
 #include <sstream>
 
 #include <urdf_parser/urdf_parser.h>
-#include <kdl/frames.hpp>
-#include <kdl/joint.hpp>
-#include <kdl/rigidbodyinertia.hpp>
-#include <kdl/segment.hpp>
 
 namespace hfpc::model {
 namespace {
@@ -22,19 +18,6 @@ Pose to_pose(const urdf::Pose& p) {
   out.linear() = Eigen::Quaterniond(p.rotation.w, p.rotation.x, p.rotation.y, p.rotation.z).toRotationMatrix();
   out.translation() = Vector3(p.position.x, p.position.y, p.position.z);
   return out;
-}
-
-KDL::Frame to_kdl(const Pose& T) {
-  KDL::Rotation R;
-  for (int r = 0; r < 3; ++r)
-    for (int c = 0; c < 3; ++c) R(r, c) = T.linear()(r, c);
-  return KDL::Frame(R, KDL::Vector(T.translation().x(), T.translation().y(), T.translation().z()));
-}
-
-KDL::RigidBodyInertia to_kdl(const BodyInertia& I) {
-  const Matrix3& J = I.inertia_com_kgm2;
-  return KDL::RigidBodyInertia(I.mass_kg, KDL::Vector(I.com_m.x(), I.com_m.y(), I.com_m.z()),
-                               KDL::RotationalInertia(J(0, 0), J(1, 1), J(2, 2), J(0, 1), J(0, 2), J(1, 2)));
 }
 
 /// The link's own inertial block, in the link frame (zero when it has none).
@@ -65,6 +48,89 @@ const char* joint_type_name(int type) {
 }
 
 bool is_moving(const urdf::Joint& j) { return j.type == urdf::Joint::REVOLUTE || j.type == urdf::Joint::CONTINUOUS; }
+
+/// A moving joint's position range (infinite for a continuous one), velocity and effort limits, checked.
+struct JointLimitRow {
+  double lo, hi, vel, eff;
+};
+
+JointLimitRow joint_limits(const urdf::Joint& joint, const std::string& source_name) {
+  auto fail = [&](const std::string& what) { return ModelError(source_name + ": " + what); };
+  double lo = -std::numeric_limits<double>::infinity();
+  double hi = std::numeric_limits<double>::infinity();
+  double vel = 0.0;
+  double eff = 0.0;
+  if (joint.limits) {
+    if (joint.type == urdf::Joint::REVOLUTE) {
+      lo = joint.limits->lower;
+      hi = joint.limits->upper;
+    }
+    vel = joint.limits->velocity;
+    eff = joint.limits->effort;
+  }
+  if (!(lo < hi)) throw fail("joint '" + joint.name + "' has an empty position range");
+  if (!(vel > 0.0) || !(eff > 0.0))
+    throw fail("joint '" + joint.name + "' needs <limit> with velocity > 0 and effort > 0");
+  return {lo, hi, vel, eff};
+}
+
+/// A link of the chain with its place: every path link, plus links fixed below a path link off the path.
+struct LinkEntry {
+  urdf::LinkConstSharedPtr link;
+  int body;
+  Pose T_body_link;
+  int parent_entry;  // index into entries, -1 for the base link
+};
+
+/// The chain's links with their bodies (path_body, path_T_body_link: the path's), the fixed branches off the path
+/// added below their path link (their mass counts too); a moving joint off the path is refused.
+std::vector<LinkEntry> link_entries(const std::vector<urdf::LinkConstSharedPtr>& path,
+                                    const std::vector<int>& path_body, const std::vector<Pose>& path_T_body_link,
+                                    const std::string& source_name) {
+  const urdf::LinkConstSharedPtr& tip = path.back();
+  auto fail = [&](const std::string& what) { return ModelError(source_name + ": " + what); };
+  std::vector<LinkEntry> entries;
+  for (std::size_t i = 0; i < path.size(); ++i)
+    entries.push_back({path[i], path_body[i], path_T_body_link[i], static_cast<int>(i) - 1});
+  std::function<void(const urdf::LinkConstSharedPtr&, int)> add_fixed_branches =
+      [&](const urdf::LinkConstSharedPtr& link, int entry_index) {
+        for (const urdf::LinkSharedPtr& child : link->child_links) {
+          const bool on_path = std::find(path.begin(), path.end(), child) != path.end();
+          if (on_path) continue;
+          if (link == tip) continue;  // links past the tip are ignored
+          const urdf::Joint& joint = *child->parent_joint;
+          if (joint.type != urdf::Joint::FIXED)
+            throw fail("not a serial chain: moving joint '" + joint.name + "' branches off at link '" + link->name +
+                       "'");
+          const LinkEntry& parent = entries[static_cast<std::size_t>(entry_index)];
+          entries.push_back(
+              {child, parent.body, parent.T_body_link * to_pose(joint.parent_to_joint_origin_transform), entry_index});
+          add_fixed_branches(child, static_cast<int>(entries.size()) - 1);
+        }
+      };
+  for (std::size_t i = 0; i < path.size(); ++i) add_fixed_branches(path[i], static_cast<int>(i));
+
+  return entries;
+}
+
+/// The inertia of everything rigidly attached past entry f on its body, in f's frame.
+BodyInertia subtree_inertia(const std::vector<LinkEntry>& entries, std::size_t f) {
+  BodyInertia sum;
+  const Pose T_frame_body = entries[f].T_body_link.inverse();
+  for (std::size_t l = 0; l < entries.size(); ++l) {
+    if (entries[l].body != entries[f].body) continue;
+    bool below = false;
+    for (int e = static_cast<int>(l); e >= 0 && entries[static_cast<std::size_t>(e)].body == entries[f].body;
+         e = entries[static_cast<std::size_t>(e)].parent_entry) {
+      if (static_cast<std::size_t>(e) == f) {
+        below = true;
+        break;
+      }
+    }
+    if (below) sum = combine(sum, transform(link_inertia(*entries[l].link), T_frame_body * entries[l].T_body_link));
+  }
+  return sum;
+}
 
 }  // namespace
 
@@ -142,25 +208,11 @@ RobotModel RobotModel::from_urdf_string(const std::string& urdf_xml, const std::
       if (!path[i]->inertial)
         throw fail("link '" + path[i]->name + "' after moving joint '" + joint.name +
                    "' has no <inertial> (missing inertia)");
-      double lo = -std::numeric_limits<double>::infinity();
-      double hi = std::numeric_limits<double>::infinity();
-      double vel = 0.0;
-      double eff = 0.0;
-      if (joint.limits) {
-        if (joint.type == urdf::Joint::REVOLUTE) {
-          lo = joint.limits->lower;
-          hi = joint.limits->upper;
-        }
-        vel = joint.limits->velocity;
-        eff = joint.limits->effort;
-      }
-      if (!(lo < hi)) throw fail("joint '" + joint.name + "' has an empty position range");
-      if (!(vel > 0.0) || !(eff > 0.0))
-        throw fail("joint '" + joint.name + "' needs <limit> with velocity > 0 and effort > 0");
-      model.limits_.position_min_rad[num_moving] = lo;
-      model.limits_.position_max_rad[num_moving] = hi;
-      model.limits_.velocity_max_rad_s[num_moving] = vel;
-      model.limits_.torque_max_Nm[num_moving] = eff;
+      const JointLimitRow row = joint_limits(joint, source_name);
+      model.limits_.position_min_rad[num_moving] = row.lo;
+      model.limits_.position_max_rad[num_moving] = row.hi;
+      model.limits_.velocity_max_rad_s[num_moving] = row.vel;
+      model.limits_.torque_max_Nm[num_moving] = row.eff;
       path_body[i] = num_moving;
       path_T_body_link[i] = Pose::Identity();
       ++num_moving;
@@ -176,34 +228,7 @@ RobotModel RobotModel::from_urdf_string(const std::string& urdf_xml, const std::
     throw fail("not a 7-joint chain: " + std::to_string(num_moving) + " moving joints from '" + options.base_link +
                "' to '" + options.tip_link + "'");
 
-  // Frames: every path link, plus links fixed below a path link off the path (their mass counts too).
-  struct LinkEntry {
-    urdf::LinkConstSharedPtr link;
-    int body;
-    Pose T_body_link;
-    int parent_entry;  // index into entries, -1 for the base link
-  };
-  std::vector<LinkEntry> entries;
-  for (std::size_t i = 0; i < path.size(); ++i)
-    entries.push_back({path[i], path_body[i], path_T_body_link[i], static_cast<int>(i) - 1});
-  std::function<void(const urdf::LinkConstSharedPtr&, int)> add_fixed_branches =
-      [&](const urdf::LinkConstSharedPtr& link, int entry_index) {
-        for (const urdf::LinkSharedPtr& child : link->child_links) {
-          const bool on_path = std::find(path.begin(), path.end(), child) != path.end();
-          if (on_path) continue;
-          if (link == tip) continue;  // links past the tip are ignored
-          const urdf::Joint& joint = *child->parent_joint;
-          if (joint.type != urdf::Joint::FIXED)
-            throw fail("not a serial chain: moving joint '" + joint.name + "' branches off at link '" + link->name +
-                       "'");
-          const LinkEntry& parent = entries[static_cast<std::size_t>(entry_index)];
-          entries.push_back(
-              {child, parent.body, parent.T_body_link * to_pose(joint.parent_to_joint_origin_transform), entry_index});
-          add_fixed_branches(child, static_cast<int>(entries.size()) - 1);
-        }
-      };
-  for (std::size_t i = 0; i < path.size(); ++i) add_fixed_branches(path[i], static_cast<int>(i));
-
+  const std::vector<LinkEntry> entries = link_entries(path, path_body, path_T_body_link, source_name);
   for (const LinkEntry& e : entries) {
     model.frames_.push_back({e.link->name, e.body, e.T_body_link});
     if (e.body >= 0) {
@@ -211,45 +236,8 @@ RobotModel RobotModel::from_urdf_string(const std::string& urdf_xml, const std::
       model.body_inertia_[k] = combine(model.body_inertia_[k], transform(link_inertia(*e.link), e.T_body_link));
     }
   }
-  for (std::size_t f = 0; f < entries.size(); ++f) {
-    BodyInertia sum;
-    const Pose T_frame_body = entries[f].T_body_link.inverse();
-    for (std::size_t l = 0; l < entries.size(); ++l) {
-      if (entries[l].body != entries[f].body) continue;
-      bool below = false;
-      for (int e = static_cast<int>(l); e >= 0 && entries[static_cast<std::size_t>(e)].body == entries[f].body;
-           e = entries[static_cast<std::size_t>(e)].parent_entry) {
-        if (static_cast<std::size_t>(e) == f) {
-          below = true;
-          break;
-        }
-      }
-      if (below) sum = combine(sum, transform(link_inertia(*entries[l].link), T_frame_body * entries[l].T_body_link));
-    }
-    model.frame_subtree_inertia_.push_back(sum);
-  }
+  for (std::size_t f = 0; f < entries.size(); ++f) model.frame_subtree_inertia_.push_back(subtree_inertia(entries, f));
 
-  // The KDL chain: one segment per path link after the base; off-path fixed links add their inertia.
-  for (std::size_t i = 1; i < path.size(); ++i) {
-    const urdf::Joint& joint = *path[i]->parent_joint;
-    const Pose origin = to_pose(joint.parent_to_joint_origin_transform);
-    BodyInertia inertia = link_inertia(*path[i]);
-    for (std::size_t l = path.size(); l < entries.size(); ++l) {
-      int e = static_cast<int>(l);
-      while (e >= static_cast<int>(path.size())) e = entries[static_cast<std::size_t>(e)].parent_entry;
-      if (static_cast<std::size_t>(e) != i) continue;
-      const Pose T_link_l = entries[i].T_body_link.inverse() * entries[l].T_body_link;
-      inertia = combine(inertia, transform(link_inertia(*entries[l].link), T_link_l));
-    }
-    const KDL::Frame f_tip = to_kdl(origin);
-    KDL::Joint kdl_joint(joint.name, KDL::Joint::None);
-    if (is_moving(joint)) {
-      const Vector3 axis_parent = origin.linear() * Vector3(joint.axis.x, joint.axis.y, joint.axis.z).normalized();
-      kdl_joint = KDL::Joint(joint.name, f_tip.p, KDL::Vector(axis_parent.x(), axis_parent.y(), axis_parent.z()),
-                             KDL::Joint::RotAxis);
-    }
-    model.kdl_chain_.addSegment(KDL::Segment(path[i]->name, kdl_joint, f_tip, to_kdl(inertia)));
-  }
   return model;
 }
 

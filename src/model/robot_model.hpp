@@ -9,8 +9,6 @@
 #include <string_view>
 #include <vector>
 
-#include <kdl/chain.hpp>
-
 #include "model/types.hpp"
 
 namespace hfpc::model {
@@ -83,10 +81,6 @@ class RobotModel {
   const Vector3& gravity_b() const { return gravity_b_; }
   const std::string& source() const { return source_; }
 
-  /// The same description as a KDL chain from the base to the tip (fixed segments for fixed joints), for
-  /// solvers taken from KDL (IK) and for cross-checking the algorithms of this library.
-  const KDL::Chain& kdl_chain() const { return kdl_chain_; }
-
   /// Inertia of everything rigidly attached past `frame` on its body (e.g. the hand past the sensor
   /// centre S), expressed in that frame: the part of the body whose links descend from `frame`'s link.
   BodyInertia inertia_past_frame(FrameId id) const;
@@ -105,7 +99,6 @@ class RobotModel {
   std::vector<Frame> frames_;
   /// For each frame: the inertia of its link and every link fixed below it, in the frame's own axes.
   std::vector<BodyInertia> frame_subtree_inertia_;
-  KDL::Chain kdl_chain_;
 };
 
 }  // namespace hfpc::model

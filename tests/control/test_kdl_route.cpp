@@ -1,14 +1,15 @@
 // SPDX-License-Identifier: Apache-2.0
 // The whole control cycle by a second route: the hybrid controller fed with KDL's cycle terms
-// (model/kdl_cycle_terms.hpp) against the same controller fed with this library's recursions, cycle by cycle, with
-// motion, contact, the force law's integral and the observer all active.
+// (tests/support/kdl_cycle_terms.hpp) against the same controller fed with this library's recursions, cycle by cycle,
+// with motion, contact, the force law's integral and the observer all active.
 #include <gtest/gtest.h>
 
 #include <cmath>
 
 #include "control/hybrid_controller.hpp"
-#include "model/kdl_cycle_terms.hpp"
 #include "plant.hpp"
+#include "support/kdl_chain.hpp"
+#include "support/kdl_cycle_terms.hpp"
 
 namespace hfpc::control {
 namespace {
@@ -22,7 +23,7 @@ model::CycleFrames cycle_frames(const model::RobotModel& model) {
 TEST(KdlRoute, CycleTermsAgreeWithThisLibrarysOnEveryTerm) {
   const model::RobotModel& model = lwr_model();
   model::RobotData data(model);
-  model::KdlCycleTerms kdl(model, cycle_frames(model));
+  test::KdlCycleTerms kdl(model, test::lwr_kdl_chain(), cycle_frames(model));
   model::CycleTerms ours, theirs;
   for (int k = 0; k < 20; ++k) {
     JointVector q = test::nominal_q(), qd;
@@ -55,7 +56,7 @@ TEST(KdlRoute, HybridCycleGivesTheSameTorqueThroughKdl) {
   HybridController ours, through_kdl;
   ours.configure(model, config);
   through_kdl.configure(model, config);
-  model::KdlCycleTerms kdl(model, cycle_frames(model));
+  test::KdlCycleTerms kdl(model, test::lwr_kdl_chain(), cycle_frames(model));
   through_kdl.set_cycle_terms_source(kdl.source());
 
   RobotMeasurement m;

@@ -8,6 +8,7 @@
 #include <random>
 
 #include "model/kinematics.hpp"
+#include "support/kdl_chain.hpp"
 #include "support/robot_files.hpp"
 
 namespace hfpc::model {
@@ -34,9 +35,9 @@ KDL::JntArray to_kdl(const JointVector& v) {
 TEST(KdlCrossCheck, MassMatrixCoriolisGravityAndPalmJacobianAgree) {
   const RobotModel& model = lwr();
   RobotData data(model);
-  KDL::ChainDynParam dyn(model.kdl_chain(), KDL::Vector(0, 0, -9.81));
-  KDL::ChainJntToJacSolver jac_solver(model.kdl_chain());
-  KDL::ChainFkSolverPos_recursive fk(model.kdl_chain());
+  KDL::ChainDynParam dyn(hfpc::test::lwr_kdl_chain(), KDL::Vector(0, 0, -9.81));
+  KDL::ChainJntToJacSolver jac_solver(hfpc::test::lwr_kdl_chain());
+  KDL::ChainFkSolverPos_recursive fk(hfpc::test::lwr_kdl_chain());
   std::mt19937 rng(1);
   std::normal_distribution<double> n(0.0, 1.0);
   const FrameId palm = model.frame_id("palm");

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "model_test_support.hpp"
+#include "support/kdl_chain.hpp"
 
 namespace hfpc::model {
 namespace {
@@ -90,7 +91,7 @@ TEST(Kinematics, JdotQdMatchesFiniteDifferenceOfJacobianAlongQd) {
 }
 
 TEST(Kinematics, JdotQdMatchesKdlHybridJacDot) {
-  const KDL::Chain& chain = lwr().kdl_chain();
+  const KDL::Chain& chain = hfpc::test::lwr_kdl_chain();
   KDL::ChainJntToJacDotSolver jacdot(chain);
   jacdot.setRepresentation(KDL::ChainJntToJacDotSolver::HYBRID);
   RobotData data(lwr());

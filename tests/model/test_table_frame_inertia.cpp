@@ -9,6 +9,7 @@
 
 #include "model/table_frame.hpp"
 #include "model_test_support.hpp"
+#include "support/kdl_chain.hpp"
 #include "support/robot_files.hpp"
 
 namespace hfpc::model {
@@ -160,7 +161,8 @@ TEST(MountedSensorAndHand, TotalMassSeenByKdlIncludesSensorAndHand) {
   for (const char* link : {"link_1", "link_2", "link_3", "link_4", "link_5", "link_6", "link_7", "ft_mount", "hand"})
     urdf_mass_kg += urdf.inertial(link).mass_kg;
   double kdl_mass_kg = 0.0;
-  for (const KDL::Segment& segment : lwr().kdl_chain().segments) kdl_mass_kg += segment.getInertia().getMass();
+  for (const KDL::Segment& segment : hfpc::test::lwr_kdl_chain().segments)
+    kdl_mass_kg += segment.getInertia().getMass();
   double model_mass_kg = 0.0;
   for (int k = 0; k < kNumJoints; ++k) model_mass_kg += lwr().body_inertia(k).mass_kg;
   EXPECT_NEAR(kdl_mass_kg, urdf_mass_kg, 1e-12);

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: Apache-2.0
-#include "model/kdl_cycle_terms.hpp"
+#include "support/kdl_cycle_terms.hpp"
 
 #include <kdl/chaindynparam.hpp>
 #include <kdl/chainfksolverpos_recursive.hpp>
@@ -8,14 +8,21 @@
 
 #include "model/robot_model.hpp"
 
-namespace hfpc::model {
+namespace hfpc::test {
+
+using model::CycleFrames;
+using model::CycleTerms;
+using model::CycleTermsSource;
+using model::FrameId;
+using model::ModelError;
+using model::RobotModel;
 
 struct KdlCycleTerms::Solvers {
-  explicit Solvers(const RobotModel& model)
-      : fk(model.kdl_chain()),
-        jacobian(model.kdl_chain()),
-        jdot(model.kdl_chain()),
-        dynamics(model.kdl_chain(), KDL::Vector(model.gravity_b().x(), model.gravity_b().y(), model.gravity_b().z())),
+  Solvers(const RobotModel& model, const KDL::Chain& chain)
+      : fk(chain),
+        jacobian(chain),
+        jdot(chain),
+        dynamics(chain, KDL::Vector(model.gravity_b().x(), model.gravity_b().y(), model.gravity_b().z())),
         q(kNumJoints),
         jacobian_out(kNumJoints),
         mass_matrix(kNumJoints),
@@ -34,8 +41,7 @@ struct KdlCycleTerms::Solvers {
 
 namespace {
 
-int segments_to(const RobotModel& model, FrameId frame) {
-  const KDL::Chain& chain = model.kdl_chain();
+int segments_to(const RobotModel& model, const KDL::Chain& chain, FrameId frame) {
   const std::string& name = model.frame(frame).name;
   for (unsigned s = 0; s < chain.getNrOfSegments(); ++s)
     if (chain.getSegment(s).getName() == name) return static_cast<int>(s) + 1;
@@ -61,10 +67,10 @@ void compute_thunk(void* context, const JointVector& q, const JointVector& qd, C
 
 }  // namespace
 
-KdlCycleTerms::KdlCycleTerms(const RobotModel& model, const CycleFrames& frames)
-    : solvers_(std::make_unique<Solvers>(model)),
-      segments_{segments_to(model, frames.sensor), segments_to(model, frames.palm), segments_to(model, frames.link4),
-                segments_to(model, frames.link5)} {}
+KdlCycleTerms::KdlCycleTerms(const RobotModel& model, const KDL::Chain& chain, const CycleFrames& frames)
+    : solvers_(std::make_unique<Solvers>(model, chain)),
+      segments_{segments_to(model, chain, frames.sensor), segments_to(model, chain, frames.palm),
+                segments_to(model, chain, frames.link4), segments_to(model, chain, frames.link5)} {}
 
 KdlCycleTerms::~KdlCycleTerms() = default;
 
@@ -94,4 +100,4 @@ void KdlCycleTerms::compute(const JointVector& q, const JointVector& qd, CycleTe
 
 CycleTermsSource KdlCycleTerms::source() { return {&compute_thunk, this}; }
 
-}  // namespace hfpc::model
+}  // namespace hfpc::test
