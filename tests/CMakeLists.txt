@@ -54,14 +54,17 @@ add_test(NAME check_headers_reports_missing_headers
 add_test(NAME changelog_has_project_version
          COMMAND grep -q "^## \\[${PROJECT_VERSION}\\] - " ${HFPC_SOURCE_DIR}/CHANGELOG.md)
 
-# Formatting (scripts/check_format) and layering (scripts/check_layering): the tree itself, and each checker on a
-# made-up tree with a violation it must catch.
+# Formatting (scripts/check_format), layering (scripts/check_layering) and sizes (scripts/check_sizes): the tree
+# itself, and each checker on a made-up tree with a violation it must catch.
 add_test(NAME check_format COMMAND ${HFPC_SOURCE_DIR}/scripts/check_format ${HFPC_SOURCE_DIR})
 add_test(NAME check_format_reports_unformatted_files
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/checks/test_check_format.sh ${HFPC_SOURCE_DIR}/scripts/check_format)
 add_test(NAME check_layering COMMAND ${HFPC_SOURCE_DIR}/scripts/check_layering ${HFPC_SOURCE_DIR})
 add_test(NAME check_layering_reports_violations
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/checks/test_check_layering.sh ${HFPC_SOURCE_DIR}/scripts/check_layering)
+add_test(NAME check_sizes COMMAND ${HFPC_SOURCE_DIR}/scripts/check_sizes ${HFPC_SOURCE_DIR})
+add_test(NAME check_sizes_reports_long_files_and_functions
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/checks/test_check_sizes.sh ${HFPC_SOURCE_DIR}/scripts/check_sizes)
 
 # cmake --install, find_package(hfpc) and examples/ built against the installed package in a clean, moved prefix;
 # the installed binary finding its data beside itself (issue 15, item 8).
