@@ -65,9 +65,8 @@ PreparedRun prepare_run(const RunOptions& options, const model::RobotModel& mode
   const control::IkSolution ik =
       control::solve_ik(model, task::pre_contact_pose_b(scenario.task), scenario.initial_q_rad, scenario.task.approach);
   if (!ik.outcome.ok)
-    throw io::ConfigError(
-        scenario.file.string() +
-        ": task.contact_point_ws_m: the pre-contact pose is outside the workspace: " + ik.outcome.message);
+    throw io::ConfigError(scenario.file.string() + ": " + scenario.task_step_keys.front() +
+                          ": the pre-contact pose is outside the workspace: " + ik.outcome.message);
   run.resolved_yaml = resolved_run_yaml(options, run);
   return run;
 }

@@ -25,9 +25,10 @@ double overhang_of_ruler(const sim::WorldConfig& world, const Pose& T_ws_ruler) 
 
 /// The supervisor's contact force limit at the task's largest set point (the safety figure of the sweeps).
 double safety_limit_N(const Scenario& scenario) {
-  double largest_setpoint_N = scenario.task.kind == task::TaskKind::drag ? scenario.task.drag_force_N : 0.0;
-  for (const task::ForceSetpoint& sp : scenario.task.setpoints)
-    largest_setpoint_N = std::max(largest_setpoint_N, sp.force_N);
+  double largest_setpoint_N = 0.0;
+  for (const task::TaskStep& step : scenario.task.steps)
+    if (step.kind == task::StepKind::press || step.kind == task::StepKind::drag)
+      largest_setpoint_N = std::max(largest_setpoint_N, step.force_N);
   return std::max(scenario.supervisor.contact_force_factor * largest_setpoint_N,
                   scenario.supervisor.contact_force_floor_N);
 }

@@ -5,6 +5,7 @@
 
 #include "app/scenario_checks.hpp"
 #include "app/scenario_params.hpp"
+#include "app/scenario_task.hpp"
 #include "io/config.hpp"
 
 namespace hfpc::app {
@@ -191,66 +192,6 @@ void read_controller(const Section& c, task::ContactTaskConfig& task) {
   task.baseline_hand_stiffness_N_m = baseline.number("hand_stiffness_N_m");
 }
 
-void read_motion(const Section& t, task::ContactTaskConfig& task) {
-  if (task.kind == task::TaskKind::press) {
-    for (const io::ConfigReader& element : t.list("setpoints")) {
-      const Section sp(element, "task.kind: press");
-      task::ForceSetpoint s;
-      s.force_N = sp.number("force_N");
-      s.ramp_s = sp.number("ramp_s");
-      s.hold_s = sp.number("hold_s");
-      task.setpoints.push_back(s);
-    }
-  } else {
-    const Section drag = t.section("drag", "task.kind: drag");
-    task.drag_force_N = drag.number("force_N");
-    task.drag_force_ramp_s = drag.number("force_ramp_s");
-    task.drag_settle_s = drag.number("settle_s");
-    task.drag_displacement_ws_m = vec<2>(drag, "displacement_ws_m");
-    task.drag_duration_s = drag.number("duration_s");
-    task.drag_hold_s = drag.number("hold_s");
-    const Section grasp = t.section("grasp", "task.kind: drag");
-    task::GraspConfig& g = task.grasp;
-    g.enabled = grasp.boolean("enabled");
-    g.palm_point_ws_m = vec<3>(grasp, "palm_point_ws_m");
-    g.heading_rad = grasp.number("heading_rad");
-    g.clearance_m = grasp.number("clearance_m");
-    g.liftoff_duration_s = grasp.number("liftoff_duration_s");
-    g.move_duration_s = grasp.number("move_duration_s");
-    g.descend_duration_s = grasp.number("descend_duration_s");
-    g.closure = grasp.number("closure");
-    g.close_s = grasp.number("close_s");
-    g.lift_height_m = grasp.number("lift_height_m");
-    g.lift_duration_s = grasp.number("lift_duration_s");
-    g.hold_s = grasp.number("hold_s");
-    g.place_speed_m_s = grasp.number("place_speed_m_s");
-    g.open_s = grasp.number("open_s");
-  }
-}
-
-void read_task(const Section& t, task::ContactTaskConfig& task) {
-  task.kind = t.choice("kind") == "press" ? task::TaskKind::press : task::TaskKind::drag;
-  task.contact_point_ws_m = vec<3>(t, "contact_point_ws_m");
-  task.hand_heading_rad = t.number("hand_heading_rad");
-  task.hover_height_m = t.number("hover_height_m");
-  task.approach_duration_s = t.number("approach_duration_s");
-  task.approach_settle_s = t.number("approach_settle_s");
-  const Section contact = t.section("contact");
-  task.contact_force_N = contact.number("force_N");
-  task.contact_force_ramp_s = contact.number("ramp_s");
-  task.contact_detect_N = contact.number("detect_N");
-  task.contact_timeout_s = contact.number("timeout_s");
-  task.contact_integral_limit_m_s2 = contact.number("integral_limit_m_s2");
-  task.contact_settle_s = contact.number("settle_s");
-  read_motion(t, task);
-  const Section release = t.section("release");
-  task.release_force_N = release.number("force_N");
-  task.release_ramp_s = release.number("ramp_s");
-  const Section retreat = t.section("retreat");
-  task.retreat_height_m = retreat.number("height_m");
-  task.retreat_duration_s = retreat.number("duration_s");
-}
-
 void read_supervisor(const Section& r, task::SupervisorConfig& sup) {
   sup.contact_force_factor = r.number("contact_force_factor");
   sup.contact_force_floor_N = r.number("contact_force_floor_N");
@@ -315,7 +256,7 @@ Scenario load_scenario(const std::filesystem::path& file, const std::vector<std:
   s.max_duration_s = root.number("max_duration_s");
   read_calibration(root.section("calibration"), s);
   read_world(root.section("world"), s.world);
-  read_task(root.section("task"), s.task);
+  read_task(root.section("task"), s.task, s.task_step_keys);
   read_controller(root.section("controller"), s.task);
   read_supervisor(root.section("supervisor"), s.supervisor);
   const Section success = root.section("success");

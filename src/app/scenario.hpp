@@ -35,6 +35,9 @@ struct Scenario {
   int calibration_pose_count = sensing::kDefaultOptimalPoseCount;
   sim::WorldConfig world;
   task::ContactTaskConfig task;
+  /// Where each of task.task.steps was written: "task.steps[2].press", or a shorthand's key ("task.setpoints[1]",
+  /// "task.drag"); the checks across keys name it.
+  std::vector<std::string> task_step_keys;
   task::SupervisorConfig supervisor;
   SuccessCriteria success;
 };

@@ -3,18 +3,26 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <sstream>
+#include <stdexcept>
 #include <string>
 
 namespace hfpc::app {
 namespace {
 
 // The reader of a dotted key below root ("world.plant.timestamp_jitter_s"), for messages at that key.
+// The node at a dotted key with list indices: "task.steps[2].press.force_N".
 io::ConfigReader at_key(const io::ConfigReader& root, std::string_view dotted) {
   io::ConfigReader r = root;
   while (!dotted.empty()) {
     const std::size_t dot = std::min(dotted.find('.'), dotted.size());
-    r = r.at(dotted.substr(0, dot));
+    std::string_view name = dotted.substr(0, dot);
+    const std::size_t bracket = name.find('[');
+    r = r.at(name.substr(0, bracket));
+    if (bracket != std::string_view::npos)
+      r = r.as_list(0, std::numeric_limits<std::size_t>::max())
+              .at(std::stoul(std::string(name.substr(bracket + 1, name.size() - bracket - 2))));
     dotted = dot < dotted.size() ? dotted.substr(dot + 1) : std::string_view{};
   }
   return r;
@@ -61,6 +69,44 @@ void check_world_across(const io::ConfigReader& root, const sim::WorldConfig& w)
         "-1 (as the URDF) or > world.hand.pad_mass_kg = " + num(w.pad.mass_kg) + " kg");
 }
 
+// The steps of the task, at the key each was written at (a sequence's step or a shorthand's section).
+void check_steps_across(const io::ConfigReader& root, const Scenario& s) {
+  const std::vector<task::TaskStep>& steps = s.task.steps;
+  const std::vector<std::string>& keys = s.task_step_keys;
+  try {
+    task::validate_steps(steps);
+  } catch (const task::StepOrderError& e) {
+    at_key(root, keys.at(e.index())).fail(e.rule());
+  } catch (const std::invalid_argument&) {
+    // A value: its declaration's bounds or the checks below report it at its key.
+  }
+  Eigen::Vector2d palm_xy_ws_m = Eigen::Vector2d::Zero();
+  for (std::size_t i = 0; i < steps.size(); ++i) {
+    const task::TaskStep& step = steps[i];
+    const std::string& key = keys.at(i);
+    if (step.kind == task::StepKind::move) palm_xy_ws_m = step.position_ws_m.head<2>();
+    if (step.kind == task::StepKind::contact && step.detect_N >= step.force_N)
+      at_key(root, key + ".detect_N")
+          .fail(num(step.detect_N) + " is out of range: must be < " + key + ".force_N = " + num(step.force_N) + " N");
+    const bool needs_hand = step.kind == task::StepKind::grasp || step.kind == task::StepKind::hand;
+    if (needs_hand && s.world.softhand_path.empty())
+      at_key(root, key + (step.kind == task::StepKind::grasp ? ".enabled" : ".closure"))
+          .fail(std::string("a ") + task::to_string(step.kind) +
+                " step needs the hand's fingers: world.hand.model softhand");
+    if (step.kind != task::StepKind::drag) continue;
+    const std::string displacement = key + ".displacement_ws_m";
+    if (step.displacement_ws_m.norm() > 0.5)
+      at_key(root, displacement)
+          .fail(num(step.displacement_ws_m.norm()) + " is out of range: must be a length <= 0.5 m");
+    // A drag must stay on the table: the palm's end point inside the table top.
+    palm_xy_ws_m += step.displacement_ws_m;
+    if (palm_xy_ws_m.x() <= s.world.table.edge_x_ws_m + 0.02)
+      at_key(root, displacement)
+          .fail("the drag ends off the table (palm x_ws = " + std::to_string(palm_xy_ws_m.x()) + " m, edge at " +
+                std::to_string(s.world.table.edge_x_ws_m) + " m)");
+  }
+}
+
 // The checks across keys of the task, controller and supervisor sections.
 void check_task_across(const io::ConfigReader& root, const Scenario& s) {
   const auto check = [&](bool ok, std::string_view key, double value, const std::string& rule) {
@@ -70,24 +116,10 @@ void check_task_across(const io::ConfigReader& root, const Scenario& s) {
     at_key(root, "calibration.settle_max_s").fail("must be >= calibration.settle_hold_s");
   if (s.world.object == sim::ObjectKind::ruler && s.success.overhang_min_m && s.world.table.edge_x_ws_m >= 0.0)
     at_key(root, "world.table.edge_x_ws_m").fail("the ruler's edge must lie on the far side (< 0)");
-  if (s.task.grasp.enabled && s.world.softhand_path.empty())
-    at_key(root, "task.grasp.enabled").fail("a grasp needs the hand's fingers: world.hand.model softhand");
-  const task::ContactTaskConfig& t = s.task;
-  check(t.contact_detect_N < t.contact_force_N, "task.contact.detect_N", t.contact_detect_N,
-        "< task.contact.force_N = " + num(t.contact_force_N) + " N");
+  check_steps_across(root, s);
   const double period = s.world.control_period_s;
-  check(t.ft_filter_cutoff_Hz < 0.5 / period, "controller.ft_filter_cutoff_Hz", t.ft_filter_cutoff_Hz,
+  check(s.task.ft_filter_cutoff_Hz < 0.5 / period, "controller.ft_filter_cutoff_Hz", s.task.ft_filter_cutoff_Hz,
         "< half the control rate = " + num(0.5 / period) + " Hz");
-  if (t.kind == task::TaskKind::drag) {
-    check(t.drag_displacement_ws_m.norm() <= 0.5, "task.drag.displacement_ws_m", t.drag_displacement_ws_m.norm(),
-          "a length <= 0.5 m");
-    // A drag must stay on the table: the palm's end point inside the table top.
-    const double end_x = t.contact_point_ws_m.x() + t.drag_displacement_ws_m.x();
-    if (end_x <= s.world.table.edge_x_ws_m + 0.02)
-      at_key(root, "task.drag.displacement_ws_m")
-          .fail("the drag ends off the table (palm x_ws = " + std::to_string(end_x) + " m, edge at " +
-                std::to_string(s.world.table.edge_x_ws_m) + " m)");
-  }
   const task::SupervisorConfig& sup = s.supervisor;
   check(sup.ft_stale_cycles != 1, "supervisor.ft_stale_cycles", sup.ft_stale_cycles, "0 (off) or >= 2");
   for (int i = 0; i < 3; ++i)

@@ -79,7 +79,10 @@ void ScenarioCycle::record(const CycleContext& cycle, const RobotCommand& sent, 
   const task::Phase phase = task_.phase();
   const std::vector<task::PhaseEvent>& events = task_.events();
   const double in_phase_s = events.empty() ? cycle.t_s : measurement_.time_s - events.back().t_s;
-  progress_.update(cycle.t_s, cycle.t_s + plan_.remaining_s(phase, in_phase_s), task::to_string(phase));
+  const double remaining_s = task_.safe_stopped()
+                                 ? plan_.remaining_in_safe_stop_s(phase, in_phase_s)
+                                 : plan_.remaining_s(task_.step_index(), measurement_.time_s - task_.step_start_s());
+  progress_.update(cycle.t_s, cycle.t_s + remaining_s, task::to_string(phase));
 }
 
 void ScenarioCycle::record_truth(const sim::GroundTruth& truth) {

@@ -65,10 +65,10 @@ std::vector<io::ParamSpec> make_params() {
        .unit = "s",
        .doc = "sample anyway this long after the move; also >= calibration.settle_hold_s"},
   };
-  for (auto* part : {&detail::world_params, &detail::task_params, &detail::supervisor_params}) {
-    const std::vector<io::ParamSpec> more = (*part)();
+  const std::vector<io::ParamSpec> task = detail::task_params();
+  for (const std::vector<io::ParamSpec>& more :
+       {detail::world_params(), task, detail::step_params(task), detail::supervisor_params()})
     params.insert(params.end(), more.begin(), more.end());
-  }
   return params;
 }
 
@@ -85,6 +85,7 @@ std::string normalise(std::string_view key) {
 
 bool matches_when(const io::ParamSpec& spec, std::string_view when) {
   if (when.empty() || spec.when.empty()) return true;
+  if (spec.when == detail::kShorthand) return when == detail::kPress || when == detail::kDrag;
   return spec.when == when || (spec.when == detail::kObject && when != "world.object.type: none");
 }
 

@@ -56,8 +56,12 @@ inline constexpr std::string_view kBanana = "world.object.type: banana";
 inline constexpr std::string_view kRuler = "world.object.type: ruler";
 inline constexpr std::string_view kPress = "task.kind: press";
 inline constexpr std::string_view kDrag = "task.kind: drag";
+inline constexpr std::string_view kShorthand = "task.kind: press or drag";
+inline constexpr std::string_view kSequence = "task.kind: sequence";
 std::vector<io::ParamSpec> world_params();
 std::vector<io::ParamSpec> task_params();
+/// task.steps[]; a grasp step's keys are task_params()'s task.grasp.* (scenario_params_steps.cpp).
+std::vector<io::ParamSpec> step_params(const std::vector<io::ParamSpec>& task);
 std::vector<io::ParamSpec> supervisor_params();
 }  // namespace detail
 

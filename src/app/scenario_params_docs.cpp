@@ -116,8 +116,9 @@ json value_schema(const io::ParamSpec& spec) {
 
 json object_schema() { return {{"type", "object"}, {"additionalProperties", false}, {"properties", json::object()}}; }
 
-// The object that holds the value at path: "task.setpoints[].force_N" -> the items of task.setpoints.
-json& parent_of(json& root, std::string_view path, std::string& leaf) {
+// The object that holds the value at path: "task.setpoints[].force_N" -> the items of task.setpoints. The objects on
+// the way are required with a required key (not those of one variant: task.drag, a step's move).
+json& parent_of(json& root, std::string_view path, std::string& leaf, bool required) {
   json* node = &root;
   while (true) {
     const std::size_t dot = path.find('.');
@@ -128,7 +129,7 @@ json& parent_of(json& root, std::string_view path, std::string& leaf) {
     json& properties = (*node)["properties"];
     if (!properties.contains(step)) {
       properties[step] = object_schema();
-      (*node)["required"].push_back(step);
+      if (required) (*node)["required"].push_back(step);
     }
     node = list ? &properties[step]["items"] : &properties[step];
     path = path.substr(dot + 1);
@@ -139,7 +140,7 @@ json& parent_of(json& root, std::string_view path, std::string& leaf) {
 
 void add_to_schema(json& root, const io::ParamSpec& spec) {
   std::string leaf;
-  json& parent = parent_of(root, spec.path, leaf);
+  json& parent = parent_of(root, spec.path, leaf, spec.when.empty() && !spec.optional);
   json& properties = parent["properties"];
   if (properties.contains(leaf)) {
     // A key of several variants (world.object.*): the widest bounds.

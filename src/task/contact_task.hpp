@@ -19,10 +19,10 @@
 #include "model/table_frame.hpp"
 #include "sensing/compensation.hpp"
 #include "task/phase.hpp"
+#include "task/task_step.hpp"
 
 namespace hfpc::task {
 
-enum class TaskKind { press, drag };
 /// hybrid: the report's structure (eq. 8 outer loop, eq. 18 inner loop, Khatib null space) with integral action
 /// on the force error from contact on (docs/control.md). report: the report's controller exactly, eq. 8 with its
 /// gains (report_force_gain / report_force_damping), no integral, no -F term on x/y. position: the baseline the
@@ -34,12 +34,6 @@ enum class ControlMode { hybrid, report, position };
 const char* to_string(ControlMode mode);
 /// Throws std::invalid_argument on anything but the three names.
 ControlMode control_mode_from_string(const std::string& name);
-
-struct ForceSetpoint {
-  double force_N = 1.0;  ///< pressing force (> 0 pushes down)
-  double ramp_s = 1.0;   ///< cubic ramp from the previous set point
-  double hold_s = 2.0;   ///< hold after the ramp
-};
 
 /// The grasp after a drag (report section 6.4, figure 13): with the force released, lift the palm off, move it
 /// under position control over the part that sticks out past the edge, close the hand, lift, hold, put the object
@@ -75,42 +69,18 @@ enum class GraspStage : std::uint8_t { none, liftoff, move, descend, close, lift
 const char* to_string(GraspStage stage);
 
 struct ContactTaskConfig {
-  TaskKind kind = TaskKind::drag;
   ControlMode mode = ControlMode::hybrid;
 
-  /// Where the palm touches the object, in {ws}: x, y on the object and the believed height of its top.
-  Vector3 contact_point_ws_m = Vector3::Zero();
-  /// ZYZ psi of the palm-down attitude (psi, pi/2, 0): the heading of the hand's long axis on the table.
-  double hand_heading_rad = -1.5707963267948966;
-  double hover_height_m = 0.03;  ///< pre-contact pose: palm this far above the contact point
-  double approach_duration_s = 3.0;
-  double approach_settle_s = 0.5;
-
-  double contact_force_N = 1.0;  ///< report 6.2: about 1 N until contact
-  double contact_force_ramp_s = 0.3;
-  double contact_detect_N = 0.5;  ///< compensated pressing force that counts as contact
-  int contact_detect_cycles = 5;  ///< ... for this many consecutive cycles
-  double contact_timeout_s = 5.0;
-  /// Before contact the force integral runs with this clamp (m/s^2, about 1 N at Lambda_z 1.2 kg), enough to push
-  /// through a hand lighter than its load data or through joint stiction without a large bump at the touch.
-  double contact_integral_limit_m_s2 = 0.8;
-  double contact_settle_s = 1.0;  ///< after contact, before the task
-
-  std::vector<ForceSetpoint> setpoints;  ///< press: the set points after contact
-
-  double drag_force_N = 3.0;
-  double drag_force_ramp_s = 1.0;
-  double drag_settle_s = 1.0;
-  Eigen::Vector2d drag_displacement_ws_m = Eigen::Vector2d(0.15, 0.0);
-  double drag_duration_s = 5.0;
-  double drag_hold_s = 0.5;
-
-  double release_force_N = 0.3;
-  double release_ramp_s = 0.5;
-  double retreat_height_m = 0.08;
-  double retreat_duration_s = 1.5;
+  /// The steps, run in order (task_step.hpp; validate_steps() gives the rules).
+  std::vector<TaskStep> steps;
+  int contact_detect_cycles = 5;  ///< a contact step's detection: this many consecutive cycles
   double safe_stop_hold_s = 0.3;  ///< hold (position control, damping) before the safe-stop retreat
-  GraspConfig grasp{};            ///< drag only
+  GraspConfig grasp{};            ///< the grasp step's (enabled: the steps hold one)
+  /// Set by configure() from the steps, for the grasp's place and open stages: the last contact step's detect_N
+  /// and ramp_s, the last release step's force_N.
+  double contact_detect_N = 0.5;
+  double contact_force_ramp_s = 0.3;
+  double release_force_N = 0.3;
 
   double baseline_hand_stiffness_N_m = 1500.0;  ///< position mode: stiffness the controller believes
   double baseline_press_duration_s = 2.0;       ///< position mode: quintic from hover to the pressing depth
@@ -131,8 +101,10 @@ struct ContactTaskConfig {
   void validate() const;
 };
 
-/// The pre-contact pose of E: hover_height_m above the contact point, palm down (ZYZ (heading, pi/2, 0)), as
-/// [r; ZYZ] in {ws}, and as a pose in {b} (table frame at config.hybrid.p_ws_b_m).
+/// The pose of E at a move step, palm down (ZYZ (heading, pi/2, 0)), as [r; ZYZ] in {ws}.
+Vector6 move_pose_ws(const TaskStep& move);
+/// The pre-contact pose of E, the first move's (the approach's goal), as [r; ZYZ] in {ws}, and as a pose in {b}
+/// (table frame at config.hybrid.p_ws_b_m).
 Vector6 pre_contact_pose_ws(const ContactTaskConfig& config);
 Pose pre_contact_pose_b(const ContactTaskConfig& config);
 
@@ -183,8 +155,9 @@ class ContactTask {
   const TaskStatus& status() const { return status_; }
   const std::vector<PhaseEvent>& events() const { return events_; }
   const std::vector<ForceSegment>& segments() const { return segments_; }
-  /// The pre-contact and contact poses of E in {ws} ([r; ZYZ]).
-  const Vector6& hover_pose_ws() const { return hover_ws_; }
+  /// The present step's place in ContactTaskConfig::steps, and when it began.
+  std::size_t step_index() const { return step_index_; }
+  double step_start_s() const { return step_start_s_; }
   const control::HybridController& hybrid() const { return hybrid_; }
   const control::ApproachController& approach() const { return approach_; }
   const sensing::WrenchCompensator& compensator() const { return *compensator_; }
@@ -192,12 +165,21 @@ class ContactTask {
  private:
   /// hybrid and report modes force-control z from contact on; position mode never does.
   bool force_controlled() const { return config_.mode != ControlMode::position; }
+  const TaskStep& step() const { return config_.steps[step_index_]; }
   void enter(double t_s, Phase to, const char* reason);
-  void begin_contact(double t_s, const RobotMeasurement& measurement);
-  void begin_task(double t_s);
-  void update_task(double t_s);
-  void begin_release(double t_s);
-  void begin_retreat(double t_s);
+  /// The step after the present one (done after the last), entered with the reason the present one ended.
+  void next_step(double t_s, const char* reason);
+  void begin_step(double t_s, const char* reason);
+  /// This cycle's exit rule of the present step (contact_task_steps.cpp).
+  void update_step(double t_s, double pressing_N, const RobotMeasurement& measurement);
+  void update_safe_stop(double t_s);
+  void begin_contact(double t_s, const char* reason);
+  void update_contact(double t_s, double pressing_N);
+  void begin_move(double t_s, const char* reason);
+  void begin_force_step(double t_s, const char* reason);
+  void update_press(double t_s);
+  void update_drag(double t_s);
+  void begin_retreat(double t_s, const char* reason);
   void begin_grasp(double t_s);
   void update_grasp(double t_s);
   /// The next grasp stage from now, with its pose target (position control of every DoF) over duration_s.
@@ -209,7 +191,6 @@ class ContactTask {
   double hand_closure_reference(double t_s) const;
   /// Re-plan to pressing `force_N` over ramp_s: the force reference (hybrid) or the pressing depth (position).
   void press(double t_s, double force_N, double ramp_s);
-  void start_setpoint(double t_s, std::size_t index);
   void close_segment(double t_s);
   void fill_status(const RobotMeasurement& measurement);
   /// Palm E at joint configuration q as [r; ZYZ] in {ws}.
@@ -227,11 +208,18 @@ class ContactTask {
   Wrench contact_wrench_unfiltered_s_ = Wrench::Zero();
   control::ApproachController approach_;
   control::HybridController hybrid_;
-  Vector6 hover_ws_ = Vector6::Zero();
+  Vector6 hold_pose_ws_ =
+      Vector6::Zero();  ///< the last move's (or retreat's) goal: a contact holds x, y, attitude there
 
   Phase phase_ = Phase::approach;
   double phase_start_s_ = 0.0;
+  std::size_t step_index_ = 0;
+  double step_start_s_ = 0.0;
   double approach_end_s_ = 0.0;
+  double surface_z_ws_m_ = 0.0;               ///< the last contact step's believed surface height
+  double hand_closure_ref_ = 0.0;             ///< the last hand step's closure (0 before any)
+  double safe_stop_retreat_height_m_ = 0.08;  ///< the last step's, the retreat's
+  double safe_stop_retreat_duration_s_ = 1.5;
   RobotMeasurement last_measurement_;
   double stage_start_s_ = 0.0;
   int stage_ = 0;
@@ -239,7 +227,6 @@ class ContactTask {
   double grasp_stage_duration_s_ = 0.0;
   Vector6 grasp_pose_ws_ = Vector6::Zero();  ///< E at the grasp point
   double open_from_closure_ = 0.0;           ///< the measured closure where the opening ramp starts
-  std::size_t setpoint_index_ = 0;
   int contact_cycles_ = 0;
   bool rates_started_ = false;
   bool finished_ = false;

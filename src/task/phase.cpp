@@ -6,14 +6,16 @@
 namespace hfpc::task {
 
 namespace {
-constexpr std::array<EnumName<Phase>, 8> kPhaseNames{{{Phase::approach, "approach"},
-                                                      {Phase::contact, "contact"},
-                                                      {Phase::task, "task"},
-                                                      {Phase::release, "release"},
-                                                      {Phase::grasp, "grasp"},
-                                                      {Phase::retreat, "retreat"},
-                                                      {Phase::done, "done"},
-                                                      {Phase::safe_stop, "safe_stop"}}};
+constexpr std::array<EnumName<Phase>, 10> kPhaseNames{{{Phase::approach, "approach"},
+                                                       {Phase::contact, "contact"},
+                                                       {Phase::task, "task"},
+                                                       {Phase::release, "release"},
+                                                       {Phase::grasp, "grasp"},
+                                                       {Phase::retreat, "retreat"},
+                                                       {Phase::done, "done"},
+                                                       {Phase::safe_stop, "safe_stop"},
+                                                       {Phase::move, "move"},
+                                                       {Phase::hand, "hand"}}};
 }  // namespace
 
 const char* to_string(Phase phase) { return enum_name(kPhaseNames, phase); }

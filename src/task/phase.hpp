@@ -1,13 +1,15 @@
 // SPDX-License-Identifier: Apache-2.0
 #pragma once
 // Task phases (report section 1.2: approach -> contact -> the task, then release, the grasp of the object once it
-// sticks out (report section 6.4, when a drag scenario asks for it) and retreat) and the record of
+// sticks out (report section 6.4, when a drag scenario asks for it) and retreat; a sequence's later moves and
+// hand steps) and the record of
 // each transition: its time and a reason that is a static string (nothing is allocated when a phase changes).
 #include <cstdint>
 
 namespace hfpc::task {
 
-enum class Phase : std::uint8_t { approach, contact, task, release, grasp, retreat, done, safe_stop };
+/// move: a later move step (position control of every DoF); hand: a hand step (task_step.hpp).
+enum class Phase : std::uint8_t { approach, contact, task, release, grasp, retreat, done, safe_stop, move, hand };
 
 const char* to_string(Phase phase);
 

@@ -6,60 +6,49 @@
 namespace hfpc::task {
 
 double PhasePlan::total_s() const {
-  return of(Phase::approach) + of(Phase::contact) + of(Phase::task) + of(Phase::release) + of(Phase::grasp) +
-         of(Phase::retreat);
+  double total = 0.0;
+  for (const double d : step_duration_s) total += d;
+  return total;
 }
 
-double PhasePlan::remaining_s(Phase phase, double in_phase_s) const {
-  const double rest_of_phase = std::max(0.0, of(phase) - in_phase_s);
-  switch (phase) {
-    case Phase::approach:
-      return rest_of_phase + of(Phase::contact) + of(Phase::task) + of(Phase::release) + of(Phase::grasp) +
-             of(Phase::retreat);
-    case Phase::contact:
-      return rest_of_phase + of(Phase::task) + of(Phase::release) + of(Phase::grasp) + of(Phase::retreat);
-    case Phase::task:
-      return rest_of_phase + of(Phase::release) + of(Phase::grasp) + of(Phase::retreat);
-    case Phase::release:
-      return rest_of_phase + of(Phase::grasp) + of(Phase::retreat);
-    case Phase::grasp:
-    case Phase::safe_stop:
-      return rest_of_phase + of(Phase::retreat);
-    case Phase::retreat:
-      return rest_of_phase;
-    case Phase::done:
-      return 0.0;
-  }
+double PhasePlan::of(Phase phase) const {
+  double total = 0.0;
+  for (std::size_t i = 0; i < step_duration_s.size(); ++i)
+    if (step_phase[i] == phase) total += step_duration_s[i];
+  return total;
+}
+
+double PhasePlan::remaining_s(std::size_t step, double in_step_s) const {
+  if (step >= step_duration_s.size()) return 0.0;
+  double rest = std::max(0.0, step_duration_s[step] - in_step_s);
+  for (std::size_t i = step + 1; i < step_duration_s.size(); ++i) rest += step_duration_s[i];
+  return rest;
+}
+
+double PhasePlan::remaining_in_safe_stop_s(Phase phase, double in_phase_s) const {
+  if (phase == Phase::safe_stop) return std::max(0.0, safe_stop_hold_s - in_phase_s) + safe_stop_retreat_s;
+  if (phase == Phase::retreat) return std::max(0.0, safe_stop_retreat_s - in_phase_s);
   return 0.0;
 }
 
 PhasePlan plan_phases(const ContactTaskConfig& c) {
   PhasePlan plan;
-  const auto set = [&](Phase phase, double duration_s) {
-    plan.duration_s[static_cast<std::size_t>(phase)] = duration_s;
-  };
-  set(Phase::approach, c.approach_duration_s + c.approach_settle_s);
-  // Position mode presses along a quintic; the force-controlled modes wait for contact, then settle.
-  set(Phase::contact,
-      (c.mode == ControlMode::position ? c.baseline_press_duration_s : c.contact_force_ramp_s) + c.contact_settle_s);
-  double task_s = 0.0;
-  if (c.kind == TaskKind::press) {
-    for (const ForceSetpoint& sp : c.setpoints) task_s += sp.ramp_s + sp.hold_s;
-  } else {
-    task_s = c.drag_force_ramp_s + c.drag_settle_s + c.drag_duration_s + c.drag_hold_s;
-  }
-  set(Phase::task, task_s);
-  set(Phase::release, c.release_ramp_s);
+  double grasp_s = 0.0;
   if (c.grasp.enabled) {
     // The place stage is a guarded move at place_speed_m_s from above to below the grasp point, which ends
     // earlier where the table is felt: the plan counts it whole.
     constexpr double kPlaceTravel_m = GraspConfig::kPlaceStartHeight_m + GraspConfig::kPlaceOvertravel_m;
     const GraspConfig& g = c.grasp;
-    set(Phase::grasp, g.liftoff_duration_s + g.move_duration_s + g.descend_duration_s + g.close_s +
-                          2.0 * g.lift_duration_s + g.hold_s + kPlaceTravel_m / g.place_speed_m_s + g.open_s);
+    grasp_s = g.liftoff_duration_s + g.move_duration_s + g.descend_duration_s + g.close_s + 2.0 * g.lift_duration_s +
+              g.hold_s + kPlaceTravel_m / g.place_speed_m_s + g.open_s;
   }
-  set(Phase::retreat, c.retreat_duration_s);
-  set(Phase::safe_stop, c.safe_stop_hold_s);
+  const bool position_mode = c.mode == ControlMode::position;
+  for (std::size_t i = 0; i < c.steps.size(); ++i) {
+    plan.step_duration_s.push_back(planned_duration_s(c.steps[i], position_mode, c.baseline_press_duration_s, grasp_s));
+    plan.step_phase.push_back(phase_of(c.steps[i], i));
+  }
+  plan.safe_stop_hold_s = c.safe_stop_hold_s;
+  if (!c.steps.empty()) plan.safe_stop_retreat_s = c.steps.back().duration_s;
   return plan;
 }
 

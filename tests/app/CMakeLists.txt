@@ -12,6 +12,7 @@ target_compile_definitions(test_calibrate_command PRIVATE HFPC_BINARY="$<TARGET_
 hfpc_add_test(test_calibration_run SOURCES test_calibration_run.cpp LIBS hfpc_app_lib)
 
 hfpc_add_test(test_task_loop SOURCES test_task_loop.cpp LIBS hfpc_app_lib)
+hfpc_add_test(test_sequence_task SOURCES test_sequence_task.cpp LIBS hfpc_app_lib)
 hfpc_add_test(test_control_loop SOURCES test_control_loop.cpp LIBS hfpc_app_lib)
 hfpc_add_test(test_run_summary SOURCES test_run_summary.cpp test_run_success.cpp test_data_dir.cpp LIBS hfpc_app_lib)
 

@@ -92,16 +92,17 @@ TEST(ConfigReference, IntegerKeysComeFromTheDeclaration) {
   EXPECT_FALSE(scenario_param_is_integer("no.such.key"));
 }
 
-// Issue 12: the grasp's keys exist for drags only, and a grasp needs the hand's fingers; both errors name the key.
+// Issue 12: the grasp's keys exist for drags (and a sequence's grasp step) only, and a grasp needs the hand's fingers;
+// both errors name the key.
 TEST(ConfigReference, GraspNeedsADragAndTheSoftHand) {
   const std::string press = load_error(kSource + "/scenarios/press_button.yaml", {"task.grasp.enabled=true"});
   EXPECT_NE(press.find("task.grasp.enabled"), std::string::npos) << press;
   const std::string block = load_error(kRuler, {"world.hand.model=block"});
-  EXPECT_NE(block.find("task.grasp.enabled"), std::string::npos) << block;
+  EXPECT_NE(block.find("task.steps[4].grasp.enabled"), std::string::npos) << block;
   EXPECT_NE(block.find("world.hand.model softhand"), std::string::npos) << block;
-  const std::string closure = load_error(kRuler, {"task.grasp.closure=0"});
-  EXPECT_NE(closure.find("--set task.grasp.closure: 0 is out of range"), std::string::npos) << closure;
-  EXPECT_EQ(load_error(kRuler, {"world.hand.model=block", "task.grasp.enabled=false"}), "no error");
+  const std::string closure = load_error(kRuler, {"task.steps[4].grasp.closure=0"});
+  EXPECT_NE(closure.find("--set task.steps[4].grasp.closure: 0 is out of range"), std::string::npos) << closure;
+  EXPECT_EQ(load_error(kRuler, {"world.hand.model=block", "task.steps[4].grasp.enabled=false"}), "no error");
 }
 
 // Issue 14's three disagreements: one bound each, one message naming the --set argument, the bound and the unit.
@@ -122,9 +123,9 @@ TEST(ConfigReference, OneBoundAndOneMessagePerKey) {
   EXPECT_NE(sin.find("--set controller.min_abs_sin_theta: 0 is out of range: allowed (0, 1)"), std::string::npos)
       << sin;
   // A check across keys is reported at the key that breaks it, by line when it came from the file.
-  const std::string detect = load_error(kRuler, {"task.contact.force_N=0.4"});
+  const std::string detect = load_error(kRuler, {"task.steps[1].contact.force_N=0.4"});
   EXPECT_NE(detect.find("drag_ruler.yaml:"), std::string::npos) << detect;
-  EXPECT_NE(detect.find("task.contact.detect_N: 0.5 is out of range: must be < task.contact.force_N"),
+  EXPECT_NE(detect.find("task.steps[1].contact.detect_N: 0.5 is out of range: must be < task.steps[1].contact.force_N"),
             std::string::npos)
       << detect;
   const std::string period = load_error(kRuler, {"world.control_period_s=0.00175"});

@@ -64,16 +64,16 @@ std::pair<int, std::string> run_hfpc(const std::string& args, const fs::path& ou
 }
 
 /// A short drag (about 6 s of task), the same for both runs and krc-sim's world.
-const std::vector<std::string> kShortDrag = {"task.approach_duration_s=1.5",
-                                             "task.approach_settle_s=0.2",
-                                             "task.contact.settle_s=0.3",
-                                             "task.drag.force_ramp_s=0.3",
-                                             "task.drag.settle_s=0.3",
-                                             "task.drag.duration_s=1.5",
-                                             "task.drag.displacement_ws_m=[-0.05,0.0]",
-                                             "task.drag.hold_s=0.2",
-                                             "task.release.ramp_s=0.2",
-                                             "task.retreat.duration_s=0.5",
+const std::vector<std::string> kShortDrag = {"task.steps[0].move.duration_s=1.5",
+                                             "task.steps[0].move.settle_s=0.2",
+                                             "task.steps[1].contact.settle_s=0.3",
+                                             "task.steps[2].drag.ramp_s=0.3",
+                                             "task.steps[2].drag.settle_s=0.3",
+                                             "task.steps[2].drag.duration_s=1.5",
+                                             "task.steps[2].drag.displacement_ws_m=[-0.05,0.0]",
+                                             "task.steps[2].drag.hold_s=0.2",
+                                             "task.steps[3].release.ramp_s=0.2",
+                                             "task.steps[5].retreat.duration_s=0.5",
                                              "world.plant.lost_datagram_probability=0"};
 
 std::string sets() {

@@ -111,7 +111,7 @@ TEST_F(RunFolder, ResolvedScenarioLoadsToTheScenarioThatRan) {
   EXPECT_EQ(resolved.calibration_pose_count, 6);
   EXPECT_DOUBLE_EQ(resolved.world.table.friction, 0.45);
   EXPECT_EQ(resolved.world.seed, direct.world.seed);
-  EXPECT_EQ(resolved.task.setpoints.size(), direct.task.setpoints.size());
+  EXPECT_EQ(resolved.task.steps.size(), direct.task.steps.size());
   EXPECT_DOUBLE_EQ(resolved.success.force_error_max_N, direct.success.force_error_max_N);
 }
 
@@ -142,18 +142,23 @@ TEST_F(RunFolder, ProgressPrintsOneLinePerPhaseTotalledByThePlan) {
   ASSERT_EQ(exit_code_, app::kExitSuccess);
   const model::RobotModel model = model::RobotModel::from_urdf_file(hfpc::test::lwr_urdf_path());
   const app::Scenario scenario = app::load_scenario(scenario_, {}, model);
-  const task::ContactTaskConfig& c = scenario.task;
-  // The plan summed by hand from the scenario's timings (docs/task.md's exit rules).
+  // The plan summed by hand from the scenario's timings (docs/task.md's exit rules): the approach, the contact,
+  // four presses, the release and the retreat.
+  const std::vector<task::TaskStep>& st = scenario.task.steps;
+  ASSERT_EQ(st.size(), 8u);
   double press_s = 0.0;
-  for (const task::ForceSetpoint& sp : c.setpoints) press_s += sp.ramp_s + sp.hold_s;
-  const double planned_s = c.approach_duration_s + c.approach_settle_s + c.contact_force_ramp_s + c.contact_settle_s +
-                           press_s + c.release_ramp_s + c.retreat_duration_s;
-  const task::PhasePlan plan = task::plan_phases(c);
+  for (std::size_t i = 2; i < 6; ++i) press_s += st[i].ramp_s + st[i].hold_s;
+  const double release_s = st[6].ramp_s;
+  const double retreat_s = st[7].duration_s;
+  const double planned_s =
+      st[0].duration_s + st[0].settle_s + st[1].ramp_s + st[1].settle_s + press_s + release_s + retreat_s;
+  const task::PhasePlan plan = task::plan_phases(scenario.task);
   EXPECT_NEAR(plan.total_s(), planned_s, 1e-12);
-  EXPECT_NEAR(plan.remaining_s(task::Phase::task, 1.0), press_s - 1.0 + c.release_ramp_s + c.retreat_duration_s, 1e-12);
-  EXPECT_DOUBLE_EQ(plan.remaining_s(task::Phase::done, 0.0), 0.0);
-  // A phase past its plan adds nothing: the total is then the time so far plus the later phases.
-  EXPECT_NEAR(plan.remaining_s(task::Phase::contact, 100.0), press_s + c.release_ramp_s + c.retreat_duration_s, 1e-12);
+  EXPECT_NEAR(plan.remaining_s(2, 1.0), press_s - 1.0 + release_s + retreat_s, 1e-12);
+  EXPECT_DOUBLE_EQ(plan.remaining_s(st.size(), 0.0), 0.0);
+  // A step past its plan adds nothing: the total is then the time so far plus the later steps.
+  EXPECT_NEAR(plan.remaining_s(1, 100.0), press_s + release_s + retreat_s, 1e-12);
+  EXPECT_NEAR(plan.remaining_in_safe_stop_s(task::Phase::safe_stop, 0.1), 0.3 - 0.1 + retreat_s, 1e-12);
 
   const std::string output = read_text(dir_ / "output.txt");
   char first[96];

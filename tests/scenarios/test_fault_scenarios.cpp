@@ -35,7 +35,7 @@ RunSummary run_ruler(const std::string& name, std::vector<std::string> overrides
   // realistic plant's friction (whose +-1 N in this drag is reported in the README and tested in
   // test_scenarios.cpp).
   overrides.push_back("world.plant.profile=ideal");
-  overrides.push_back("task.grasp.enabled=false");  // the faults act on the drag; the grasp has its own test
+  overrides.push_back("task.steps[4].grasp.enabled=false");  // the faults act on the drag; the grasp has its own test
   RunOptions options;
   options.scenario_file = std::string(HFPC_SOURCE_DIR) + "/scenarios/drag_ruler.yaml";
   options.out_dir = std::filesystem::temp_directory_path() / ("hfpc_fault_" + name);
@@ -110,7 +110,7 @@ TEST(Interrupt, SigintStopsSafelyAndKeepsTheLog) {
                                    "--set",
                                    "calibration.poses=6",
                                    "--set",
-                                   "task.drag.duration_s=60",
+                                   "task.steps[2].drag.duration_s=60",
                                    "--set",
                                    "max_duration_s=200"};
   std::vector<char*> argv;

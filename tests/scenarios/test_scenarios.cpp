@@ -40,12 +40,15 @@ std::string failed_criteria(const RunSummary& s) {
   return text;
 }
 
+/// drag_ruler's grasp step (scenarios/drag_ruler.yaml: move, contact, drag, release, grasp, retreat).
+constexpr const char* kRulerGrasp = "task.steps[4].grasp.";
+
 RunSummary run(const std::string& scenario, std::vector<std::string> overrides = {},
                task::ControlMode mode = task::ControlMode::hybrid) {
   // The drag tests measure the drag: the grasp after it (17 s of robot time) has its own tests below.
   bool grasp_set = false;
-  for (const std::string& o : overrides) grasp_set = grasp_set || o.rfind("task.grasp.", 0) == 0;
-  if (scenario == "drag_ruler" && !grasp_set) overrides.emplace_back("task.grasp.enabled=false");
+  for (const std::string& o : overrides) grasp_set = grasp_set || o.rfind(kRulerGrasp, 0) == 0;
+  if (scenario == "drag_ruler" && !grasp_set) overrides.emplace_back(std::string(kRulerGrasp) + "enabled=false");
   RunOptions options;
   options.scenario_file = std::string(HFPC_SOURCE_DIR) + "/scenarios/" + scenario + ".yaml";
   std::string tag;
@@ -243,7 +246,7 @@ int run_binary(const std::string& args) {
 // Issue 12: after the drag the SoftHand closes on the part that sticks out, lifts it 10 cm, holds it 3 s and puts
 // it back; success is lifted >= 8 cm, < 1 cm of slip in the hold, put back without a drop (run_scenario.cpp).
 TEST(RealisticPlant, DragRulerThenGraspLiftsHoldsAndPutsItBack) {
-  const RunSummary s = run("drag_ruler", {"task.grasp.enabled=true"});
+  const RunSummary s = run("drag_ruler", {std::string(kRulerGrasp) + "enabled=true"});
   EXPECT_TRUE(s.success);
   EXPECT_FALSE(s.aborted);
   EXPECT_GE(s.force.error_min_N, -0.4);
@@ -288,7 +291,7 @@ TEST(ScenarioInput, BadInputExitsWith2AndWritesNothing) {
   EXPECT_EQ(run_binary("run " + scenario + " --set world.table.height_offset_m=abc" + common), 2);
   EXPECT_EQ(run_binary("run " + scenario + " --set world.object.mass_kg=-1" + common), 2);
   EXPECT_EQ(run_binary("run " + scenario + " --set world.control_period_s=0" + common), 2);
-  EXPECT_EQ(run_binary("run " + scenario + " --set task.drag.displacement_ws_m=[-0.4,0]" + common), 2);
+  EXPECT_EQ(run_binary("run " + scenario + " --set task.steps[2].drag.displacement_ws_m=[-0.4,0]" + common), 2);
   EXPECT_EQ(run_binary("run " + scenario + " --set world.plant.profile=perfect" + common), 2);
   EXPECT_EQ(run_binary("run " + scenario + " --set world.plant.command_delay_cycles=9" + common), 2);
   EXPECT_EQ(run_binary("run " + scenario + " --set world.plant.joint_coulomb_Nm=[0.5,0.5]" + common), 2);
@@ -296,13 +299,13 @@ TEST(ScenarioInput, BadInputExitsWith2AndWritesNothing) {
   EXPECT_EQ(run_binary("run " + scenario + " --set world.sensor.latency_s=0.5" + common), 2);
   EXPECT_EQ(run_binary("run " + scenario + " --set world.sensor.sample_rate_Hz=5000" + common), 2);
   const std::string press = std::string(HFPC_SOURCE_DIR) + "/scenarios/press_button.yaml";
-  EXPECT_EQ(run_binary("run " + press + " --set task.contact_point_ws_m=[-1.0,1.0,1.0]" + common), 2);
+  EXPECT_EQ(run_binary("run " + press + " --set task.steps[0].move.position_ws_m=[-1.0,1.0,1.0]" + common), 2);
   // The hand (issue 12): a grasp on the press scenario, without fingers, or out of range.
   EXPECT_EQ(run_binary("run " + press + " --set task.grasp.enabled=true" + common), 2);
   EXPECT_EQ(run_binary("run " + scenario + " --set world.hand.model=block" + common), 2);
   EXPECT_EQ(run_binary("run " + scenario + " --set world.hand.model=glove" + common), 2);
-  EXPECT_EQ(run_binary("run " + scenario + " --set task.grasp.closure=1.5" + common), 2);
-  EXPECT_EQ(run_binary("run " + scenario + " --set task.grasp.lift_height_m=0" + common), 2);
+  EXPECT_EQ(run_binary("run " + scenario + " --set task.steps[4].grasp.closure=1.5" + common), 2);
+  EXPECT_EQ(run_binary("run " + scenario + " --set task.steps[4].grasp.lift_height_m=0" + common), 2);
   EXPECT_FALSE(std::filesystem::exists(out)) << "a rejected run wrote " << out.string();
 }
 

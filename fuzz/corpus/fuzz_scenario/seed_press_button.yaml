@@ -90,30 +90,31 @@ world:
   self_collision: true            # collisions between non-adjacent arm bodies (docs/sim.md: about 1 % of the run)
 
 task:
-  kind: press                     # press | drag
-  contact_point_ws_m: [0.0, 0.0, 0.055]   # where the palm touches: the top of the button head (m)
-  hand_heading_rad: 2.1416        # ZYZ psi of the palm-down attitude (psi, pi/2, 0) (rad)
-  hover_height_m: 0.03            # pre-contact pose above the contact point (m)
-  approach_duration_s: 3.0        # joint-space quintic to the pre-contact pose (s)
-  approach_settle_s: 0.5          # wait after it (s)
-  contact:
-    force_N: 1.0                  # force reference until contact (N), report 6.2
-    ramp_s: 0.3                   # cubic ramp to it (s)
-    detect_N: 0.5                 # compensated force that counts as contact (N)
-    timeout_s: 5.0                # no contact by then: safe stop (s)
-    integral_limit_m_s2: 0.8      # force-integral clamp until contact (m/s^2): pushes through model error
-    settle_s: 1.0                 # hold after contact (s)
-  setpoints:                      # after contact: cubic ramp to each, then hold (report 6.2)
-    - {force_N: 2.5, ramp_s: 1.0, hold_s: 3.0}   # pressing force (N), ramp (s), hold (s)
-    - {force_N: 1.5, ramp_s: 1.0, hold_s: 3.0}
-    - {force_N: 3.5, ramp_s: 1.0, hold_s: 3.0}
-    - {force_N: 1.0, ramp_s: 1.0, hold_s: 3.0}
-  release:
-    force_N: 0.3                  # ramp the force down to this before lifting (N)
-    ramp_s: 0.5                   # (s)
-  retreat:
-    height_m: 0.08                # lift under position control (m)
-    duration_s: 1.5               # (s)
+  kind: sequence                  # the steps below in order (docs/tasks.md); press | drag: the shorthands
+  steps:
+    - move:                       # the approach: joint-space quintic to the pre-contact pose, 3 cm above the button head
+        position_ws_m: [0.0, 0.0, 0.08499999999999999]  # 0.055 + 0.03 in binary64, the press shorthand's sum (m)
+        heading_rad: 2.1416       # palm down, ZYZ (psi, pi/2, 0) (rad)
+        duration_s: 3.0           # (s)
+        settle_s: 0.5             # wait after it (s)
+    - contact:                    # z force-controlled until the touch (report 6.2)
+        force_N: 1.0              # force reference until contact (N)
+        ramp_s: 0.3               # cubic ramp to it (s)
+        detect_N: 0.5             # compensated force that counts as contact (N)
+        timeout_s: 5.0            # no contact by then: safe stop (s)
+        integral_limit_m_s2: 0.8  # force-integral clamp until contact (m/s^2): pushes through model error
+        settle_s: 1.0             # hold after contact (s)
+        surface_z_ws_m: 0.055     # believed height of the surface touched (m)
+    - press: {force_N: 2.5, ramp_s: 1.0, hold_s: 3.0}   # pressing force (N), cubic ramp (s), hold (s)
+    - press: {force_N: 1.5, ramp_s: 1.0, hold_s: 3.0}
+    - press: {force_N: 3.5, ramp_s: 1.0, hold_s: 3.0}
+    - press: {force_N: 1.0, ramp_s: 1.0, hold_s: 3.0}
+    - release:
+        force_N: 0.3              # ramp the force down to this before lifting (N)
+        ramp_s: 0.5               # (s)
+    - retreat:
+        height_m: 0.08            # lift under position control (m)
+        duration_s: 1.5           # (s)
 
 controller:
   impedance:                      # position/attitude laws of eq. 8, per DoF x y z psi theta phi (the report's ratios)

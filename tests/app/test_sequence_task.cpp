@@ -1,0 +1,208 @@
+// SPDX-License-Identifier: Apache-2.0
+// Issue 15 item 7: the shipped scenarios written as sequences (task.kind: sequence) are the press and drag tasks
+// they replace. Each scenario's task section in the old shorthand (tests/app/data/shorthand/, as shipped before)
+// is put in place of its steps; both load to the same step list, and ContactTask driven by the simulator commands
+// the same torques cycle by cycle from the approach into the task (the shorthand expands to steps, so this is the
+// YAML's equivalence; the machine's against the one before it is in docs/tasks.md: bit-identical summary.json).
+// Also: the step reader's errors name the file, line and key.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include "app/scenario.hpp"
+#include "io/config.hpp"
+#include "sensing/payload.hpp"
+#include "sim/simulated_robot.hpp"
+#include "support/robot_files.hpp"
+#include "task/contact_task.hpp"
+
+namespace hfpc::app {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string read_text(const fs::path& file) {
+  std::ifstream in(file);
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+/// The shipped scenario with its task section replaced by `task_yaml`, written to a temporary file.
+fs::path with_task(const std::string& name, const std::string& task_yaml, const std::string& tag) {
+  std::string text = read_text(std::string(HFPC_SOURCE_DIR) + "/scenarios/" + name + ".yaml");
+  const std::size_t begin = text.find("\ntask:\n") + 1;
+  const std::size_t end = text.find("\ncontroller:\n") + 1;
+  text.replace(begin, end - begin, task_yaml);
+  const fs::path file = fs::temp_directory_path() / ("hfpc_test_sequence_" + tag + "_" + name + ".yaml");
+  std::ofstream(file) << text;
+  return file;
+}
+
+Scenario load(const fs::path& file, const model::RobotModel& model, std::vector<std::string> overrides = {}) {
+  Scenario s = load_scenario(file, overrides, model);
+  s.world.urdf_path = hfpc::test::lwr_urdf_path();
+  return s;
+}
+
+Scenario shorthand(const std::string& name, const model::RobotModel& model) {
+  const std::string task = read_text(std::string(HFPC_SOURCE_DIR) + "/tests/app/data/shorthand/" + name + ".task.yaml");
+  return load(with_task(name, task.substr(task.find("\ntask:\n") + 1), "shorthand"), model);
+}
+
+void expect_same_steps(const task::ContactTaskConfig& a, const task::ContactTaskConfig& b) {
+  ASSERT_EQ(a.steps.size(), b.steps.size());
+  for (std::size_t i = 0; i < a.steps.size(); ++i) {
+    const task::TaskStep& x = a.steps[i];
+    const task::TaskStep& y = b.steps[i];
+    EXPECT_EQ(x.kind, y.kind) << i;
+    EXPECT_EQ((x.position_ws_m - y.position_ws_m).norm(), 0.0) << i;
+    for (const auto field :
+         {&task::TaskStep::heading_rad, &task::TaskStep::duration_s, &task::TaskStep::settle_s,
+          &task::TaskStep::force_N, &task::TaskStep::ramp_s, &task::TaskStep::hold_s, &task::TaskStep::detect_N,
+          &task::TaskStep::timeout_s, &task::TaskStep::integral_limit_m_s2, &task::TaskStep::surface_z_ws_m,
+          &task::TaskStep::height_m, &task::TaskStep::closure})
+      EXPECT_EQ(x.*field, y.*field) << "step " << i;
+    EXPECT_EQ((x.displacement_ws_m - y.displacement_ws_m).norm(), 0.0) << i;
+  }
+  ASSERT_EQ(a.grasp.enabled, b.grasp.enabled);
+  if (!a.grasp.enabled) return;
+  EXPECT_EQ((a.grasp.palm_point_ws_m - b.grasp.palm_point_ws_m).norm(), 0.0);
+  for (const auto field :
+       {&task::GraspConfig::heading_rad, &task::GraspConfig::clearance_m, &task::GraspConfig::liftoff_duration_s,
+        &task::GraspConfig::move_duration_s, &task::GraspConfig::descend_duration_s, &task::GraspConfig::closure,
+        &task::GraspConfig::close_s, &task::GraspConfig::lift_height_m, &task::GraspConfig::lift_duration_s,
+        &task::GraspConfig::hold_s, &task::GraspConfig::place_speed_m_s, &task::GraspConfig::open_s})
+    EXPECT_EQ(a.grasp.*field, b.grasp.*field);
+}
+
+/// Both scenarios, each on its own simulator with the same seed, for `cycles` control cycles: the largest
+/// difference of the commanded torques, and whether both reached the task phase.
+struct Lockstep {
+  double max_torque_difference_Nm = 0.0;
+  bool reached_task = false;
+};
+
+Lockstep run_both(const model::RobotModel& model, const Scenario& a, const Scenario& b, int cycles) {
+  sim::SimulatedRobot robot_a(a.world);
+  sim::SimulatedRobot robot_b(b.world);
+  const sensing::PayloadParameters payload =
+      sensing::PayloadParameters::from_inertia(model.inertia_past_frame(model.frame_id("ft_sensor")));
+  task::ContactTask task_a;
+  task::ContactTask task_b;
+  task_a.configure(model, a.task, payload);
+  task_b.configure(model, b.task, payload);
+  robot_a.reset(a.initial_q_rad);
+  robot_b.reset(b.initial_q_rad);
+  robot_a.ft_bias();
+  robot_b.ft_bias();
+  const double dt = a.world.control_period_s;
+  RobotMeasurement m_a = robot_a.measure();
+  RobotMeasurement m_b = robot_b.measure();
+  EXPECT_TRUE(task_a.start(m_a.time_s, m_a, robot_a.applied_command_Nm()).ok);
+  EXPECT_TRUE(task_b.start(m_b.time_s, m_b, robot_b.applied_command_Nm()).ok);
+  Lockstep result;
+  for (int k = 0; k < cycles; ++k) {
+    robot_a.command(task_a.update(m_a.time_s, dt, m_a));
+    robot_b.command(task_b.update(m_b.time_s, dt, m_b));
+    const JointVector difference = robot_a.applied_command_Nm() - robot_b.applied_command_Nm();
+    result.max_torque_difference_Nm = std::max(result.max_torque_difference_Nm, difference.cwiseAbs().maxCoeff());
+    robot_a.step_cycle();
+    robot_b.step_cycle();
+    m_a = robot_a.measure();
+    m_b = robot_b.measure();
+  }
+  result.reached_task = task_a.phase() == task::Phase::task && task_b.phase() == task::Phase::task;
+  return result;
+}
+
+class SequenceTask : public testing::TestWithParam<const char*> {};
+
+TEST_P(SequenceTask, TheShippedSequenceIsTheShorthandItReplaces) {
+  const model::RobotModel model = model::RobotModel::from_urdf_file(hfpc::test::lwr_urdf_path());
+  const std::string name = GetParam();
+  const Scenario sequence = load(std::string(HFPC_SOURCE_DIR) + "/scenarios/" + name + ".yaml", model);
+  const Scenario old = shorthand(name, model);
+  expect_same_steps(sequence.task, old.task);
+  EXPECT_EQ(sequence.task_step_keys.front(), "task.steps[0].move");
+  EXPECT_EQ(old.task_step_keys.front(), "task.contact_point_ws_m");
+  // 2200 cycles (6.6 s): the approach (3.5 s), the contact and into the task; the drags' first second of pressing.
+  const Lockstep run = run_both(model, sequence, old, 2200);
+  EXPECT_TRUE(run.reached_task);
+  EXPECT_LE(run.max_torque_difference_Nm, 1e-9);
+}
+
+INSTANTIATE_TEST_SUITE_P(Scenarios, SequenceTask,
+                         testing::Values("press_button", "drag_banana", "drag_ruler", "drag_card"));
+
+std::string load_error(const fs::path& file, const std::vector<std::string>& overrides = {}) {
+  const model::RobotModel model = model::RobotModel::from_urdf_file(hfpc::test::lwr_urdf_path());
+  try {
+    load_scenario(file, overrides, model);
+  } catch (const io::ConfigError& e) {
+    return e.what();
+  }
+  return "no error";
+}
+
+const std::string kWipe = std::string(HFPC_SOURCE_DIR) + "/scenarios/wipe_square.yaml";
+
+/// "FILE.yaml:LINE: " of step `index` in a file of wipe_with_steps (one line per step after "steps:").
+std::string step_line(std::size_t index) {
+  const std::string text = read_text(kWipe);
+  const auto task_line =
+      std::count(text.begin(), text.begin() + static_cast<long>(text.find("\ntask:\n") + 1), '\n') + 1;
+  return "wipe_square.yaml:" + std::to_string(task_line + 3 + static_cast<long>(index)) + ": ";
+}
+
+std::string wipe_with_steps(const std::string& steps, const std::string& tag) {
+  return with_task("wipe_square", "task:\n  kind: sequence\n  steps:\n" + steps + "\n", tag).string();
+}
+
+const std::string kMove =
+    "    - move: {position_ws_m: [0.05, -0.05, 0.03], heading_rad: 2.1416, duration_s: 3.0, "
+    "settle_s: 0.5}\n";
+const std::string kContact =
+    "    - contact: {force_N: 1.0, ramp_s: 0.3, detect_N: 0.5, timeout_s: 5.0, "
+    "integral_limit_m_s2: 0.8, settle_s: 1.0, surface_z_ws_m: 0.0}\n";
+const std::string kRetreat = "    - retreat: {height_m: 0.08, duration_s: 1.5}\n";
+
+TEST(SequenceSteps, EachStepIsCheckedLikeEveryKey) {
+  EXPECT_EQ(load_error(kWipe), "no error");
+  // A value out of its declared bounds, at its line and key.
+  const std::string force = load_error(kWipe, {"task.steps[3].drag.force_N=25"});
+  EXPECT_NE(force.find("--set task.steps[3].drag.force_N: 25 is out of range: allowed [0.1, 20] N"), std::string::npos)
+      << force;
+  // A key of another kind of step, or an unknown one, is rejected.
+  const std::string foreign = load_error(wipe_with_steps(kMove + kContact +
+                                                             "    - press: {force_N: 2.0, ramp_s: 1.0, hold_s: "
+                                                             "1.0, displacement_ws_m: [0.1, 0.0]}\n" +
+                                                             kRetreat,
+                                                         "foreign"));
+  EXPECT_NE(foreign.find("unknown key 'task.steps[2].press.displacement_ws_m'"), std::string::npos) << foreign;
+  const std::string kind = load_error(wipe_with_steps(kMove + "    - wiggle: {duration_s: 1.0}\n" + kRetreat, "kind"));
+  EXPECT_NE(kind.find(step_line(1) + "task.steps[1]: a step is a map of one key: move, contact"), std::string::npos)
+      << kind;
+  // The order: a press needs contact, the last step is a retreat, a hand needs the fingers.
+  const std::string order = load_error(
+      wipe_with_steps(kMove + "    - press: {force_N: 2.0, ramp_s: 1.0, hold_s: 1.0}\n" + kRetreat, "order"));
+  EXPECT_NE(order.find(step_line(1) + "task.steps[1].press: a press step must follow a contact step"),
+            std::string::npos)
+      << order;
+  const std::string last = load_error(wipe_with_steps(kMove + kContact, "last"));
+  EXPECT_NE(last.find("task.steps[1].contact: the last step must be a retreat"), std::string::npos) << last;
+  const std::string hand =
+      load_error(wipe_with_steps(kMove + kContact + "    - hand: {closure: 1.0, duration_s: 1.0}\n" + kRetreat, "hand"),
+                 {"world.hand.model=block"});
+  EXPECT_NE(hand.find("task.steps[2].hand.closure: a hand step needs the hand's fingers"), std::string::npos) << hand;
+  // A drag that would leave the table, from where the steps before it put the palm.
+  const std::string off = load_error(kWipe, {"task.steps[2].drag.displacement_ws_m=[-0.32,0.0]"});
+  EXPECT_NE(off.find("task.steps[2].drag.displacement_ws_m: the drag ends off the table"), std::string::npos) << off;
+}
+
+}  // namespace
+}  // namespace hfpc::app
