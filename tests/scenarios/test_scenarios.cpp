@@ -132,6 +132,23 @@ TEST(RealisticPlant, DragBananaMovesSafely) {
   EXPECT_GE(s.object.displacement_m, 0.11);
 }
 
+// Issue 15 item 7: a task written as steps (docs/tasks.md), four drags in one contact at 2 N; 0.55 N, 0.12 N RMS at
+// worst on seeds 1-3.
+TEST(RealisticPlant, WipeSquareDragsFourSidesInOneContact) {
+  const RunSummary s = run("wipe_square");
+  EXPECT_TRUE(s.success) << failed_criteria(s);
+  EXPECT_FALSE(s.aborted);
+  ASSERT_EQ(s.force.segments.size(), 4u);
+  for (const SegmentSummary& seg : s.force.segments) {
+    EXPECT_DOUBLE_EQ(seg.setpoint_N, 2.0);
+    EXPECT_LE(seg.error_rms_N, 0.15);
+  }
+  EXPECT_LE(s.tracking.position_max_mm, 2.0);
+  int contacts = 0;
+  for (const PhaseEventSummary& e : s.phases) contacts += e.to == "contact" ? 1 : 0;
+  EXPECT_EQ(contacts, 1);
+}
+
 TEST(RealisticPlant, PressButtonHoldsEverySetPointAndTouchesSoftly) {
   const RunSummary s = run("press_button");
   expect_safe_completion(s, 0.3);
