@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: Apache-2.0
 // The declarations of a sequence's steps, task.steps[] (scenario_params.hpp, docs/tasks.md): each step is a map of
-// one key, its kind, holding that kind's parameters. A table, exempt from the function length rule.
+// one key, its kind, holding that kind's parameters; a table, exempt from
+// the function length rule.
 #include <deque>
 #include <string>
 

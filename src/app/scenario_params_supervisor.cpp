@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: Apache-2.0
-// The declarations of the supervisor and success sections (scenario_params.hpp); a table, exempt from the function
-// length rule.
+// The declarations of the supervisor and success sections (scenario_params.hpp); a table, exempt from
+// the function length rule.
 #include "app/scenario_params.hpp"
 
 namespace hfpc::app::detail {

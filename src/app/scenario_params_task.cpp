@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: Apache-2.0
-// The declarations of the task and controller sections (scenario_params.hpp); a table, exempt from the function length
-// rule. The steps of a sequence: scenario_params_steps.cpp.
+// The declarations of the task and controller sections (scenario_params.hpp); a table, exempt from
+// the function length rule. The steps of a sequence: scenario_params_steps.cpp.
 #include <limits>
 
 #include "app/scenario_params.hpp"
