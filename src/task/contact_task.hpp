@@ -1,10 +1,11 @@
 // SPDX-License-Identifier: Apache-2.0
 #pragma once
-// One scenario's phase machine (report section 1.2 and 6): approach with the joint-space controller to a
-// pre-contact pose above the object, contact with the hybrid controller and a small force reference until the
-// compensated F/T signal shows contact, the task (force set points, or a drag: quintic x/y motion while
-// regulating F_z), release and retreat. Transitions are automatic (contact detection, trajectory completion,
-// timeouts) and each is recorded with its time and reason. A safe stop can be requested at any cycle.
+// One scenario's phase machine (report section 1.2 and 6): it runs the task's steps in order (task_step.hpp,
+// docs/task.md): the approach with the joint-space controller to a pre-contact pose above the object, contact with
+// the hybrid controller and a small force reference until the compensated F/T signal shows contact, the task
+// (force set points, drags: quintic x/y motions while regulating F_z), release, the grasp, retreat, and moves and
+// hand steps between. Transitions are automatic (contact detection, trajectory completion, timeouts) and each
+// phase change is recorded with its time and reason. A safe stop can be requested at any cycle.
 //
 // update() allocates nothing: every plan it makes is a polynomial re-plan; the IK of the approach goal is solved
 // in start(). Forces are magnitudes pressed onto the surface (positive = pushing down).

@@ -58,7 +58,7 @@ void ContactTask::begin_step(double t_s, const char* reason) {
       break;
     case StepKind::hand:
       // Only the hand's reference changes: the arm keeps its controller and references.
-      enter(t_s, Phase::hand, reason);
+      if (phase_ != Phase::hand) enter(t_s, Phase::hand, reason);
       hand_closure_ref_ = step().closure;
       break;
     case StepKind::grasp:

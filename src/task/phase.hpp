@@ -1,9 +1,9 @@
 // SPDX-License-Identifier: Apache-2.0
 #pragma once
 // Task phases (report section 1.2: approach -> contact -> the task, then release, the grasp of the object once it
-// sticks out (report section 6.4, when a drag scenario asks for it) and retreat; a sequence's later moves and
-// hand steps) and the record of
-// each transition: its time and a reason that is a static string (nothing is allocated when a phase changes).
+// sticks out (report section 6.4) and retreat; a sequence's later moves and its hand steps, task_step.hpp) and the
+// record of each transition: its time and a reason that is a static string (nothing is allocated when a phase
+// changes).
 #include <cstdint>
 
 namespace hfpc::task {

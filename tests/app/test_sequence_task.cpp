@@ -8,12 +8,15 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
 
 #include "app/scenario.hpp"
+#include "app/sim_robot_adapter.hpp"
+#include "app/tare.hpp"
 #include "io/config.hpp"
 #include "sensing/payload.hpp"
 #include "sim/simulated_robot.hpp"
@@ -202,6 +205,67 @@ TEST(SequenceSteps, EachStepIsCheckedLikeEveryKey) {
   // A drag that would leave the table, from where the steps before it put the palm.
   const std::string off = load_error(kWipe, {"task.steps[2].drag.displacement_ws_m=[-0.32,0.0]"});
   EXPECT_NE(off.find("task.steps[2].drag.displacement_ws_m: the drag ends off the table"), std::string::npos) << off;
+}
+
+// A sequence beyond the shorthands: after a release, a Cartesian move up, the hand closed and opened again off the
+// table, a move to another spot and a second contact there with a press; run by ContactTask on the simulator (the
+// URDF payload, tared).
+TEST(SequenceSteps, HandStepsAndASecondContactAfterCartesianMoves) {
+  const model::RobotModel model = model::RobotModel::from_urdf_file(hfpc::test::lwr_urdf_path());
+  const auto move = [](const std::string& xyz) {
+    return "    - move: {position_ws_m: [" + xyz + "], heading_rad: 2.1416, duration_s: 2.0, settle_s: 0.2}\n";
+  };
+  const std::string release = "    - release: {force_N: 0.3, ramp_s: 0.3}\n";
+  const std::string steps = kMove + kContact + release + move("0.03, -0.03, 0.06") +
+                            "    - hand: {closure: 0.5, duration_s: 1.5}\n" +
+                            "    - hand: {closure: 0.0, duration_s: 1.5}\n" + move("0.02, -0.02, 0.03") + kContact +
+                            "    - press: {force_N: 2.0, ramp_s: 0.5, hold_s: 1.0}\n" + release + kRetreat;
+  const Scenario s = load(wipe_with_steps(steps, "hand_move"), model);
+  ASSERT_EQ(s.task.steps.size(), 11u);
+  sim::SimulatedRobot robot(s.world);
+  robot.reset(s.initial_q_rad);
+  robot.ft_bias();
+  SimRobotAdapter adapter(robot);
+  task::ContactTask task;
+  task.configure(model, s.task,
+                 tare_payload_offsets(
+                     adapter, model, s.task.approach,
+                     sensing::PayloadParameters::from_inertia(model.inertia_past_frame(model.frame_id("ft_sensor")))));
+  RobotMeasurement m = robot.measure();
+  ASSERT_TRUE(task.start(m.time_s, m, robot.applied_command_Nm()).ok);
+  double closure_max = 0.0;
+  double closure_at_end = -1.0;
+  // The palm where each later move ended (at the start of the step after it).
+  std::array<double, 2> move_error_m = {-1.0, -1.0};
+  for (int k = 0; k < 12000 && !task.finished(); ++k) {
+    const RobotCommand& command = task.update(m.time_s, s.world.control_period_s, m);
+    if (task.phase() == task::Phase::hand) closure_max = std::max(closure_max, command.hand_closure);
+    for (const std::size_t after : {4u, 7u}) {
+      double& error = move_error_m[after == 4u ? 0 : 1];
+      if (task.step_index() == after && error < 0.0)
+        error = (task.status().x_ws.head<3>() - s.task.steps[after - 1].position_ws_m).norm();
+    }
+    closure_at_end = command.hand_closure;
+    robot.command(command);
+    robot.step_cycle();
+    m = robot.measure();
+  }
+  EXPECT_TRUE(task.finished());
+  EXPECT_FALSE(task.safe_stopped()) << task.safe_stop_reason();
+  std::string phases;
+  for (const task::PhaseEvent& e : task.events()) phases += std::string(task::to_string(e.to)) + " ";
+  EXPECT_EQ(phases, "contact release move hand move contact task release retreat done ");
+  EXPECT_DOUBLE_EQ(closure_max, 0.5);
+  EXPECT_DOUBLE_EQ(closure_at_end, 0.0);  // the second hand step's, held to the end
+  // Every DoF position-controlled (K = 450 1/s^2) with the tared URDF payload: the palm within 5 mm of each move's
+  // goal as the next step begins (3.8 and 1.6 mm measured).
+  for (const double error : move_error_m) {
+    EXPECT_GE(error, 0.0);
+    EXPECT_LT(error, 0.005) << "move errors " << move_error_m[0] << ", " << move_error_m[1] << " m";
+  }
+  ASSERT_EQ(task.segments().size(), 1u);
+  EXPECT_DOUBLE_EQ(task.segments().front().setpoint_N, 2.0);
+  EXPECT_NEAR(task.segments().front().t1_s - task.segments().front().t0_s, 0.5, 0.01);
 }
 
 }  // namespace
