@@ -1,9 +1,11 @@
 # SPDX-License-Identifier: Apache-2.0
 # The report's motivating case (introduction): a credit card, too thin for the hand to grasp from the table. Press
-# it at 2 N, drag it 8 cm towards the edge until more than 3 cm stick out (past 4.3 cm, half its length, it falls),
-# then grasp it there, lift it 10 cm, hold it 3 s and put it back (issue 12). The table's edge is 15 cm nearer the
-# robot than drag_ruler's: at the ruler's edge the wrist nears its singularity in this drag. The grasp does not
-# succeed yet (README); `--set task.drag.displacement_ws_m=[0,0]` is the run without the drag.
+# it at 2 N, drag it 7.8 cm towards the edge until 3.6 cm stick out (past 4.3 cm, half its length, it falls), then
+# grasp it there, lift it 10 cm, hold it 3 s and put it back (issue 12). The table's edge is 15 cm nearer the
+# robot than drag_ruler's: at the ruler's edge the wrist nears its singularity in this drag. The palm goes 1 cm past
+# the edge for the grasp, so that every finger's sweep clears the table's side face, and the hand closes to 0.8,
+# just past where the fingers meet the card's underside (docs/task.md "The card's grasp pose").
+# `--set task.drag.displacement_ws_m=[0,0]` is the run without the drag: the grasp fails (README).
 # Every key is required; override any of them with `hfpc run ... --set KEY=VALUE` (dotted path).
 # Frames: {b} robot base, {ws} table frame (origin on the believed table top at p_ws = (-0.7, 0, 0.075) m in {b}).
 # Forces are magnitudes pressed onto the surface: positive pushes down.
@@ -113,18 +115,18 @@ task:
     force_N: 2.0                  # pressing force while dragging (N)
     force_ramp_s: 1.0             # cubic ramp from the contact force (s)
     settle_s: 1.0                 # hold before moving (s)
-    displacement_ws_m: [-0.08, 0.0]  # quintic x/y motion of the palm in {ws} (m): 4 cm past the edge
+    displacement_ws_m: [-0.078, 0.0]  # quintic x/y motion of the palm in {ws} (m): 3.6 cm past the edge
     duration_s: 4.0               # (s)
     hold_s: 0.5                   # hold after the motion (s)
   grasp:                          # after the drag (report 6.4): release, move over the overhang, close, lift, hold, put back, open
     enabled: true                 # needs world.hand.model: softhand
-    palm_point_ws_m: [-0.092, 0.0, 0.0038]  # palm centre E at the grasp, {ws} (m): fingers past the end, z the palm surface
+    palm_point_ws_m: [-0.11, 0.0, 0.0038]  # palm centre E at the grasp, {ws} (m): 1 cm past the edge, z the palm surface
     heading_rad: 3.0              # ZYZ psi of the palm-down attitude at the grasp (rad): the fingers towards the edge
     clearance_m: 0.04             # lift-off after the release, and above the grasp point for the move (m)
     liftoff_duration_s: 1.0       # (s)
     move_duration_s: 3.0          # to above the grasp point (s)
     descend_duration_s: 1.5       # down to it (s)
-    closure: 1.0                  # hand motor reference while holding (0 open .. 1 closed)
+    closure: 0.8                  # hand motor reference while holding (0 open .. 1 closed): the fingers touch the card at 0.72
     close_s: 2.0                  # closing (about 1 s) and settling (s)
     lift_height_m: 0.10           # (m)
     lift_duration_s: 2.0          # lift, and the same to put it back (s)

@@ -68,10 +68,10 @@ GraspSummary grasp_summary(const GraspTrack& g, const task::ContactTask& task) {
   if (!g.attempted) {
     why << "the hand never closed: the run ended in phase " << task::to_string(task.phase())
         << (task.safe_stopped() ? std::string(" (") + task.safe_stop_reason() + ")" : std::string());
-  } else if (g.dropped) {
-    why << "the object fell out of the hand before it was put back";
   } else if (g.lift_m < kGraspLiftMin_m) {
     why << "the object rose " << g.lift_m << " m, below " << kGraspLiftMin_m << " m: the hand did not hold it";
+  } else if (g.dropped) {
+    why << "the object fell out of the hand before it was put back";
   } else if (!(g.hold_slip_m < kGraspSlipMax_m)) {
     why << "the object slipped " << g.hold_slip_m << " m in the hand during the hold (limit " << kGraspSlipMax_m
         << " m)";

@@ -264,19 +264,41 @@ TEST(RealisticPlant, DragRulerThenGraspLiftsHoldsAndPutsItBack) {
   EXPECT_TRUE(grasp_phase);
 }
 
-// The card (issue 12's motivating case): the drag works, the grasp does not yet (README); what is asserted is the
-// drag, and that a failed grasp says why.
-TEST(RealisticPlant, DragCardSticksOutAndAFailedGraspSaysWhy) {
+// The card (issue 12's motivating case): dragged until 3.6 cm stick out, grasped there with the palm 1 cm past
+// the edge (docs/task.md "The card's grasp pose"), lifted, held and put back, within the supervisor's force limit.
+TEST(RealisticPlant, DragCardThenGraspLiftsHoldsAndPutsItBack) {
   const RunSummary s = run("drag_card");
+  EXPECT_TRUE(s.success) << failed_criteria(s);
+  EXPECT_FALSE(s.aborted);
   ASSERT_TRUE(s.object.overhang_m.has_value());
   EXPECT_GE(*s.object.overhang_m, 0.03);
   EXPECT_GE(s.force.error_min_N, -0.4);
   EXPECT_LE(s.force.error_max_N, 0.4);
   EXPECT_FALSE(s.safety.unsafe);
+  EXPECT_LT(s.safety.max_true_force_N, s.safety.safety_limit_N);
+  ASSERT_TRUE(s.grasp.has_value());
+  EXPECT_TRUE(s.grasp->success) << s.grasp->reason.value_or("");
+  EXPECT_GE(s.grasp->lift_m, kGraspLiftMin_m);
+  EXPECT_LT(s.grasp->hold_slip_m, kGraspSlipMax_m);
+}
+
+// Without the drag the card lies flat on the table and the fingers close under nothing: the grasp fails and says
+// that the card was not lifted. The drag is what makes the grasp possible (issue 12).
+TEST(RealisticPlant, DragCardWithoutTheDragFailsTheGraspAndSaysWhy) {
+  const RunSummary s = run("drag_card", {"task.drag.displacement_ws_m=[0,0]"});
+  EXPECT_FALSE(s.success);
+  EXPECT_FALSE(s.aborted);
+  EXPECT_FALSE(s.safety.unsafe);
   ASSERT_TRUE(s.grasp.has_value());
   EXPECT_TRUE(s.grasp->attempted);
-  EXPECT_EQ(s.success, s.grasp->success);
-  EXPECT_EQ(s.grasp->reason.has_value(), !s.grasp->success);
+  EXPECT_FALSE(s.grasp->success);
+  EXPECT_LT(s.grasp->lift_m, kGraspLiftMin_m);
+  ASSERT_TRUE(s.grasp->reason.has_value());
+  EXPECT_NE(s.grasp->reason->find("did not hold it"), std::string::npos) << *s.grasp->reason;
+  bool grasp_criterion_failed = false;
+  for (const CriterionSummary& c : s.success_criteria)
+    grasp_criterion_failed = grasp_criterion_failed || (c.name.rfind("grasp", 0) == 0 && !c.met);
+  EXPECT_TRUE(grasp_criterion_failed);
 }
 
 TEST(ScenarioInput, BadInputExitsWith2AndWritesNothing) {
