@@ -59,6 +59,12 @@ void read_summary(const std::filesystem::path& file, RunResult& r) {
   r.min_link_clearance_m = s.safety.min_link_clearance_m;
   if (s.has("safety.link_contacts")) r.link_contacts = static_cast<double>(s.safety.link_contacts);
   if (s.safety.closest_link) r.closest_link = *s.safety.closest_link;
+  if (s.grasp) {
+    r.grasp_success = s.grasp->success;
+    r.grasp_lift_m = s.grasp->lift_m;
+    r.grasp_hold_slip_m = s.grasp->hold_slip_m;
+    r.grasp_reason = s.grasp->reason.value_or("");
+  }
   // The run's own verdict, by the same rule (older summaries lack some figures: then unknown unless already unsafe).
   r.unsafe = unsafe_verdict(r.nan_torque, r.max_abs_torque_ratio, r.peak_N, r.safety_limit_N, r.aborted);
 }
@@ -94,7 +100,8 @@ std::string sweep_csv(const std::vector<VaryRange>& ranges, const std::vector<Ru
   for (const VaryRange& r : ranges) csv << "," << r.key;
   csv << ",exit_code,success,aborted,abort_reason,force_error_max_abs_N,force_error_rms_N,true_error_max_abs_N,"
          "peak_N,position_rms_mm,position_max_mm,orientation_max_deg,displacement_m,overhang_m,realtime_factor,"
-         "max_abs_torque_ratio,nan_torque,safety_limit_N,unsafe,min_link_clearance_m,link_contacts,closest_link\n";
+         "max_abs_torque_ratio,nan_torque,safety_limit_N,unsafe,min_link_clearance_m,link_contacts,closest_link,"
+         "grasp_success,grasp_lift_m,grasp_hold_slip_m,grasp_reason\n";
   for (const RunResult& r : results) {
     csv << r.index << "," << r.seed;
     for (double v : r.values) csv << "," << format_value(v);
@@ -106,7 +113,8 @@ std::string sweep_csv(const std::vector<VaryRange>& ranges, const std::vector<Ru
         << "," << csv_number(r.realtime_factor) << "," << csv_number(r.max_abs_torque_ratio) << ","
         << tri_state(r.nan_torque) << "," << csv_number(r.safety_limit_N) << "," << tri_state(r.unsafe) << ","
         << csv_number(r.min_link_clearance_m) << "," << csv_number(r.link_contacts) << "," << csv_text(r.closest_link)
-        << "\n";
+        << "," << (r.grasp_success ? (*r.grasp_success ? "true" : "false") : "") << "," << csv_number(r.grasp_lift_m)
+        << "," << csv_number(r.grasp_hold_slip_m) << "," << csv_text(r.grasp_reason) << "\n";
   }
   return csv.str();
 }
@@ -119,6 +127,7 @@ json sweep_json(const SweepOptions& options, const std::string& scenario_name, c
   int min_clearance_run = -1;
   std::string min_clearance_link;
   int runs_with_link_contact = 0;
+  int grasps = 0, grasps_succeeded = 0;  // runs with a grasp (issue 12), and those whose grasp succeeded
   std::set<std::string> missing;
   for (const RunResult& r : results) {
     if (!finished_run(r)) {
@@ -142,6 +151,8 @@ json sweep_json(const SweepOptions& options, const std::string& scenario_name, c
       min_clearance_link = r.closest_link;
     }
     if (std::isfinite(r.link_contacts) && r.link_contacts > 0) ++runs_with_link_contact;
+    if (r.grasp_success) ++grasps;
+    if (r.grasp_success.value_or(false)) ++grasps_succeeded;
   }
   json vary = json::array();
   for (const VaryRange& r : ranges)
@@ -174,6 +185,8 @@ json sweep_json(const SweepOptions& options, const std::string& scenario_name, c
       {"min_link_clearance_run", min_clearance_run >= 0 ? json(min_clearance_run) : json(nullptr)},
       {"min_link_clearance_link", min_clearance_link.empty() ? json(nullptr) : json(min_clearance_link)},
       {"runs_with_link_contact", runs_with_link_contact},
+      {"grasp_runs", grasps},
+      {"grasp_succeeded", grasps_succeeded},
   };
 }
 

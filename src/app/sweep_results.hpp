@@ -44,6 +44,10 @@ struct RunResult {
   double min_link_clearance_m = NAN;  ///< safety.min_link_clearance_m (ground truth)
   double link_contacts = NAN;         ///< safety.link_contacts: cycles with a link contact
   std::string closest_link;
+  std::optional<bool> grasp_success;  ///< summary.json "grasp" (issue 12); empty: the run had no grasp
+  double grasp_lift_m = NAN;
+  double grasp_hold_slip_m = NAN;
+  std::string grasp_reason;
 };
 
 /// A run that ran its task and wrote its summary: succeeded (0), failed its criteria or stopped safely (1), or

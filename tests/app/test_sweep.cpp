@@ -176,6 +176,9 @@ TEST(SweepCommand, SmallSweepWritesOneRowPerRunAndTheSummary) {
     EXPECT_EQ(s["seed"].get<int>(), 5 + static_cast<int>(i));
     EXPECT_NEAR(std::stod(row[peak]), s["force"]["peak_N"].get<double>(),
                 1e-5 * (1.0 + s["force"]["peak_N"].get<double>()));
+    // drag_ruler grasps after the drag (issue 12): the row carries the grasp's verdict from the summary.
+    EXPECT_EQ(row[column("grasp_success")], s["grasp"]["success"].get<bool>() ? "true" : "false");
+    EXPECT_NEAR(std::stod(row[column("grasp_lift_m")]), s["grasp"]["lift_m"].get<double>(), 1e-5);
   }
   EXPECT_EQ(frictions.size(), 3U);
 
@@ -185,6 +188,8 @@ TEST(SweepCommand, SmallSweepWritesOneRowPerRunAndTheSummary) {
   EXPECT_EQ(j["runs"], 3);
   EXPECT_EQ(j["hfpc"]["version"], HFPC_PROJECT_VERSION);
   EXPECT_EQ(j["failed_runs"], 0);
+  EXPECT_EQ(j["grasp_runs"], 3);
+  EXPECT_LE(j["grasp_succeeded"].get<int>(), 3);
   for (const char* stat : {"median", "p95", "max"}) {
     EXPECT_TRUE(j["peak_N"].contains(stat));
     EXPECT_TRUE(j["force_error_max_abs_N"].contains(stat));
