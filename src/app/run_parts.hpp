@@ -72,7 +72,7 @@ struct FinishedRun {
 RunSummary build_summary(const FinishedRun& run, std::vector<task::PhaseEvent>& phase_events);
 
 /// snapshot.png from the overview camera (skipped with a message when no renderer is available).
-void render_snapshot(const sim::SimulatedRobot& robot, const io::OutputDir& out, bool quiet);
+void render_snapshot(const sim::SimulatedRobot& robot, const io::OutputDir& out, bool quiet, const char* camera);
 
 /// `hfpc run --robot fri://... --ft netft://...`: the same task, supervisor and outputs as in the simulator, on
 /// the robot behind FRI (io::FriRobot); no ground truth.

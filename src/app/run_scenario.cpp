@@ -16,6 +16,7 @@
 #include "io/config.hpp"
 #include "io/console.hpp"
 #include "io/json_summary.hpp"
+#include "sim/mjcf_builder.hpp"
 #include "sim/offscreen_renderer.hpp"
 #include "task/phase_plan.hpp"
 
@@ -55,10 +56,10 @@ PayloadSource payload_for_run(PreparedRun& run, sim::SimulatedRobot& simulated, 
 
 }  // namespace
 
-void render_snapshot(const sim::SimulatedRobot& robot, const io::OutputDir& out, bool quiet) {
+void render_snapshot(const sim::SimulatedRobot& robot, const io::OutputDir& out, bool quiet, const char* camera) {
   try {
     sim::OffscreenRenderer renderer(robot.mj_model(), 960, 720);
-    sim::write_png(out.file("snapshot.png"), renderer.render(robot.mj_data(), "overview"));
+    sim::write_png(out.file("snapshot.png"), renderer.render(robot.mj_data(), camera));
   } catch (const std::exception& e) {
     if (!quiet) std::cerr << "hfpc: snapshot skipped: " << e.what() << "\n";
   }
@@ -107,7 +108,7 @@ int run_scenario(const RunOptions& options) {
   bool snapshot_taken = false;
   if (options.render && scenario.task.grasp.enabled)
     cycle.on_hold([&] {
-      render_snapshot(simulated, out, options.quiet);
+      render_snapshot(simulated, out, options.quiet, sim::mjcf_names::grasp_camera);
       snapshot_taken = true;
     });
   LoopLimits limits;
@@ -127,7 +128,7 @@ int run_scenario(const RunOptions& options) {
   io::write_json_atomic(out.file("summary.json"), to_json(summary));
 
   if (options.figures && log) render_figures(out_dir, scenario, phase_events, t_end, options.quiet);
-  if (options.render && !snapshot_taken) render_snapshot(simulated, out, options.quiet);
+  if (options.render && !snapshot_taken) render_snapshot(simulated, out, options.quiet, sim::mjcf_names::camera);
   if (!options.quiet) print_run_table(summary, out_dir);
   if (loop.interrupted) return kExitInterrupted;
   return summary.success ? kExitSuccess : kExitFailed;

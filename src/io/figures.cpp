@@ -76,8 +76,7 @@ std::string gnuplot_script(const std::filesystem::path& csv_path, const FigureSp
      << "}\n"
      << "set output " << quoted(png_path.string()) << "\n"
      << "set datafile separator comma\n"
-     << "set datafile columnheaders\n"
-     << "set datafile missing 'nan'\n"
+     << "set datafile columnheaders\n"  // "nan" cells stay NaN, which breaks a line: no set point, no line
      << "set grid\n"
      << "set key outside right top box opaque\n"
      << "set lmargin 10\n"

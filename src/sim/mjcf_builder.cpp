@@ -16,6 +16,7 @@ namespace hfpc::sim {
 namespace {
 
 using mjcf_detail::emit_fingers;
+using mjcf_detail::emit_grasp_camera;
 using mjcf_detail::emit_header;
 using mjcf_detail::emit_object;
 using mjcf_detail::emit_pad;
@@ -259,6 +260,7 @@ std::string build_world_mjcf(const WorldConfig& config) {
 
   Xml xml;
   emit_header(xml, config);
+  emit_grasp_camera(xml, config);
   emit_body(xml, root, config, true, softhand.get());
   emit_object(xml, config);
   auto& o = xml.out();

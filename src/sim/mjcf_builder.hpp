@@ -26,6 +26,7 @@ inline constexpr const char* table_geom = "table_top";
 inline constexpr const char* object_body = "object";
 inline constexpr const char* button_joint = "button_slide";
 inline constexpr const char* camera = "overview";
+inline constexpr const char* grasp_camera = "grasp";       ///< beside the table's edge, aimed at the palm (issue 12)
 inline constexpr const char* finger_prefix = "softhand_";  ///< every finger body, joint and geom
 inline constexpr const char* hand_tendon = "softhand_synergy";
 inline constexpr const char* hand_motor = "softhand_motor";

@@ -61,6 +61,8 @@ void emit_synergy(Xml& xml, const SoftHandModel& hand);
 
 /// <mujoco>, the options, the lights, the floor, the camera and the table: everything up to the arm's base.
 void emit_header(Xml& xml, const WorldConfig& config);
+/// The grasp's camera, aimed at the palm pad (a body of the arm's world only, not of the empty scene).
+void emit_grasp_camera(Xml& xml, const WorldConfig& config);
 
 /// The scenario's object on the table (button, banana, ruler, card), if any.
 void emit_object(Xml& xml, const WorldConfig& config);

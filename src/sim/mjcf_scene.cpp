@@ -63,6 +63,18 @@ void emit_header(Xml& xml, const WorldConfig& config) {
     << t.friction << " 0.005 0.0001\" rgba=\"0.75 0.65 0.5 1\"/>\n";
 }
 
+void emit_grasp_camera(Xml& xml, const WorldConfig& config) {
+  auto& o = xml.out();
+  // The grasp's camera (issue 12): 10 cm out from the table's edge, 30 cm to the side, 3 cm above the table, always
+  // aimed at the palm: the lifted object, the pad above it and the fingers below it fill the frame.
+  const Vector3 edge_b(config.table.p_ws_b_m.x() + config.table.edge_x_ws_m, config.table.p_ws_b_m.y(),
+                       config.table.p_ws_b_m.z() + config.table.height_offset_m);
+  o << "<camera name=\"" << mjcf_names::grasp_camera << "\" mode=\"targetbody\" target=\"" << mjcf_names::pad_body
+    << "\" pos=\"";
+  xml.vec(edge_b + Vector3(-0.10, -0.30, 0.03));
+  o << "\" fovy=\"45\"/>\n";
+}
+
 void emit_object(Xml& xml, const WorldConfig& config) {
   auto& o = xml.out();
   switch (config.object) {

@@ -109,6 +109,18 @@ TEST(Figures, UnknownColumnIsReportedNotThrown) {
   std::filesystem::remove_all(dir);
 }
 
+// The log writes "nan" where a series has no value (the force set point outside force control, issue 12's grasp):
+// gnuplot reads it as an undefined value, which breaks the line there, unless the script declared "nan" a missing
+// value, which joins the line straight across the gap.
+TEST(Figures, NanCellsBreakTheLinesRatherThanJoinAcross) {
+  const auto dir = test::make_scratch_dir("fig_nan");
+  const auto csv = write_force_log(dir);
+  const std::string script = gnuplot_script(csv, force_figure(dir), dir / "x.png");
+  EXPECT_EQ(script.find("datafile missing"), std::string::npos) << script;
+  EXPECT_NE(script.find("with lines"), std::string::npos);
+  std::filesystem::remove_all(dir);
+}
+
 TEST(Figures, RendersAPngWhenGnuplotIsInstalled) {
   if (!find_gnuplot()) GTEST_SKIP() << "gnuplot not installed";
   const auto dir = test::make_scratch_dir("fig_render");

@@ -118,5 +118,24 @@ TEST(SimRender, FrameShowsTheRobotAndDiffersFromAnEmptyScene) {
   std::filesystem::remove(png);
 }
 
+// Issue 12's grasp snapshot: the "grasp" camera stays aimed at the palm pad wherever the arm puts it (MuJoCo's
+// targetbody mode), here at two palm heights: its viewing axis -z_cam points from the camera at the pad's centre.
+TEST(SimRender, GraspCameraIsAimedAtThePalmWhereverItIs) {
+  SimulatedRobot robot(test_config());
+  const mjModel* m = robot.mj_model();
+  const int cam = mj_name2id(m, mjOBJ_CAMERA, mjcf_names::grasp_camera);
+  const int pad = mj_name2id(m, mjOBJ_BODY, mjcf_names::pad_body);
+  ASSERT_GE(cam, 0);
+  ASSERT_GE(pad, 0);
+  for (double height_m : {0.02, 0.12}) {
+    robot.reset(palm_down_q(robot, Vector3(0.0, 0.0, height_m)));
+    const mjData* d = robot.mj_data();
+    const Eigen::Map<const Vector3> cam_pos(d->cam_xpos + 3 * cam), pad_pos(d->xpos + 3 * pad);
+    const Vector3 view = -Vector3(d->cam_xmat[9 * cam + 2], d->cam_xmat[9 * cam + 5], d->cam_xmat[9 * cam + 8]);
+    EXPECT_NEAR(view.dot((pad_pos - cam_pos).normalized()), 1.0, 1e-9) << "palm " << height_m << " m up";
+    EXPECT_LT((pad_pos - cam_pos).norm(), 0.6);  // close enough for the fingers to fill the frame
+  }
+}
+
 }  // namespace
 }  // namespace hfpc::sim::test
