@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <iostream>
+#include <numbers>
 
 #include "io/console.hpp"
 #include "io/figures.hpp"
@@ -94,18 +95,33 @@ nlohmann::json plant_json(const sim::WorldConfig& effective) {
           {"pad_stiffness_N_m", effective.pad.stiffness_N_m}};
 }
 
-void render_figures(const std::filesystem::path& dir, const Scenario& scenario,
-                    const std::vector<task::PhaseEvent>& events, double t_end, bool quiet, bool ground_truth) {
+std::vector<io::ShadedInterval> phase_intervals(const std::vector<task::PhaseEvent>& events, double t_end) {
   std::vector<io::ShadedInterval> shaded;
   if (!events.empty()) shaded.push_back({0.0, events.front().t_s, task::to_string(events.front().from)});
   for (std::size_t i = 0; i < events.size(); ++i) {
     const double t1 = i + 1 < events.size() ? events[i + 1].t_s : t_end;
     shaded.push_back({events[i].t_s, t1, task::to_string(events[i].to)});
   }
+  return shaded;
+}
+
+io::TimeRange tracking_time_range(const std::vector<task::PhaseEvent>& events, double t_end) {
+  const std::vector<io::ShadedInterval> shaded = phase_intervals(events, t_end);
+  const std::string task_name = task::to_string(task::Phase::task);
+  for (const io::ShadedInterval& s : shaded)
+    if (s.name == task_name && s.t1_s > s.t0_s) return {s.t0_s, s.t1_s};
+  return {0.0, std::max(t_end, 1e-3)};
+}
+
+namespace {
+
+io::FigureSpec force_figure(const std::filesystem::path& dir, const Scenario& scenario,
+                            const std::vector<io::ShadedInterval>& shaded, double t_end, bool ground_truth) {
   io::FigureSpec force;
   force.output_png = dir / "force.png";
   force.title = scenario.name + ": pressing force (positive pushes down)";
   force.shaded = shaded;
+  force.time_range = io::TimeRange{0.0, std::max(t_end, 1e-3)};
   force.panels.push_back({"force",
                           "t_s",
                           "time [s]",
@@ -120,17 +136,44 @@ void render_figures(const std::filesystem::path& dir, const Scenario& scenario,
                           {{"force_err_N", "set point - measured"}, {"force_true_err_N", "set point - true"}}});
   if (!ground_truth)
     for (io::PlotPanel& panel : force.panels) panel.series.pop_back();  // the true-force lines
+  return force;
+}
+
+/// Tracking in the task window (report §6: the drag or the set points), where errors are fractions of a mm.
+io::FigureSpec tracking_figure(const std::filesystem::path& dir, const Scenario& scenario,
+                               const std::vector<io::ShadedInterval>& shaded, const io::TimeRange& window) {
+  constexpr double kMillimetres = 1000.0, kDegrees = 180.0 / std::numbers::pi;
   io::FigureSpec tracking;
   tracking.output_png = dir / "tracking.png";
-  tracking.title = scenario.name + ": palm position in the table frame";
+  tracking.title = scenario.name + ": palm pose in the table frame during the task";
   tracking.shaded = shaded;
+  tracking.time_range = window;
   tracking.panels.push_back(
-      {"x, y",
-       "t_s",
-       "time [s]",
-       "position [m]",
-       {{"ref_x_ws_m", "x reference"}, {"x_ws_m", "x"}, {"ref_y_ws_m", "y reference"}, {"y_ws_m", "y"}}});
-  tracking.panels.push_back({"tracking error", "t_s", "time [s]", "error [mm]", {{"ex_mm", "x"}, {"ey_mm", "y"}}});
+      {"x, y error", "t_s", "time [s]", "reference - actual [mm]", {{"ex_mm", "x error"}, {"ey_mm", "y error"}}});
+  // z is force controlled: its position reference is not tracked, so the height itself is shown.
+  tracking.panels.push_back({"z (force controlled)",
+                             "t_s",
+                             "time [s]",
+                             "palm height above the table [mm]",
+                             {{"z_ws_m", "palm height", "", kMillimetres}}});
+  tracking.panels.back().zero_line = false;
+  tracking.panels.push_back({"orientation error (ZYZ)",
+                             "t_s",
+                             "time [s]",
+                             "reference - actual [deg]",
+                             {{"ref_psi_rad", "psi", "psi_rad", kDegrees},
+                              {"ref_theta_rad", "theta", "theta_rad", kDegrees},
+                              {"ref_phi_rad", "phi", "phi_rad", kDegrees}}});
+  return tracking;
+}
+
+}  // namespace
+
+void render_figures(const std::filesystem::path& dir, const Scenario& scenario,
+                    const std::vector<task::PhaseEvent>& events, double t_end, bool quiet, bool ground_truth) {
+  const std::vector<io::ShadedInterval> shaded = phase_intervals(events, t_end);
+  const io::FigureSpec force = force_figure(dir, scenario, shaded, t_end, ground_truth);
+  const io::FigureSpec tracking = tracking_figure(dir, scenario, shaded, tracking_time_range(events, t_end));
   for (const io::FigureSpec& spec : {force, tracking}) {
     const io::FigureResult r = io::render_figure(dir / "log.csv", spec);
     if (!r.rendered && !quiet)

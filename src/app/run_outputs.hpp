@@ -10,6 +10,7 @@
 #include "app/run_summary.hpp"
 #include "app/scenario.hpp"
 #include "app/scenario_cycle.hpp"
+#include "io/figures.hpp"
 #include "sim/world_config.hpp"
 #include "task/contact_task.hpp"
 
@@ -25,6 +26,11 @@ RunMetrics compute_metrics(const std::vector<CycleRecord>& records, const std::v
 
 /// The plant as simulated (profile applied): what summary.json echoes under "plant".
 nlohmann::json plant_json(const sim::WorldConfig& effective);
+
+/// The phases as shaded intervals of the figures, from time 0 to t_end (times from the start of the task).
+std::vector<io::ShadedInterval> phase_intervals(const std::vector<task::PhaseEvent>& events, double t_end);
+/// tracking.png's time axis: the task phase (drag or set points), or the whole run when it never got there.
+io::TimeRange tracking_time_range(const std::vector<task::PhaseEvent>& events, double t_end);
 
 /// force.png and tracking.png from log.csv (gnuplot); a figure that cannot be drawn is reported unless quiet.
 /// ground_truth false: the log has no true-force columns, the figure no such lines.

@@ -1,8 +1,10 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "io/figures.hpp"
 
+#include <algorithm>
 #include <cstdlib>
 #include <fstream>
+#include <iterator>
 #include <sstream>
 #include <stdexcept>
 
@@ -48,6 +50,8 @@ std::string quoted(const std::string& text) {
 // Shading colours of successive intervals (text is set in noenhanced mode so "_" stays literal).
 constexpr const char* kPhaseColors[] = {"#1f77b4", "#ff7f0e", "#2ca02c", "#d62728", "#9467bd", "#8c564b"};
 
+const char* phase_color(std::size_t interval) { return kPhaseColors[interval % std::size(kPhaseColors)]; }
+
 }  // namespace
 
 std::optional<std::filesystem::path> find_gnuplot() {
@@ -63,12 +67,57 @@ std::optional<std::filesystem::path> find_gnuplot() {
   return std::nullopt;
 }
 
+namespace {
+
+/// Pixel layout of a figure: the title, the label strip, then one slot per panel; every plot area has the same
+/// left and right edges (one time axis) and the same height.
+struct FigureLayout {
+  static constexpr double kTitle_px = 34.0, kRow_px = 17.0, kStripPad_px = 6.0;
+  static constexpr double kPanelTopGap_px = 10.0, kPanelBottomGap_px = 28.0, kXLabel_px = 22.0;
+  static constexpr double kLeft_px = 84.0, kRightFraction = 0.76, kCharWidth_px = 8.0;
+  static constexpr int kMaxRows = 3;
+  double width_px, height_px, strip_px, panel_px;
+  double plot_width_px() const { return kRightFraction * width_px - kLeft_px; }
+  double screen_y(double from_top_px) const { return 1.0 - from_top_px / height_px; }
+  double panel_top_px(std::size_t p) const {
+    return kTitle_px + strip_px + static_cast<double>(p) * panel_px + kPanelTopGap_px;
+  }
+  double panel_bottom_px(std::size_t p) const {
+    return kTitle_px + strip_px + static_cast<double>(p + 1) * panel_px - kPanelBottomGap_px;
+  }
+};
+
+std::string series_using(std::size_t x, std::size_t y, std::optional<std::size_t> minus, double scale) {
+  std::ostringstream u;
+  u << x << ":(";
+  if (scale != 1.0) u << scale << "*(";
+  u << "$" << y;  // an expression, so that a NaN breaks the line instead of joining across it
+  if (minus) u << "-$" << *minus;
+  if (scale != 1.0) u << ")";
+  u << ")";
+  return u.str();
+}
+
+}  // namespace
+
 std::string gnuplot_script(const std::filesystem::path& csv_path, const FigureSpec& spec,
                            const std::filesystem::path& png_path) {
   const std::vector<std::string> header = read_csv_header(csv_path);
-  const int height_px = spec.panel_height_px * static_cast<int>(std::max<std::size_t>(1, spec.panels.size()));
+  const std::size_t n_panels = std::max<std::size_t>(1, spec.panels.size());
+  std::optional<TimeRange> range = spec.time_range;
+  if (!range && !spec.shaded.empty()) range = TimeRange{spec.shaded.front().t0_s, spec.shaded.back().t1_s};
+  FigureLayout layout{static_cast<double>(spec.width_px), 0.0, 0.0, static_cast<double>(spec.panel_height_px)};
+  std::vector<PlacedLabel> labels;
+  if (range)
+    labels = place_interval_labels(spec.shaded, *range, layout.plot_width_px(), FigureLayout::kCharWidth_px,
+                                   FigureLayout::kMaxRows);
+  int rows = 0;
+  for (const PlacedLabel& l : labels) rows = std::max(rows, l.row + 1);
+  layout.strip_px = rows > 0 ? rows * FigureLayout::kRow_px + FigureLayout::kStripPad_px : 0.0;
+  layout.height_px = FigureLayout::kTitle_px + layout.strip_px + static_cast<double>(n_panels) * layout.panel_px +
+                     FigureLayout::kXLabel_px;
   std::ostringstream gp;
-  gp << "size_spec = '" << spec.width_px << "," << height_px << "'\n"
+  gp << "size_spec = '" << spec.width_px << "," << static_cast<int>(layout.height_px) << "'\n"
      << "if (strstrt(GPVAL_TERMINALS, 'pngcairo') > 0) {\n"
      << "  eval('set terminal pngcairo noenhanced size '.size_spec.' font \"DejaVu Sans,11\"')\n"
      << "} else {\n"
@@ -77,42 +126,49 @@ std::string gnuplot_script(const std::filesystem::path& csv_path, const FigureSp
      << "set output " << quoted(png_path.string()) << "\n"
      << "set datafile separator comma\n"
      << "set datafile columnheaders\n"
-     << "set datafile missing 'nan'\n"
      << "set grid\n"
-     << "set key outside right top box opaque\n"
-     << "set lmargin 10\n"
-     << "set rmargin at screen 0.76\n"  // same plot width on every panel whatever the legend widths
-     << "set multiplot layout " << std::max<std::size_t>(1, spec.panels.size()) << ",1 title " << quoted(spec.title)
-     << "\n";
+     << "set lmargin at screen " << FigureLayout::kLeft_px / layout.width_px << "\n"
+     << "set rmargin at screen " << FigureLayout::kRightFraction << "\n"
+     << "set multiplot title " << quoted(spec.title) << "\n";
   // One time axis for every panel, so that the phase bands line up.
-  if (!spec.shaded.empty()) gp << "set xrange [" << spec.shaded.front().t0_s << ":" << spec.shaded.back().t1_s << "]\n";
+  if (range) gp << "set xrange [" << range->t0_s << ":" << range->t1_s << "]\n";
   for (std::size_t p = 0; p < spec.panels.size(); ++p) {
     const PlotPanel& panel = spec.panels[p];
     const std::size_t x = column_number(header, panel.x_column, csv_path);
-    gp << "unset object\nunset label\n";
+    gp << "unset object\nunset label\n"
+       << "set tmargin at screen " << layout.screen_y(layout.panel_top_px(p)) << "\n"
+       << "set bmargin at screen " << layout.screen_y(layout.panel_bottom_px(p)) << "\n";
     for (std::size_t i = 0; i < spec.shaded.size(); ++i) {
       const ShadedInterval& s = spec.shaded[i];
-      const char* color = kPhaseColors[i % (sizeof kPhaseColors / sizeof kPhaseColors[0])];
       gp << "set object " << i + 1 << " rect from " << s.t0_s << ", graph 0 to " << s.t1_s
-         << ", graph 1 behind fillcolor rgb '" << color << "' fillstyle transparent solid 0.12 noborder\n";
-      if (p == 0)
-        gp << "set label " << i + 1 << " " << quoted(s.name) << " at " << 0.5 * (s.t0_s + s.t1_s)
-           << ", graph 0.94 center front\n";
+         << ", graph 1 behind fillcolor rgb '" << phase_color(i) << "' fillstyle transparent solid 0.12 noborder\n";
     }
-    gp << "set title " << quoted(panel.title) << "\n"
-       << "set xlabel " << quoted(panel.x_label) << "\n"
+    if (p == 0)
+      for (std::size_t k = 0; k < labels.size(); ++k) {
+        const PlacedLabel& l = labels[k];
+        const double y_px = FigureLayout::kTitle_px + layout.strip_px - FigureLayout::kStripPad_px -
+                            (l.row + 0.5) * FigureLayout::kRow_px;
+        gp << "set label " << k + 1 << " " << quoted(l.text) << " at first " << l.x_s << ", screen "
+           << layout.screen_y(y_px) << " center front textcolor rgb '" << phase_color(l.interval) << "'\n";
+      }
+    gp << "set key outside right top box opaque title " << quoted(panel.title) << "\n"
+       << "set xlabel " << quoted(p + 1 == spec.panels.size() ? panel.x_label : std::string()) << "\n"
        << "set ylabel " << quoted(panel.y_label) << "\n"
        << "plot ";
     if (panel.series.empty()) throw std::invalid_argument(spec.output_png.string() + ": a panel without series");
     for (std::size_t s = 0; s < panel.series.size(); ++s) {
       const PlotSeries& series = panel.series[s];
       const std::size_t y = column_number(header, series.column, csv_path);
-      gp << (s > 0 ? ", \\\n     " : "") << quoted(csv_path.string()) << " using " << x << ":" << y
-         << " with lines linewidth 1.5 title " << quoted(series.title.empty() ? series.column : series.title);
+      std::optional<std::size_t> minus;
+      if (!series.minus_column.empty()) minus = column_number(header, series.minus_column, csv_path);
+      gp << (s > 0 ? ", \\\n     " : "") << quoted(csv_path.string()) << " using "
+         << series_using(x, y, minus, series.scale) << " with lines linewidth 1.5 title "
+         << quoted(series.title.empty() ? series.column : series.title);
     }
     // A zero line: a reference, and valid points for a panel whose data has none (e.g. no force error before an
     // early safe stop), which gnuplot would otherwise refuse to scale.
-    gp << ", \\\n     0 with lines dashtype 2 linecolor rgb 'gray' notitle\n";
+    if (panel.zero_line) gp << ", \\\n     0 with lines dashtype 2 linecolor rgb 'gray' notitle";
+    gp << "\n";
   }
   gp << "unset multiplot\nset output\n";
   return gp.str();
