@@ -11,3 +11,5 @@ target_link_libraries(hfpc_app_lib PUBLIC hfpc_task hfpc_sim hfpc_io hfpc_sensin
 add_executable(hfpc main.cpp)
 target_link_libraries(hfpc PRIVATE hfpc_app_lib CLI11::CLI11 hfpc_strict_warnings)
 set_target_properties(hfpc PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+# Watching a run: its video (hfpc run --video) and hfpc replay.
+target_sources(hfpc_app_lib PRIVATE run_video.cpp replay.cpp)

@@ -39,6 +39,10 @@ CLI::App* add_run_command(CLI::App& app, RunCommandLine& a) {
       ->check(CLI::Range(1.0, 1e10));
   cmd->add_flag("--render", a.run.render,
                 "Also write snapshot.png, a rendered frame at the end of the task (with a grasp: 1 s into the hold)");
+  cmd->add_option("--video", a.video_file,
+                  "FILE.mp4: film the run, 1280x720 at 30 frames per simulated second, from a camera that follows "
+                  "the palm, with the contact forces as arrows and the force and its set point in an overlay "
+                  "(needs the ffmpeg command line; the results are the same as without it)");
   cmd->add_flag(
       "--no-figures", [&a](std::int64_t) { a.run.figures = false; }, "Do not render force.png and tracking.png");
   cmd->add_flag("--quiet", a.run.quiet, "No progress bar and no summary table");
@@ -56,6 +60,8 @@ RunOptions run_options(const RunCommandLine& a) {
   if (!a.robot_url.empty()) run.robot_url = a.robot_url;
   if (!a.ft_url.empty()) run.ft_url = a.ft_url;
   if (run.robot_url && run.render) throw io::ConfigError("--render needs the simulator (not with --robot)");
+  if (!a.video_file.empty()) run.video = a.video_file;
+  if (run.robot_url && run.video) throw io::ConfigError("--video needs the simulator (not with --robot)");
   if (a.seed_option->count() > 0) run.seed = a.seed;
   run.log = parse_run_log_mode(a.log_mode);
   run.controller = task::control_mode_from_string(a.controller);

@@ -18,7 +18,7 @@ struct RunCommandLine {
   std::string controller = "hybrid";
   std::uint64_t seed = 0;
   CLI::Option* seed_option = nullptr;
-  std::string out_dir, calibration_file, robot_url, ft_url;
+  std::string out_dir, calibration_file, robot_url, ft_url, video_file;
   std::string log_mode = "full";
 };
 

@@ -14,6 +14,7 @@
 #include "app/exit_codes.hpp"
 #include "app/krc_sim.hpp"
 #include "app/model_check.hpp"
+#include "app/replay.hpp"
 #include "app/run_scenario.hpp"
 #include "app/sweep.hpp"
 #include "io/config.hpp"
@@ -80,6 +81,8 @@ int main(int argc, char** argv) {
   app.footer(
       "Examples:\n  hfpc run scenarios/drag_ruler.yaml\n"
       "  hfpc run scenarios/drag_banana.yaml --set world.table.height_offset_m=0.005 --controller position\n"
+      "  hfpc run scenarios/press_button.yaml --video runs/press_button.mp4\n"
+      "  hfpc replay runs/drag_ruler --video runs/drag_ruler.mp4\n"
       "  hfpc calibrate --out runs/calibration\n  hfpc model-check\n"
       "  hfpc krc-sim scenarios/drag_ruler.yaml --fri-port 49938 --ft-port 49152 --duration-s 60");
 
@@ -98,6 +101,8 @@ int main(int argc, char** argv) {
 
   hfpc::app::KrcSimOptions krc_sim;
   CLI::App* krc_sim_cmd = hfpc::app::add_krc_sim_command(app, krc_sim);
+  hfpc::app::ReplayOptions replay;
+  CLI::App* replay_cmd = hfpc::app::add_replay_command(app, replay);
   hfpc::app::ConfigOptions config;
   CLI::App* config_cmd = hfpc::app::add_config_command(app, config);
 
@@ -112,6 +117,7 @@ int main(int argc, char** argv) {
       return hfpc::app::run_model_check(urdf_path.empty() ? hfpc::app::robot_urdf_path().string() : urdf_path,
                                         std::cout);
     if (config_cmd->parsed()) return hfpc::app::run_config_command(config, std::cout);
+    if (replay_cmd->parsed()) return hfpc::app::run_replay(replay);
   } catch (const hfpc::io::ConfigError& e) {
     std::cerr << "hfpc: " << e.what() << "\n";
     return hfpc::app::kExitBadInput;

@@ -29,6 +29,9 @@ struct RunOptions {
   double ft_counts_per_N = 1'000'000.0;  ///< the box's calibration page
   double ft_counts_per_Nm = 1'000'000.0;
   bool render = false;
+  /// --video FILE.mp4: 30 frames per simulated second, 1280x720 (app/run_video.hpp); needs ffmpeg and the
+  /// simulator.
+  std::optional<std::filesystem::path> video;
   bool quiet = false;
   bool figures = true;
   RunLogMode log;  ///< --log: full (default), decimate:N or none

@@ -14,6 +14,7 @@
 #include <unistd.h>
 
 #include "io/atomic_file.hpp"
+#include "io/video_writer.hpp"
 
 namespace hfpc::io {
 
@@ -54,18 +55,7 @@ const char* phase_color(std::size_t interval) { return kPhaseColors[interval % s
 
 }  // namespace
 
-std::optional<std::filesystem::path> find_gnuplot() {
-  const char* path_env = std::getenv("PATH");
-  if (path_env == nullptr) return std::nullopt;
-  std::stringstream dirs(path_env);
-  std::string dir;
-  while (std::getline(dirs, dir, ':')) {
-    if (dir.empty()) continue;
-    const std::filesystem::path candidate = std::filesystem::path(dir) / "gnuplot";
-    if (::access(candidate.c_str(), X_OK) == 0 && !std::filesystem::is_directory(candidate)) return candidate;
-  }
-  return std::nullopt;
-}
+std::optional<std::filesystem::path> find_gnuplot() { return find_executable("gnuplot"); }
 
 namespace {
 

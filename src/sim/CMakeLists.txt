@@ -9,3 +9,5 @@ add_library(hfpc_sim world_config.cpp mjcf_builder.cpp mjcf_hand.cpp mjcf_scene.
 target_include_directories(hfpc_sim PUBLIC $<BUILD_INTERFACE:${HFPC_SOURCE_DIR}/src> $<INSTALL_INTERFACE:include>)
 target_link_libraries(hfpc_sim PUBLIC hfpc_model hfpc_signal mujoco::mujoco PRIVATE hfpc_urdfdom PNG::PNG ${HFPC_OSMESA_LIBRARY} ${HFPC_TINYXML_LIBRARY}
                                                                         hfpc_strict_warnings)
+# Re-rendering a run from its log (hfpc replay).
+target_sources(hfpc_sim PRIVATE logged_state.cpp)
