@@ -127,12 +127,13 @@ int run_replay(const ReplayOptions& options) {
   const double dt = scenario.world.control_period_s;
   const long every_n = logged_every_n_cycles(*t, dt);
   const double row_period_s = static_cast<double>(every_n) * dt;
-  const double period_s = std::max(1.0 / kVideoFps, row_period_s);
+  const bool frame_per_row = row_period_s > 1.0 / kVideoFps;
+  const double period_s = frame_per_row ? row_period_s : 1.0 / kVideoFps;
   if (!options.quiet && every_n > 1)
     std::cerr << "hfpc: log.csv has one row every " << every_n << " cycles (" << 1000.0 * row_period_s << " ms)"
-              << (period_s > 1.0 / kVideoFps ? ": the video has one frame per row, " + std::to_string(1.0 / period_s) +
-                                                   " frames per simulated second"
-                                             : ": 30 frames per simulated second, each the nearest row at or after it")
+              << (frame_per_row ? ": the video has one frame per row, " + std::to_string(1.0 / period_s) +
+                                      " frames per simulated second"
+                                : ": 30 frames per simulated second, each the nearest row at or after it")
               << "\n";
   sim::SimulatedRobot robot(scenario.world);
   const std::string controller = text_of(options.run_dir / "summary.json", "controller");
@@ -141,7 +142,8 @@ int run_replay(const ReplayOptions& options) {
   constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
   const auto at = [&](const std::vector<double>* c, std::size_t r) { return c != nullptr ? (*c)[r] : kNaN; };
   for (std::size_t r = 0; r < t->size(); ++r) {
-    if (!video.frame_due((*t)[r])) continue;
+    // A log sparser than the video's rate: every row is a frame (its times jitter around the row period).
+    if (!frame_per_row && !video.frame_due((*t)[r])) continue;
     sim::LoggedState state;
     for (int j = 0; j < kNumJoints; ++j) state.q_rad[j] = (*q[static_cast<std::size_t>(j)])[r];
     if (obj_x && obj_y && obj_z && obj_yaw && std::isfinite((*obj_x)[r]))

@@ -10,6 +10,7 @@
 #include "app/run_log.hpp"
 #include "app/run_outputs.hpp"
 #include "app/run_parts.hpp"
+#include "app/run_video.hpp"
 #include "app/sim_calibration.hpp"
 #include "app/sim_robot_adapter.hpp"
 #include "app/tare.hpp"
@@ -69,10 +70,14 @@ int run_scenario(const RunOptions& options) {
   PreparedRun prepared = prepare_run(options, model);
   if (options.robot_url) return run_remote_scenario(options, model, prepared);
   if (options.ft_url) throw io::ConfigError("--ft " + *options.ft_url + " needs --robot fri://HOST:PORT");
+  if (options.video) check_video_option(*options.video);
   const Scenario& scenario = prepared.scenario;
   const std::filesystem::path out_dir =
       options.out_dir ? *options.out_dir : std::filesystem::path("runs") / scenario.name;
   sim::SimulatedRobot simulated(scenario.world);
+  std::optional<RunVideo> video;
+  if (options.video)
+    video.emplace(simulated, *options.video, scenario.name + " (" + to_string(options.controller) + ")");
   simulated.reset(scenario.initial_q_rad);
   simulated.suspend_faults();  // injected faults belong to the task, not to the calibration
   simulated.ft_bias();         // report 4.2: bias with the hand still and free
@@ -110,12 +115,14 @@ int run_scenario(const RunOptions& options) {
       render_snapshot(simulated, out, options.quiet);
       snapshot_taken = true;
     });
+  if (video) film_cycles(cycle, *video);
   LoopLimits limits;
   limits.max_duration_s = scenario.max_duration_s;
   limits.grace_s = kSafeStopGrace_s;
   limits.interrupt = &g_interrupt_requested;
   const LoopResult loop = run_control_loop(robot, cycle, limits);
   progress.finish();
+  if (video) finish_run_video(*video, options.quiet);
   const double t_end = robot.measure().time_s - t_task_start;
   if (log) log->close();
   const double wall_s = std::chrono::duration<double>(Clock::now() - wall_start).count();

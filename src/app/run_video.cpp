@@ -3,6 +3,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <iostream>
 #include <sstream>
 
 #include "io/config.hpp"
@@ -76,5 +77,33 @@ void RunVideo::add_frame(const VideoFrameText& text) {
 }
 
 void RunVideo::finish() { writer_.finish(); }
+
+void film_cycles(ScenarioCycle& cycle, RunVideo& video) {
+  cycle.on_record([&video](const CycleRecord& r) {
+    if (!video.error().empty() || !video.frame_due(r.t_s)) return;
+    try {
+      video.add_frame({r.t_s, task::to_string(r.phase), r.force_ref_N, r.force_meas_N, r.force_true_N});
+    } catch (const std::exception& e) {
+      video.fail(e.what());
+    }
+  });
+}
+
+void finish_run_video(RunVideo& video, bool quiet) {
+  std::string error = video.error();
+  if (error.empty()) {
+    try {
+      video.finish();
+    } catch (const std::exception& e) {
+      error = e.what();
+    }
+  }
+  if (quiet) return;
+  if (!error.empty())
+    std::cerr << "hfpc: " << video.path().string() << " not written: " << error << "\n";
+  else
+    std::cerr << "hfpc: " << video.path().string() << ": " << video.frames() << " frames, " << kVideoWidth_px << "x"
+              << kVideoHeight_px << ", " << 1.0 / video.period_s() << " per simulated second\n";
+}
 
 }  // namespace hfpc::app

@@ -9,6 +9,7 @@
 #include <string>
 #include <string_view>
 
+#include "app/scenario_cycle.hpp"
 #include "io/video_writer.hpp"
 #include "sim/offscreen_renderer.hpp"
 #include "sim/simulated_robot.hpp"
@@ -50,6 +51,10 @@ class RunVideo {
   void finish();
   std::int64_t frames() const { return writer_.frames(); }
   double period_s() const { return period_s_; }
+  const std::filesystem::path& path() const { return writer_.path(); }
+  /// Why filming stopped (film_cycles), empty while it goes on.
+  const std::string& error() const { return error_; }
+  void fail(std::string why) { error_ = std::move(why); }
 
  private:
   const sim::SimulatedRobot& robot_;
@@ -58,6 +63,15 @@ class RunVideo {
   sim::RgbImage image_;
   std::string title_;
   double period_s_;
+  std::string error_;
 };
+
+/// Films the cycles of `cycle` (ScenarioCycle::on_record): a frame whenever one is due on the simulated clock. A
+/// frame that cannot be made stops the filming, not the run (RunVideo::error()).
+void film_cycles(ScenarioCycle& cycle, RunVideo& video);
+
+/// Closes the video and says what it holds, or why it was not written, unless quiet; the run's exit code does
+/// not depend on it.
+void finish_run_video(RunVideo& video, bool quiet);
 
 }  // namespace hfpc::app

@@ -42,3 +42,8 @@ hfpc_add_test(test_fri_robot SOURCES test_fri_robot.cpp LIBS hfpc_app_lib)
 hfpc_add_test(test_fri_run SERIAL SOURCES test_fri_run.cpp LIBS hfpc_app_lib)
 add_dependencies(test_fri_run hfpc)
 target_compile_definitions(test_fri_run PRIVATE HFPC_BINARY="$<TARGET_FILE:hfpc>")
+# Watching a run: `hfpc run --video` and `hfpc replay` through the binary (skipped without ffmpeg, but for the
+# check that refuses --video then).
+hfpc_add_test(test_video SOURCES test_video.cpp LIBS hfpc_app_lib)
+add_dependencies(test_video hfpc)
+target_compile_definitions(test_video PRIVATE HFPC_BINARY="$<TARGET_FILE:hfpc>")
