@@ -24,6 +24,14 @@ find_package(yaml-cpp REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json REQUIRED)
 find_package(Threads REQUIRED)
+# `hfpc view`, the interactive MuJoCo window: only where GLFW is (Debian libglfw3-dev).
+option(HFPC_BUILD_VIEWER "Build hfpc view, the interactive MuJoCo window (needs GLFW)" ON)
+if(HFPC_BUILD_VIEWER)
+  find_package(glfw3 3.3 QUIET)
+  if(NOT glfw3_FOUND)
+    message(STATUS "hfpc view is not built: GLFW not found (Debian package libglfw3-dev)")
+  endif()
+endif()
 
 # KDL 1.5 defines variables, not a target: wrap them once.
 add_library(hfpc_kdl INTERFACE)

@@ -13,3 +13,9 @@ target_link_libraries(hfpc PRIVATE hfpc_app_lib CLI11::CLI11 hfpc_strict_warning
 set_target_properties(hfpc PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 # Watching a run: its video (hfpc run --video) and hfpc replay.
 target_sources(hfpc_app_lib PRIVATE run_video.cpp replay.cpp)
+# `hfpc view`, when GLFW was found (root CMakeLists.txt, HFPC_BUILD_VIEWER).
+if(TARGET hfpc_sim_viewer)
+  target_sources(hfpc PRIVATE view_command.cpp)
+  target_link_libraries(hfpc PRIVATE hfpc_sim_viewer)
+  target_compile_definitions(hfpc PRIVATE HFPC_HAVE_VIEWER)
+endif()

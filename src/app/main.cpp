@@ -17,6 +17,9 @@
 #include "app/replay.hpp"
 #include "app/run_scenario.hpp"
 #include "app/sweep.hpp"
+#ifdef HFPC_HAVE_VIEWER
+#include "app/view_command.hpp"
+#endif
 #include "io/config.hpp"
 #include "io/version.hpp"
 #include "model/robot_model.hpp"
@@ -103,6 +106,10 @@ int main(int argc, char** argv) {
   CLI::App* krc_sim_cmd = hfpc::app::add_krc_sim_command(app, krc_sim);
   hfpc::app::ReplayOptions replay;
   CLI::App* replay_cmd = hfpc::app::add_replay_command(app, replay);
+#ifdef HFPC_HAVE_VIEWER
+  hfpc::app::ViewCommandLine view;
+  CLI::App* view_cmd = hfpc::app::add_view_command(app, view);
+#endif
   hfpc::app::ConfigOptions config;
   CLI::App* config_cmd = hfpc::app::add_config_command(app, config);
 
@@ -118,6 +125,9 @@ int main(int argc, char** argv) {
                                         std::cout);
     if (config_cmd->parsed()) return hfpc::app::run_config_command(config, std::cout);
     if (replay_cmd->parsed()) return hfpc::app::run_replay(replay);
+#ifdef HFPC_HAVE_VIEWER
+    if (view_cmd->parsed()) return hfpc::app::run_view(view);
+#endif
   } catch (const hfpc::io::ConfigError& e) {
     std::cerr << "hfpc: " << e.what() << "\n";
     return hfpc::app::kExitBadInput;

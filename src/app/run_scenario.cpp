@@ -116,6 +116,7 @@ int run_scenario(const RunOptions& options) {
       snapshot_taken = true;
     });
   if (video) film_cycles(cycle, *video);
+  if (options.watch) options.watch(cycle, simulated);
   LoopLimits limits;
   limits.max_duration_s = scenario.max_duration_s;
   limits.grace_s = kSafeStopGrace_s;

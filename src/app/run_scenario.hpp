@@ -5,6 +5,7 @@
 // (--robot fri://..., --ft netft://..., docs/fri.md).
 #include <atomic>
 #include <filesystem>
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -13,7 +14,13 @@
 #include "app/run_log.hpp"
 #include "task/contact_task.hpp"
 
+namespace hfpc::sim {
+class SimulatedRobot;
+}
+
 namespace hfpc::app {
+
+class ScenarioCycle;
 
 struct RunOptions {
   std::filesystem::path scenario_file;
@@ -32,6 +39,8 @@ struct RunOptions {
   /// --video FILE.mp4: 30 frames per simulated second, 1280x720 (app/run_video.hpp); needs ffmpeg and the
   /// simulator.
   std::optional<std::filesystem::path> video;
+  /// Called once before the loop with its cycle and the simulated world (`hfpc view` attaches its window here).
+  std::function<void(ScenarioCycle&, const sim::SimulatedRobot&)> watch;
   bool quiet = false;
   bool figures = true;
   RunLogMode log;  ///< --log: full (default), decimate:N or none

@@ -37,6 +37,7 @@ std::pair<int, int> frame_rate(double period_s) {
 }
 
 std::string newton(double value_N) {
+  if (!std::isfinite(value_N)) return "-";  // e.g. no set point before the contact
   char text[32];
   std::snprintf(text, sizeof text, "%+.2f N", value_N);
   return text;

@@ -80,7 +80,7 @@ void ScenarioCycle::record(const CycleContext& cycle, const RobotCommand& sent, 
   const std::vector<task::PhaseEvent>& events = task_.events();
   const double in_phase_s = events.empty() ? cycle.t_s : measurement_.time_s - events.back().t_s;
   progress_.update(cycle.t_s, cycle.t_s + plan_.remaining_s(phase, in_phase_s), task::to_string(phase));
-  if (on_record_) on_record_(records_.back());
+  for (const std::function<void(const CycleRecord&)>& callback : on_record_) callback(records_.back());
 }
 
 void ScenarioCycle::record_truth(const sim::GroundTruth& truth) {

@@ -92,9 +92,10 @@ class ScenarioCycle final : public CycleHandler {
   const GraspTrack& grasp() const { return grasp_; }
   /// Called once, 1 s into the grasp's hold (the snapshot of the hand holding the object; not a per-cycle path).
   void on_hold(std::function<void()> callback) { on_hold_ = std::move(callback); }
-  /// Called at the end of every record() with the cycle's record, the world still in the state it was measured
-  /// in (a video's frames; the callback's cost is its own, the loop's results do not depend on it).
-  void on_record(std::function<void(const CycleRecord&)> callback) { on_record_ = std::move(callback); }
+  /// Adds a callback called at the end of every record() with the cycle's record, the world still in the state it
+  /// was measured in (a video's frames, the live viewer; their cost is their own, the loop's results do not depend
+  /// on them).
+  void on_record(std::function<void(const CycleRecord&)> callback) { on_record_.push_back(std::move(callback)); }
 
  private:
   void record_truth(const sim::GroundTruth& truth);
@@ -115,7 +116,7 @@ class ScenarioCycle final : public CycleHandler {
   RunExtremes extremes_;
   GraspTrack grasp_;
   std::function<void()> on_hold_;
-  std::function<void(const CycleRecord&)> on_record_;
+  std::vector<std::function<void(const CycleRecord&)>> on_record_;
   double hold_start_t_s_ = 0.0;
 };
 

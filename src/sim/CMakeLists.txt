@@ -11,3 +11,8 @@ target_link_libraries(hfpc_sim PUBLIC hfpc_model hfpc_signal mujoco::mujoco PRIV
                                                                         hfpc_strict_warnings)
 # Re-rendering a run from its log (hfpc replay).
 target_sources(hfpc_sim PRIVATE logged_state.cpp)
+# The interactive window of `hfpc view` (GLFW), linked into the hfpc binary only; not installed as a library.
+if(HFPC_BUILD_VIEWER AND glfw3_FOUND)
+  add_library(hfpc_sim_viewer STATIC window_viewer.cpp)
+  target_link_libraries(hfpc_sim_viewer PUBLIC hfpc_sim PRIVATE glfw hfpc_strict_warnings)
+endif()

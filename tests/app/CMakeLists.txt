@@ -47,3 +47,7 @@ target_compile_definitions(test_fri_run PRIVATE HFPC_BINARY="$<TARGET_FILE:hfpc>
 hfpc_add_test(test_video SOURCES test_video.cpp LIBS hfpc_app_lib)
 add_dependencies(test_video hfpc)
 target_compile_definitions(test_video PRIVATE HFPC_BINARY="$<TARGET_FILE:hfpc>")
+# `hfpc view` under Xvfb (skipped, saying why, without GLFW or xvfb-run).
+hfpc_add_test(test_view SOURCES test_view.cpp LIBS hfpc_io)
+add_dependencies(test_view hfpc)
+target_compile_definitions(test_view PRIVATE HFPC_BINARY="$<TARGET_FILE:hfpc>")
