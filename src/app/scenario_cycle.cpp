@@ -83,6 +83,7 @@ void ScenarioCycle::record(const CycleContext& cycle, const RobotCommand& sent, 
                                  ? plan_.remaining_in_safe_stop_s(phase, in_phase_s)
                                  : plan_.remaining_s(task_.step_index(), measurement_.time_s - task_.step_start_s());
   progress_.update(cycle.t_s, cycle.t_s + remaining_s, task::to_string(phase));
+  for (const std::function<void(const CycleRecord&)>& callback : on_record_) callback(records_.back());
 }
 
 void ScenarioCycle::record_truth(const sim::GroundTruth& truth) {
