@@ -62,30 +62,73 @@ RunOptions run_options(const RunCommandLine& a) {
   return run;
 }
 
-CLI::App* add_calibrate_command(CLI::App& app, CalibrateOptions& options) {
+CLI::App* add_calibrate_command(CLI::App& app, CalibrateCommandLine& c) {
+  CalibrateOptions& options = c.calibrate;
   CLI::App* cmd = app.add_subcommand(
       "calibrate",
       "Identify the F/T payload (mass, centre of mass, offsets; report section 4.3) from still poses of "
-      "the simulated robot, or offline from a CSV of recorded readings; writes calibration.yaml/json");
+      "the simulated robot, of the robot behind FRI (--robot, with a scenario), or offline from a CSV of recorded "
+      "readings; writes calibration.yaml/json (an earlier pair in --out is removed first)");
+  cmd->add_option("scenario", c.scenario,
+                  "Scenario file: its calibration keys (and --set), its world in simulation, its control period and "
+                  "supervisor limits with --robot");
+  cmd->add_option("--set", options.overrides, "Override a scenario key (repeatable), as for `hfpc run`");
   cmd->add_option("--out", options.out_dir, "Output directory")->capture_default_str();
   cmd->add_option("--poses", options.poses_file,
                   "Pose list (.yaml with `poses:` [and `unit: deg`] or .csv with q1..q7) instead of --pose-set");
-  cmd->add_option("--pose-set", options.pose_set,
-                  "optimal: poses chosen for information (D-optimal); report60: the report's 60-pose set")
-      ->capture_default_str();
-  cmd->add_option("--pose-count", options.pose_count, "Number of poses of --pose-set (report60: its first N)")
-      ->capture_default_str()
-      ->check(CLI::Range(3, 60));
+  c.pose_options.push_back(
+      cmd->add_option("--pose-set", options.pose_set,
+                      "optimal: poses chosen for information (D-optimal); report60: the report's 60-pose set")
+          ->capture_default_str());
+  c.pose_options.push_back(
+      cmd->add_option("--pose-count", options.pose_count, "Number of poses of --pose-set (report60: its first N)")
+          ->capture_default_str()
+          ->check(CLI::Range(3, 60)));
   cmd->add_option("--from-csv", options.csv_file,
                   "Identify offline from recorded readings (columns q1..q7 or gx,gy,gz, then fx,fy,fz,tx,ty,tz)");
-  cmd->add_option("--seed", options.seed, "Random seed of the simulated sensor")
-      ->capture_default_str()
-      ->check(seed_range());
-  cmd->add_option("--samples", options.samples_per_pose, "Samples averaged per pose")
-      ->capture_default_str()
-      ->check(CLI::Range(1, 100000));
+  c.seed_option = cmd->add_option("--seed", options.seed,
+                                  "Random seed of the simulated sensor (with a scenario: "
+                                  "its world.seed)")
+                      ->capture_default_str()
+                      ->check(seed_range());
+  c.pose_options.push_back(cmd->add_option("--samples", options.samples_per_pose, "Samples averaged per pose")
+                               ->capture_default_str()
+                               ->check(CLI::Range(1, 100000)));
+  add_link_options(cmd, c.robot_url, c.link,
+                   "fri://HOST:PORT: calibrate the robot behind FRI 1.0 (as `hfpc run --robot`; needs a scenario and "
+                   "--ft): connect, bias, MON -> CMD, the supervised tour, back to MON. docs/fri.md");
   cmd->add_flag("--quiet", options.quiet, "No progress bar");
   return cmd;
+}
+
+CalibrateOptions calibrate_options(const CalibrateCommandLine& c) {
+  CalibrateOptions options = c.calibrate;
+  if (!c.scenario.empty()) options.scenario_file = c.scenario;
+  if (!c.scenario.empty() && c.seed_option->count() > 0) options.scenario_seed = options.seed;
+  for (const CLI::Option* o : c.pose_options) options.pose_options_given = options.pose_options_given || o->count() > 0;
+  options.link = link_options(c.robot_url, c.link);
+  return options;
+}
+
+void add_link_options(CLI::App* cmd, std::string& robot_url, RemoteLinkOptions& link, const std::string& robot_doc) {
+  cmd->add_option("--robot", robot_url, robot_doc);
+  cmd->add_option("--ft", link.ft_url, "netft://HOST[:PORT]: the ATI Net F/T box (RDT, port 49152 by default)");
+  cmd->add_option("--ft-counts-per-N", link.ft_counts_per_N, "Net F/T force scale (the box's calibration page)")
+      ->capture_default_str()
+      ->check(CLI::Range(1.0, 1e10));
+  cmd->add_option("--ft-counts-per-Nm", link.ft_counts_per_Nm, "Net F/T torque scale, counts/Nm")
+      ->capture_default_str()
+      ->check(CLI::Range(1.0, 1e10));
+}
+
+std::optional<RemoteLinkOptions> link_options(const std::string& robot_url, const RemoteLinkOptions& link) {
+  if (robot_url.empty()) {
+    if (!link.ft_url.empty()) throw io::ConfigError("--ft " + link.ft_url + " needs --robot fri://HOST:PORT");
+    return std::nullopt;
+  }
+  RemoteLinkOptions out = link;
+  out.robot_url = robot_url;
+  return out;
 }
 
 }  // namespace hfpc::app

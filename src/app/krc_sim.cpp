@@ -58,21 +58,65 @@ io::fri::Quality quality_from_string(const std::string& name) {
   throw io::ConfigError("--start-quality: '" + name + "' is not one of perfect, ok, bad");
 }
 
-/// The measurement datagram's robot part from the simulator and the KRC's own model (gravity, mass matrix).
-/// Not filled (zero): the Cartesian poses, the Jacobian and the external torque/wrench estimates.
-void fill_robot_data(const RobotMeasurement& m, const model::RobotModel& krc_model, model::RobotData& krc_data,
-                     io::fri::MsrData& msr) noexcept {
-  msr.data.msr_jnt_pos = to_floats(m.q_msr_rad);
-  // With K = 0 the KRL set point adds no torque: krc-sim reports it at the measured position.
-  msr.data.cmd_jnt_pos = msr.data.msr_jnt_pos;
-  msr.data.msr_jnt_trq = to_floats(m.tau_msr_Nm);
-  model::forward_kinematics(krc_model, krc_data, m.q_msr_rad);
-  msr.data.gravity = to_floats(model::compute_gravity(krc_model, krc_data));
-  const JointMatrix& B = model::compute_mass_matrix(krc_model, krc_data);
-  for (int r = 0; r < kNumJoints; ++r)
-    for (int c = 0; c < kNumJoints; ++c)
-      msr.data.mass_matrix[static_cast<std::size_t>(r * kNumJoints + c)] = static_cast<float>(B(r, c));
-}
+/// What the KRC computes from its own model (the plant's identified inertials, sim::SimulatedRobot::krc_model())
+/// every cycle: the measurement datagram's model fields, and in monitor mode the KRL program's joint impedance
+/// holding the pose at which monitor mode began (docs/fri.md, KRL: $STIFFNESS.AXISSTIFFNESS 1000 Nm/rad, normalised
+/// damping 0.7: D_i = 2 x 0.7 x sqrt(K B_ii(q))).
+class KrcModelTerms {
+ public:
+  static constexpr double kHoldStiffness_Nm_per_rad = 1000.0;
+  static constexpr double kHoldDampingRatio = 0.7;
+
+  explicit KrcModelTerms(const model::RobotModel& krc_model)
+      : model_(krc_model), data_(krc_model), tcp_(krc_model.frame_id("palm")) {}
+
+  /// msrJntPos (and cmdJntPos: with K = 0 the KRL set point adds no torque, krc-sim reports it at the measured
+  /// position), msrJntTrq, msrCartPos (the TCP E in the base, 3 x 4 row major), the Jacobian (base axes, rows x y
+  /// z rz ry rx), the mass matrix, the gravity torque, and estExtJntTrq as the static estimate tau_msr - g(q) (a
+  /// real KRC also subtracts the arm's dynamics; krc-sim's tau_msr is the applied torque, so at rest this is the
+  /// added torque plus the torque sensor's offset and noise). estExtTcpFT stays zero.
+  void fill(const RobotMeasurement& m, io::fri::MsrData& msr) {
+    msr.data.msr_jnt_pos = to_floats(m.q_msr_rad);
+    msr.data.cmd_jnt_pos = msr.data.msr_jnt_pos;
+    msr.data.msr_jnt_trq = to_floats(m.tau_msr_Nm);
+    model::forward_kinematics(model_, data_, m.q_msr_rad);
+    const JointVector& g = model::compute_gravity(model_, data_);
+    msr.data.gravity = to_floats(g);
+    msr.data.est_ext_jnt_trq = to_floats(m.tau_msr_Nm - g);
+    B_ = model::compute_mass_matrix(model_, data_);
+    for (int r = 0; r < kNumJoints; ++r)
+      for (int c = 0; c < kNumJoints; ++c)
+        msr.data.mass_matrix[static_cast<std::size_t>(r * kNumJoints + c)] = static_cast<float>(B_(r, c));
+    const Pose T_b_tcp = model::frame_pose(model_, data_, tcp_);
+    for (int r = 0; r < 3; ++r) {
+      for (int c = 0; c < 3; ++c)
+        msr.data.msr_cart_pos[static_cast<std::size_t>(4 * r + c)] = static_cast<float>(T_b_tcp.linear()(r, c));
+      msr.data.msr_cart_pos[static_cast<std::size_t>(4 * r + 3)] = static_cast<float>(T_b_tcp.translation()[r]);
+    }
+    model::frame_jacobian(model_, data_, tcp_, J_b_);
+    constexpr int kFriRow[6] = {0, 1, 2, 5, 4, 3};  // FRI: x y z rz ry rx; hfpc: x y z rx ry rz
+    for (int r = 0; r < 6; ++r)
+      for (int c = 0; c < kNumJoints; ++c)
+        msr.data.jacobian[static_cast<std::size_t>(r * kNumJoints + c)] = static_cast<float>(J_b_(kFriRow[r], c));
+  }
+
+  /// The monitor-mode hold at the mass matrix of the last fill(): K (q_hold - q) - D qd.
+  JointVector monitor_hold_Nm(const JointVector& q_hold_rad, const JointVector& q_rad, const JointVector& qd_rad_s) {
+    JointVector tau;
+    for (int i = 0; i < kNumJoints; ++i) {
+      const double damping = 2.0 * kHoldDampingRatio * std::sqrt(kHoldStiffness_Nm_per_rad * B_(i, i));
+      tau[i] = kHoldStiffness_Nm_per_rad * (q_hold_rad[i] - q_rad[i]) - damping * qd_rad_s[i];
+    }
+    return tau;
+  }
+
+ private:
+  const model::RobotModel& model_;
+  model::RobotData data_;
+  model::FrameId tcp_;
+  JointMatrix B_ = JointMatrix::Identity();
+  Jacobian J_b_ = Jacobian::Zero();
+};
 
 }  // namespace
 
@@ -84,7 +128,9 @@ CLI::App* add_krc_sim_command(CLI::App& app, KrcSimOptions& o) {
       "(376 bytes) is taken from whoever answers; RDT requests on --ft-port start a stream of the simulated "
       "sensor to the requester. The KRC side starts in monitor mode (MON), switches to command mode (CMD) when the "
       "answers carry $FRI_FRM_INT[1] = 1 and the link quality is good enough, holds the last command on a missing "
-      "answer and stops (MON, zero added torque) after --max-missed in a row. The command delay and lost datagrams "
+      "answer and stops after --max-missed in a row; in MON its own joint impedance (1000 Nm/rad, damping 0.7) holds "
+      "the "
+      "pose at which MON began. The command delay and lost datagrams "
       "come from the network: world.plant.command_delay_cycles (unless --plant-delay-cycles) and "
       "lost_datagram_probability are set to 0. "
       "Runs in real time until Ctrl-C or --duration-s. docs/fri.md");
@@ -131,6 +177,9 @@ CLI::App* add_krc_sim_command(CLI::App& app, KrcSimOptions& o) {
   cmd->add_option("--set", o.overrides, "Override a scenario key (repeatable), as for `hfpc run`");
   cmd->add_option("--seed", o.seed, "Random seed of the simulated sensor and plant (overrides world.seed)")
       ->check(seed_range());
+  cmd->add_flag("--hold-until-command", o.hold_until_command,
+                "Do not step the world before the first CMD cycle (the arm stands still at its start pose: for a "
+                "comparison with the in-process run); by default the KRC's joint impedance holds it in MON");
   cmd->add_flag("--quiet", o.quiet, "Only errors; no events and no summary");
   return cmd;
 }
@@ -173,7 +222,7 @@ int run_krc_sim(const KrcSimOptions& o) {
 
   sim::SimulatedRobot robot(world);
   robot.reset(scenario.initial_q_rad);
-  model::RobotData krc_data(robot.krc_model());
+  KrcModelTerms krc_terms(robot.krc_model());
 
   io::UdpSocket fri_socket("127.0.0.1", 0);
   io::UdpSocket ft_socket("127.0.0.1", o.ft_port);
@@ -210,6 +259,8 @@ int run_krc_sim(const KrcSimOptions& o) {
   std::int64_t next_ns = start_ns;
   const char* end_reason = "SIGINT";
   bool world_running = false;
+  bool holding = false;
+  JointVector q_hold_rad = scenario.initial_q_rad, q_previous_rad = scenario.initial_q_rad;
 
   for (std::uint64_t k = 0;; ++k) {
     if (g_interrupt_requested.load()) break;
@@ -222,7 +273,7 @@ int run_krc_sim(const KrcSimOptions& o) {
     if (box.streaming() &&
         box.next_record(m.ft_raw_s, static_cast<std::uint32_t>(k * static_cast<std::uint64_t>(substeps)), 0, record))
       if (!ft_socket.send_to(record, box.client()).ok()) ++send_errors;
-    fill_robot_data(m, robot.krc_model(), krc_data, msr);
+    krc_terms.fill(m, msr);
     krc.begin_cycle(elapsed_s(), msr);
     msr.intf.timestamp_s = static_cast<float>(m.time_s);  // the robot's clock (with its jitter)
     io::fri::encode(msr, out);
@@ -260,7 +311,7 @@ int run_krc_sim(const KrcSimOptions& o) {
     if (r.answered && latencies_us.size() < latencies_us.capacity()) latencies_us.push_back(r.latency_s * 1e6);
     if (!o.quiet) {
       if (r.event == io::KrcEvent::stopped)
-        std::fprintf(stderr, "krc-sim: t = %.3f s: STOP: %s -> MON, zero added torque\n", elapsed_s(),
+        std::fprintf(stderr, "krc-sim: t = %.3f s: STOP: %s -> MON, the joint impedance holds the arm\n", elapsed_s(),
                      io::to_string(r.stop_reason));
       else if (r.event != io::KrcEvent::none)
         std::fprintf(stderr, "krc-sim: t = %.3f s: %s (quality %s)\n", elapsed_s(), io::to_string(r.event),
@@ -270,14 +321,21 @@ int run_krc_sim(const KrcSimOptions& o) {
         std::fprintf(stderr, "krc-sim: t = %.3f s: CMD request refused: %s\n", elapsed_s(), krc.last_refusal());
       }
     }
-    // Until the first CMD the arm stands still at its start pose, as the KRC's joint impedance holds it at the
-    // KRL position: the world is not stepped (so a remote's first command meets the state `hfpc run` starts from).
-    world_running = world_running || msr.intf.state == io::fri::State::command;
+    // In MON the KRC holds the pose at which MON began with its own joint impedance. With --hold-until-command
+    // the world is not stepped at all until the first CMD: the arm stands still at its start pose, and a remote's
+    // first command meets the state `hfpc run` starts from (the bias, too, is taken in that state).
+    const bool commanding = msr.intf.state == io::fri::State::command;
+    world_running = world_running || commanding || !o.hold_until_command;
+    if (!commanding && !holding) q_hold_rad = m.q_msr_rad;
+    holding = !commanding;
     if (world_running) {
-      command.tau_add_Nm = r.tau_add_Nm;
+      command.tau_add_Nm =
+          commanding ? r.tau_add_Nm
+                     : krc_terms.monitor_hold_Nm(q_hold_rad, m.q_msr_rad, (m.q_msr_rad - q_previous_rad) / cycle_s);
       robot.command(command);
       robot.step_cycle();
     }
+    q_previous_rad = m.q_msr_rad;
 
     // Real time: the next cycle starts one period after this one (or now, after an overrun).
     next_ns += period_ns;

@@ -31,6 +31,7 @@ struct KrcSimOptions {
   int plant_delay_cycles = 0;             ///< world.plant.command_delay_cycles inside krc-sim (0: the network's only)
   double force_counts_per_N = 1'000'000.0;
   double torque_counts_per_Nm = 1'000'000.0;
+  bool hold_until_command = false;  ///< the world is not stepped before the first CMD cycle
   bool quiet = false;
 };
 

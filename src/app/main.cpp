@@ -85,7 +85,7 @@ int main(int argc, char** argv) {
 
   hfpc::app::RunCommandLine run;
   CLI::App* run_cmd = hfpc::app::add_run_command(app, run);
-  hfpc::app::CalibrateOptions cal;
+  hfpc::app::CalibrateCommandLine cal;
   CLI::App* cal_cmd = hfpc::app::add_calibrate_command(app, cal);
 
   std::string urdf_path;  // default: the data folder's (app/data_dir.hpp), found when the command runs
@@ -105,7 +105,7 @@ int main(int argc, char** argv) {
   std::signal(SIGINT, on_sigint);
   try {
     if (run_cmd->parsed()) return hfpc::app::run_scenario(hfpc::app::run_options(run));
-    if (cal_cmd->parsed()) return hfpc::app::run_calibrate(cal);
+    if (cal_cmd->parsed()) return hfpc::app::run_calibrate(hfpc::app::calibrate_options(cal));
     if (sweep_cmd->parsed()) return hfpc::app::run_sweep(sweep);
     if (krc_sim_cmd->parsed()) return hfpc::app::run_krc_sim(krc_sim);
     if (model_cmd->parsed())

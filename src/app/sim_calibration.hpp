@@ -1,11 +1,9 @@
 // SPDX-License-Identifier: Apache-2.0
 #pragma once
-// Runs the F/T calibration (report section 4.3) on the simulated robot: a move to the calibration home, the
-// calibration task's closed tour of poses from there under the joint-space approach controller, then back through
-// the home configuration to where it started.
-#include "sensing/identification.hpp"
+// The F/T calibration (report section 4.3) on the simulated robot: app::calibrate_on_robot through the simulator's
+// RobotInterface, without a supervisor (the stop on SIGINT stays).
+#include "app/robot_calibration.hpp"
 #include "sim/simulated_robot.hpp"
-#include "task/calibration_task.hpp"
 
 namespace hfpc::app {
 
@@ -17,7 +15,7 @@ struct SimCalibrationResult {
 };
 
 /// Throws sensing::IdentificationError when the poses cannot identify the payload, std::runtime_error when the
-/// robot cannot follow the poses.
+/// robot cannot follow the poses, Interrupted on SIGINT.
 SimCalibrationResult calibrate_in_simulation(sim::SimulatedRobot& robot, const model::RobotModel& model,
                                              const task::CalibrationTaskConfig& config, bool quiet);
 

@@ -176,8 +176,8 @@ void write_calibration_files(const std::filesystem::path& dir, const Calibration
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
   if (ec) throw CalibrationFileError(dir.string() + ": cannot create the directory: " + ec.message());
-  write_calibration_yaml(dir / "calibration.yaml", record);
   write_calibration_json(dir / "calibration.json", record);
+  write_calibration_yaml(dir / "calibration.yaml", record);
 }
 
 CalibrationRecord read_calibration_yaml(const std::filesystem::path& path) {

@@ -36,7 +36,8 @@ struct CalibrationRecord {
   std::string source;                      ///< what produced it (e.g. "simulation seed 1", a CSV file name)
 };
 
-/// Writes dir/calibration.yaml and dir/calibration.json (creates dir). Throws CalibrationFileError.
+/// Writes dir/calibration.json, then dir/calibration.yaml (creates dir), each atomically: the YAML, the file that is
+/// read back, exists only when both are complete. Throws CalibrationFileError.
 void write_calibration_files(const std::filesystem::path& dir, const CalibrationRecord& record);
 void write_calibration_yaml(const std::filesystem::path& path, const CalibrationRecord& record);
 void write_calibration_json(const std::filesystem::path& path, const CalibrationRecord& record);

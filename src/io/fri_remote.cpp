@@ -118,6 +118,14 @@ void FriRemote::convert() noexcept {
   m.tau_msr_Nm = to_joints(msr_.data.msr_jnt_trq);
   m.tau_ext_est_Nm = to_joints(msr_.data.est_ext_jnt_trq);
   m.gravity_Nm = to_joints(msr_.data.gravity);
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 4; ++c) m.T_b_tcp_msr(r, c) = msr_.data.msr_cart_pos[static_cast<std::size_t>(4 * r + c)];
+  for (int r = 0; r < 6; ++r)
+    for (int c = 0; c < kNumJoints; ++c)
+      m.jacobian_fri(r, c) = msr_.data.jacobian[static_cast<std::size_t>(kNumJoints * r + c)];
+  for (int r = 0; r < kNumJoints; ++r)
+    for (int c = 0; c < kNumJoints; ++c)
+      m.mass_matrix(r, c) = msr_.data.mass_matrix[static_cast<std::size_t>(kNumJoints * r + c)];
   m.krl_int = msr_.krl.int_data;
 }
 

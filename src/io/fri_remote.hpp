@@ -47,7 +47,12 @@ struct FriMeasurement {
   JointVector q_cmd_rad = JointVector::Zero();  ///< cmdJntPos + cmdJntPosFriOffset (the KRC's set point)
   JointVector tau_msr_Nm = JointVector::Zero();
   JointVector tau_ext_est_Nm = JointVector::Zero();
-  JointVector gravity_Nm = JointVector::Zero();        ///< the KRC's gravity torque
+  JointVector gravity_Nm = JointVector::Zero();  ///< the KRC's gravity torque
+  /// msrCartPos: the TCP's frame in the base as the KRC measures it, [R | p] (3 x 4, m).
+  Eigen::Matrix<double, 3, 4> T_b_tcp_msr = Eigen::Matrix<double, 3, 4>::Zero();
+  /// The KRC's Jacobian of the TCP, base axes, rows as FRI sends them: x y z (m/rad), then rz ry rx (rad/rad).
+  Eigen::Matrix<double, 6, kNumJoints> jacobian_fri = Eigen::Matrix<double, 6, kNumJoints>::Zero();
+  JointMatrix mass_matrix = JointMatrix::Zero();       ///< the KRC's joint-space mass matrix, kg m^2
   std::array<std::int32_t, fri::kUserSize> krl_int{};  ///< $FRI_TO_INT[1..16]
 };
 

@@ -42,3 +42,7 @@ hfpc_add_test(test_fri_robot SOURCES test_fri_robot.cpp LIBS hfpc_app_lib)
 hfpc_add_test(test_fri_run SERIAL SOURCES test_fri_run.cpp LIBS hfpc_app_lib)
 add_dependencies(test_fri_run hfpc)
 target_compile_definitions(test_fri_run PRIVATE HFPC_BINARY="$<TARGET_FILE:hfpc>")
+# `hfpc calibrate SCENARIO --robot fri://... --ft netft://...` against `hfpc krc-sim` in a second process.
+hfpc_add_test(test_fri_calibrate SERIAL SOURCES test_fri_calibrate.cpp LIBS hfpc_app_lib)
+add_dependencies(test_fri_calibrate hfpc)
+target_compile_definitions(test_fri_calibrate PRIVATE HFPC_BINARY="$<TARGET_FILE:hfpc>")

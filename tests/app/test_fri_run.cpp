@@ -110,6 +110,7 @@ Attempt run_against_krc_sim(const fs::path& dir, const std::string& calibration,
                                    "bad",
                                    "--answer-window",
                                    "0.9",
+                                   "--hold-until-command",
                                    "--duration-s",
                                    "40"};
   for (const std::string& kv : kShortDrag) {
@@ -268,7 +269,11 @@ TEST_F(FriRun, BadRemoteInputIsExitCodeTwoNamingTheOption) {
       "run scenarios/drag_ruler.yaml --robot fri://127.0.0.1:1 --ft netft://127.0.0.1 --out \"" + dir_.string() + "\"",
       dir_ / "out.txt");
   EXPECT_EQ(code, 2) << text;
-  EXPECT_NE(text.find("--calibration FILE"), std::string::npos) << text;
+  // No calibration file: the exact command that makes one on the arm.
+  EXPECT_NE(text.find("hfpc calibrate scenarios/drag_ruler.yaml --robot fri://127.0.0.1:1 --ft netft://127.0.0.1 "
+                      "--out runs/calibration"),
+            std::string::npos)
+      << text;
   std::tie(code, text) =
       run_hfpc("run scenarios/drag_ruler.yaml --robot fri://127.0.0.1 --ft netft://127.0.0.1", dir_ / "out.txt");
   EXPECT_EQ(code, 2) << text;
