@@ -12,6 +12,7 @@
 #include "app/config_command.hpp"
 #include "app/data_dir.hpp"
 #include "app/exit_codes.hpp"
+#include "app/fri_check.hpp"
 #include "app/krc_sim.hpp"
 #include "app/model_check.hpp"
 #include "app/run_scenario.hpp"
@@ -96,6 +97,8 @@ int main(int argc, char** argv) {
   hfpc::app::SweepOptions sweep;
   CLI::App* sweep_cmd = hfpc::app::add_sweep_command(app, sweep);
 
+  hfpc::app::FriCheckCommandLine fri_check;
+  CLI::App* fri_check_cmd = hfpc::app::add_fri_check_command(app, fri_check);
   hfpc::app::KrcSimOptions krc_sim;
   CLI::App* krc_sim_cmd = hfpc::app::add_krc_sim_command(app, krc_sim);
   hfpc::app::ConfigOptions config;
@@ -108,6 +111,7 @@ int main(int argc, char** argv) {
     if (cal_cmd->parsed()) return hfpc::app::run_calibrate(hfpc::app::calibrate_options(cal));
     if (sweep_cmd->parsed()) return hfpc::app::run_sweep(sweep);
     if (krc_sim_cmd->parsed()) return hfpc::app::run_krc_sim(krc_sim);
+    if (fri_check_cmd->parsed()) return hfpc::app::run_fri_check(fri_check);
     if (model_cmd->parsed())
       return hfpc::app::run_model_check(urdf_path.empty() ? hfpc::app::robot_urdf_path().string() : urdf_path,
                                         std::cout);

@@ -46,3 +46,7 @@ target_compile_definitions(test_fri_run PRIVATE HFPC_BINARY="$<TARGET_FILE:hfpc>
 hfpc_add_test(test_fri_calibrate SERIAL SOURCES test_fri_calibrate.cpp LIBS hfpc_app_lib)
 add_dependencies(test_fri_calibrate hfpc)
 target_compile_definitions(test_fri_calibrate PRIVATE HFPC_BINARY="$<TARGET_FILE:hfpc>")
+# `hfpc fri-check` (the first-run checklist's steps) against `hfpc krc-sim` in a second process.
+hfpc_add_test(test_fri_check SERIAL SOURCES test_fri_check.cpp LIBS hfpc_app_lib)
+add_dependencies(test_fri_check hfpc)
+target_compile_definitions(test_fri_check PRIVATE HFPC_BINARY="$<TARGET_FILE:hfpc>")
