@@ -10,6 +10,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <filesystem>
 #include <fstream>
@@ -22,6 +23,8 @@
 
 #include "io/fri_remote.hpp"
 #include "io/netft_rdt.hpp"
+#include "model/kinematics.hpp"
+#include "model/robot_model.hpp"
 
 namespace {
 
@@ -71,6 +74,14 @@ TEST(KrcSim, ServesFriAndNetFtAndStopsWhenTheRemoteGoesQuiet) {
   io::NetFtClient ft(ft_config);
   remote.request_command_mode(true);
   RobotCommand zero;
+  // The datagram's model fields against the KRC's own model (the plant's identified inertials) at the decoded q:
+  // they agree to float32 (relative 1e-6 of each field's scale; q itself is a float32 of the simulated q).
+  const model::RobotModel krc_model =
+      model::RobotModel::from_urdf_file(std::string(HFPC_SOURCE_DIR) + "/models/lwr4plus_identified.urdf");
+  model::RobotData krc_data(krc_model);
+  const model::FrameId tcp = krc_model.frame_id("palm");
+  double worst_pose_m = 0.0, worst_rotation = 0.0, worst_jacobian = 0.0, worst_mass = 0.0, worst_gravity_Nm = 0.0,
+         worst_external_Nm = 0.0;
   int cmd_cycles = 0, measurements = 0;
   bool saw_stop = false, biased = false;
   double force_before_bias_N = 0.0, force_after_bias_N = 1e9;
@@ -82,6 +93,21 @@ TEST(KrcSim, ServesFriAndNetFtAndStopsWhenTheRemoteGoesQuiet) {
     if (ft.counters().records == 0 && measurements % 10 == 1) ft.start_streaming();
     ft.poll(0ns);
     const io::FriMeasurement& m = remote.measurement();
+    model::forward_kinematics(krc_model, krc_data, m.q_msr_rad);
+    const Pose T_b_tcp = model::frame_pose(krc_model, krc_data, tcp);
+    worst_pose_m = std::max(worst_pose_m, (m.T_b_tcp_msr.col(3) - T_b_tcp.translation()).cwiseAbs().maxCoeff());
+    worst_rotation = std::max(worst_rotation, (m.T_b_tcp_msr.leftCols<3>() - T_b_tcp.linear()).cwiseAbs().maxCoeff());
+    Jacobian J_b;
+    model::frame_jacobian(krc_model, krc_data, tcp, J_b);
+    Jacobian J_fri;  // FRI's rows: x y z rz ry rx
+    J_fri << J_b.topRows<3>(), J_b.row(5), J_b.row(4), J_b.row(3);
+    worst_jacobian = std::max(worst_jacobian, (m.jacobian_fri - J_fri).cwiseAbs().maxCoeff());
+    const JointVector gravity_Nm = model::compute_gravity(krc_model, krc_data);
+    worst_gravity_Nm = std::max(worst_gravity_Nm, (m.gravity_Nm - gravity_Nm).cwiseAbs().maxCoeff());
+    worst_external_Nm =
+        std::max(worst_external_Nm, (m.tau_ext_est_Nm - (m.tau_msr_Nm - gravity_Nm)).cwiseAbs().maxCoeff());
+    worst_mass =
+        std::max(worst_mass, (m.mass_matrix - model::compute_mass_matrix(krc_model, krc_data)).cwiseAbs().maxCoeff());
     if (m.state == io::fri::State::command) {
       ++cmd_cycles;
       EXPECT_TRUE(m.torque_allowed);
@@ -122,6 +148,16 @@ TEST(KrcSim, ServesFriAndNetFtAndStopsWhenTheRemoteGoesQuiet) {
   EXPECT_GT(force_before_bias_N, 3.0);
   EXPECT_LT(force_after_bias_N, 0.5);
   EXPECT_EQ(remote.counters().wrong_size + remote.counters().wrong_datagram_id + remote.counters().non_finite, 0u);
+  // Scales: TCP within ~1.2 m, Jacobian entries ~1 m/rad, B_ii up to ~3 kg m^2, gravity and tau up to ~60 Nm.
+  EXPECT_LT(worst_pose_m, 1e-6);
+  EXPECT_LT(worst_rotation, 1e-6);
+  EXPECT_LT(worst_jacobian, 1e-6);
+  EXPECT_LT(worst_mass, 1e-5);
+  EXPECT_LT(worst_gravity_Nm, 1e-4);
+  EXPECT_LT(worst_external_Nm, 1e-4);
+  // Not all zero: the fields are filled (the TCP is well away from the base).
+  EXPECT_GT(remote.measurement().T_b_tcp_msr.col(3).norm(), 0.3);
+  EXPECT_GT(remote.measurement().jacobian_fri.norm(), 0.3);
 }
 
 TEST(KrcSim, BadInputIsExitCodeTwoNamingTheOption) {
