@@ -264,6 +264,12 @@ json to_json(const RunSummary& s) {
                    {"realtime_priority", r.realtime_priority},
                    {"memory_locked", r.memory_locked},
                    {"counters", r.counters}};
+    // The robot's own clock (the KRC's time stamps), not a simulation's: named so; it runs at wall-clock speed,
+    // so there is no real-time factor, and no calibration ran (its file is calibration_file).
+    j["robot_time_s"] = j["sim_time_s"];
+    j.erase("sim_time_s");
+    j.erase("realtime_factor");
+    j.erase("calibration_sim_time_s");
   }
   if (!s.ground_truth) strip_ground_truth(j);
   if (!s.ground_truth && s.success_needs_ground_truth) j["success"] = nullptr;
@@ -294,10 +300,15 @@ RunSummary run_summary_from_json(const json& j) {
   }
   s.aborted = r.boolean("aborted");
   s.abort_reason = r.optional_text("abort_reason");
-  s.sim_time_s = r.number("sim_time_s");
   s.wall_time_s = r.number("wall_time_s");
-  s.realtime_factor = r.number("realtime_factor");
-  s.calibration_sim_time_s = r.number("calibration_sim_time_s");
+  if (j.contains("robot_time_s")) {  // a run on a robot (remote): the robot's clock
+    s.sim_time_s = r.number("robot_time_s");
+    s.realtime_factor = s.sim_time_s / s.wall_time_s;
+  } else {
+    s.sim_time_s = r.number("sim_time_s");
+    s.realtime_factor = r.number("realtime_factor");
+    s.calibration_sim_time_s = r.number("calibration_sim_time_s");
+  }
   s.force = read_force(r.section("force"));
   const Reader tracking = r.section("tracking");
   s.tracking = {tracking.number("position_rms_mm"), tracking.number("position_max_mm"),

@@ -125,7 +125,7 @@ struct RunSummary {
   std::vector<CriterionSummary> success_criteria;
   bool aborted = false;
   std::optional<std::string> abort_reason;
-  double sim_time_s = 0.0;
+  double sim_time_s = 0.0;  ///< the robot's clock at the end; over FRI summary.json names it robot_time_s
   double wall_time_s = 0.0;
   double realtime_factor = 0.0;
   double calibration_sim_time_s = 0.0;

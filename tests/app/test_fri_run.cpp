@@ -242,6 +242,12 @@ TEST_F(FriRun, DragRulerOverLoopbackMatchesTheInProcessRun) {
   EXPECT_FALSE(j["force"].contains("true_error_rms_N"));
   EXPECT_FALSE(j["safety"].contains("max_true_force_N"));
   EXPECT_TRUE(j["success"].is_null());  // drag_ruler's overhang criterion needs the ruler's true pose
+  // The robot's clock is named for what it is; a simulation's real-time factor has no meaning here.
+  EXPECT_TRUE(j.contains("robot_time_s"));
+  EXPECT_FALSE(j.contains("sim_time_s"));
+  EXPECT_FALSE(j.contains("realtime_factor"));
+  EXPECT_NEAR(b.sim_time_s, j["robot_time_s"].get<double>(), 1e-9);
+  EXPECT_TRUE(nlohmann::json::parse(read_file(dir_ / "inproc" / "summary.json")).contains("sim_time_s"));
   const std::string header_a = read_file(dir_ / "inproc" / "log.csv").substr(0, 4000);
   const std::string log_b = read_file(remote_ / "log.csv");
   const std::string header_b = log_b.substr(0, log_b.find('\n'));
