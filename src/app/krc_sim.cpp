@@ -203,7 +203,6 @@ int run_krc_sim(const KrcSimOptions& o) {
     throw io::ConfigError("--cycle-ms: " + std::to_string(o.cycle_ms) +
                           " ms is not a whole multiple of world.physics_timestep_s (" +
                           std::to_string(world.physics_timestep_s * 1e3) + " ms)");
-  const int substeps = static_cast<int>(std::lround(steps));
   world.control_period_s = cycle_s;
   const int delay_was = world.plant.command_delay_cycles;
   const double loss_was = world.plant.lost_datagram_probability;
@@ -269,10 +268,18 @@ int run_krc_sim(const KrcSimOptions& o) {
       break;
     }
     const RobotMeasurement m = robot.measure();
-    // The Net F/T stream: one record per cycle of the sensor model's latest sample.
-    if (box.streaming() &&
-        box.next_record(m.ft_raw_s, static_cast<std::uint32_t>(k * static_cast<std::uint64_t>(substeps)), 0, record))
-      if (!ft_socket.send_to(record, box.client()).ok()) ++send_errors;
+    // The Net F/T stream at the sensor's rate (world.sensor.sample_rate_Hz): every sample the simulated sensor
+    // delivered during the last cycle, the newest being this measurement's reading (none in a cycle without a new
+    // sample, as the box); while the world stands still (--hold-until-command), that reading once per cycle.
+    if (box.streaming()) {
+      const std::span<const Wrench> samples = robot.ft_samples_last_cycle();
+      std::uint64_t ft_sequence = robot.ft_deliveries() - samples.size();
+      for (const Wrench& sample : samples)
+        if (box.next_record(sample, static_cast<std::uint32_t>(++ft_sequence), 0, record))
+          if (!ft_socket.send_to(record, box.client()).ok()) ++send_errors;
+      if (!world_running && box.next_record(m.ft_raw_s, static_cast<std::uint32_t>(ft_sequence), 0, record))
+        if (!ft_socket.send_to(record, box.client()).ok()) ++send_errors;
+    }
     krc_terms.fill(m, msr);
     krc.begin_cycle(elapsed_s(), msr);
     msr.intf.timestamp_s = static_cast<float>(m.time_s);  // the robot's clock (with its jitter)

@@ -26,6 +26,7 @@ void FtSensorModel::reset(const Wrench& true_reading_s, std::uint64_t seed) {
   time_s_ = 0.0;
   next_delivery_s_ = delivery_period_s_;
   delivered_ = true_reading_s;
+  deliveries_ = 0;
 }
 
 void FtSensorModel::sample(const Wrench& true_reading_s) {
@@ -46,6 +47,7 @@ void FtSensorModel::sample(const Wrench& true_reading_s) {
   if (delivery_period_s_ <= 0.0 || time_s_ >= next_delivery_s_ - 1e-6 * sample_period_s_) {
     delivered_ = history_[static_cast<std::size_t>((history_head_ - latency_steps_ + kHistory) % kHistory)];
     if (delivery_period_s_ > 0.0) next_delivery_s_ += delivery_period_s_;
+    ++deliveries_;
   }
 }
 

@@ -29,6 +29,8 @@ class FtSensorModel {
   /// The bias command: choose the software offset so that the present output is zero (report 4.2).
   void bias();
   const Wrench& offset() const { return offset_s_; }
+  /// Samples delivered since the reset (the stream's sample counter: +1 per sample at sample_rate_Hz).
+  std::uint64_t deliveries() const { return deliveries_; }
   /// Standard deviation of the filtered noise per channel (for tests and documentation).
   Wrench filtered_noise_sigma() const;
 
@@ -51,6 +53,7 @@ class FtSensorModel {
   double time_s_ = 0.0;
   double next_delivery_s_ = 0.0;
   Wrench delivered_ = Wrench::Zero();
+  std::uint64_t deliveries_ = 0;
 };
 
 }  // namespace hfpc::sim

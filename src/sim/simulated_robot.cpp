@@ -89,6 +89,7 @@ SimulatedRobot::SimulatedRobot(const WorldConfig& config)
   torque_lag_factor_ = T > 0.0 ? 1.0 - std::exp(-config_.physics_timestep_s / T) : 1.0;
   d_ = mj_makeData(m_);
   substeps_ = config_.substeps();
+  ft_samples_.reserve(static_cast<std::size_t>(substeps_));
   for (int i = 0; i < kNumJoints; ++i) {
     const int jnt = require_id(m_, mjOBJ_JOINT, model_.joint_names()[static_cast<std::size_t>(i)].c_str());
     arm_qpos_[static_cast<std::size_t>(i)] = m_->jnt_qposadr[jnt];
@@ -176,6 +177,8 @@ void SimulatedRobot::reset(const JointVector& q0) {
   saturated_ = false;
   limit_hit_ = on_joint_limit();
   ft_.reset(true_ft_reading_s(), config_.seed);
+  ft_samples_.clear();
+  ft_deliveries_seen_ = 0;
   faults_.reset(config_.seed, ft_.output());
 }
 
@@ -226,10 +229,14 @@ void SimulatedRobot::physics_step() {
   mj_step(m_, d_);
   // mj_step evaluated the sensors at the start of the step; one raw sample per physics step.
   ft_.sample(true_ft_reading_s());
+  if (ft_.deliveries() != ft_deliveries_seen_ && ft_samples_.size() < ft_samples_.capacity())
+    ft_samples_.push_back(ft_.output());
+  ft_deliveries_seen_ = ft_.deliveries();
   limit_hit_ = limit_hit_ || on_joint_limit();
 }
 
 void SimulatedRobot::step_cycle() {
+  ft_samples_.clear();
   saturated_ = false;
   limit_hit_ = false;
   const PlantConfig& plant = config_.plant;

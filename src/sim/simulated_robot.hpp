@@ -11,6 +11,7 @@
 #include <array>
 #include <cstdint>
 #include <random>
+#include <span>
 #include <vector>
 
 #include "model/collision_geometry.hpp"
@@ -104,6 +105,12 @@ class SimulatedRobot {
   mjData_* mj_data() const { return d_; }
   /// Standard deviation of the filtered F/T noise per channel.
   Wrench ft_filtered_noise_sigma() const { return ft_.filtered_noise_sigma(); }
+  /// The F/T samples the sensor delivered during the last step_cycle() (its stream at world.sensor.sample_rate_Hz,
+  /// what a Net F/T box sends), oldest first, each as the sensor delivered it (injected faults aside); the last one is
+  /// the reading of the present measurement. Empty before the first step and after reset().
+  std::span<const Wrench> ft_samples_last_cycle() const { return ft_samples_; }
+  /// The sensor's sample counter: samples delivered since reset().
+  std::uint64_t ft_deliveries() const { return ft_.deliveries(); }
   /// MuJoCo dof index of arm joint i.
   int arm_dof(int joint) const { return arm_dof_[static_cast<std::size_t>(joint)]; }
   /// Whether the world has the SoftHand's fingers (WorldConfig::softhand_path), and its motor's reference after
@@ -136,6 +143,8 @@ class SimulatedRobot {
   std::vector<int> slip_geoms_;
   std::vector<double> slip_geom_friction_;
   int substeps_ = 1;
+  std::vector<Wrench> ft_samples_;  ///< reserved for one sample per physics step of a cycle
+  std::uint64_t ft_deliveries_seen_ = 0;
   std::array<int, kNumJoints> arm_qpos_{};
   std::array<int, kNumJoints> arm_dof_{};
   int force_adr_ = -1, torque_adr_ = -1;

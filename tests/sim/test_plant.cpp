@@ -229,6 +229,30 @@ TEST(Plant, FtStreamIsHeldAtItsRateAndArrivesWithItsLatency) {
   }
 }
 
+TEST(Plant, TheCycleKeepsEverySampleTheSensorStreamedAtItsRate) {
+  // What krc-sim streams as a Net F/T box: each sample delivered during a cycle, at sample_rate_Hz, the last one
+  // the reading of the measurement. 500 Hz against 3 ms cycles: 1 or 2 samples a cycle, 3 every 2 cycles.
+  WorldConfig c = test_config();
+  c.plant.profile = PlantProfile::realistic;  // the ideal profile samples every physics step
+  c.ft.sample_rate_Hz = 500.0;
+  SimulatedRobot robot(c);
+  robot.reset(free_q());
+  EXPECT_TRUE(robot.ft_samples_last_cycle().empty());
+  std::size_t samples = 0;
+  constexpr int kCycles = 200;
+  for (int k = 0; k < kCycles; ++k) {
+    robot.step_cycle();
+    const std::span<const Wrench> cycle = robot.ft_samples_last_cycle();
+    ASSERT_GE(cycle.size(), 1u) << k;
+    ASSERT_LE(cycle.size(), 2u) << k;
+    EXPECT_EQ(cycle.back(), robot.measure().ft_raw_s) << k;
+    samples += cycle.size();
+  }
+  EXPECT_EQ(robot.ft_deliveries(), samples);
+  // 200 cycles of 3 ms at 500 Hz: 1.2 s, 600 samples (one either way at the ends).
+  EXPECT_NEAR(static_cast<double>(samples), kCycles * c.control_period_s * 500.0, 1.0);
+}
+
 TEST(Plant, JointSensingIsQuantisedAndTheTorqueNoisyWithAnOffset) {
   WorldConfig c = no_effects();
   c.plant.joint_position_resolution_rad = 1e-5;
