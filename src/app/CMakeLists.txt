@@ -1,6 +1,6 @@
 # SPDX-License-Identifier: Apache-2.0
 add_library(hfpc_app_lib scenario.cpp run_scenario.cpp run_prepare.cpp run_verdicts.cpp run_remote.cpp sim_calibration.cpp robot_calibration.cpp calibrate.cpp payload_io.cpp model_check.cpp sweep.cpp sweep_results.cpp sweep_process.cpp
-            krc_sim.cpp)
+            krc_sim.cpp krc_sim_server.cpp)
 target_sources(hfpc_app_lib PRIVATE cli_commands.cpp data_dir.cpp control_loop.cpp run_log.cpp run_outputs.cpp run_success.cpp run_summary.cpp scenario_cycle.cpp tare.cpp fri_link.cpp fri_check.cpp)
 # The scenario keys declared once (docs/config.md) and `hfpc config`.
 target_sources(hfpc_app_lib PRIVATE scenario_params.cpp scenario_params_world.cpp scenario_params_task.cpp scenario_params_docs.cpp scenario_checks.cpp config_command.cpp)
