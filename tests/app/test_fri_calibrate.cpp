@@ -6,7 +6,8 @@
 // Why they can agree closely: krc-sim steps the same sim::SimulatedRobot (--plant-delay-cycles 1 = the scenario's
 // command_delay_cycles, lost datagrams 0 in both) and holds its world still until the first CMD cycle
 // (--hold-until-command), so the bias and the first command meet the state the in-process run starts from. What
-// differs is the wire: q, tau and the time stamp as float32, the wrench in counts of 1 uN. See the tolerances below.
+// differs is the wire (q, tau and the time stamp as float32, the wrench in counts of 1 uN) and, as measured, which
+// noise draws the poses average: see the tolerances below.
 // Only an attempt in which the machine kept the 3 ms cycle compares (the supervisor's watchdog or stale-joint stop
 // is a different plant input); up to 3 attempts, then the test is skipped, saying so.
 //
@@ -105,12 +106,15 @@ TEST_F(FriCalibrate, TourOverLoopbackIdentifiesThePayloadOfTheInProcessRun) {
   const io::CalibrationRecord b = io::read_calibration_yaml(remote / "calibration.yaml");
   EXPECT_NE(b.source.find("FRI"), std::string::npos) << b.source;
   EXPECT_EQ(a.poses, b.poses);
-  // Tolerances: a tenth of the in-process run's own one-sigma uncertainty (mass ~1 g, CoM ~0.03-0.15 mm from 4 x 5
-  // samples of the 0.02-0.05 N sensor noise). The same samples of the same noise are averaged when every cycle
-  // keeps its place; float32 rounding of q (3e-8 rad) and of the counts (1 uN) moves the averages by far less.
-  EXPECT_NEAR(a.mass_kg, b.mass_kg, 0.1 * a.mass_std_kg + 1e-6);
-  for (int i = 0; i < 3; ++i) EXPECT_NEAR(a.com_m[i], b.com_m[i], 0.1 * a.com_std_m[i] + 1e-7) << i;
-  for (int i = 0; i < 3; ++i) EXPECT_NEAR(a.force_offset_N[i], b.force_offset_N[i], 0.1 * a.force_offset_std_N[i]) << i;
+  // Tolerances: the two runs do not average the same noise draws (measured on this machine: their mass, CoM and
+  // force offsets differ by 0.2-1.1 of the in-process run's own one-sigma uncertainty, about 1 g, 0.02-0.14 mm and
+  // 9 mN from 4 x 5 samples of the 0.02-0.05 N sensor noise), so they are compared as two independent
+  // identifications of one payload: |a - b| <= 3 sqrt(2) sigma. A transport error (a wrong scale, axis or sign, a
+  // stale record) moves them by far more: the payload's 7 N weight on the wrong axis, 1e6 counts read as 1e9.
+  const double k = 3.0 * std::sqrt(2.0);
+  EXPECT_NEAR(a.mass_kg, b.mass_kg, k * a.mass_std_kg);
+  for (int i = 0; i < 3; ++i) EXPECT_NEAR(a.com_m[i], b.com_m[i], k * a.com_std_m[i]) << i;
+  for (int i = 0; i < 3; ++i) EXPECT_NEAR(a.force_offset_N[i], b.force_offset_N[i], k * a.force_offset_std_N[i]) << i;
   std::cout << "in-process vs FRI: mass " << a.mass_kg << " / " << b.mass_kg << " kg (diff "
             << std::abs(a.mass_kg - b.mass_kg) * 1e3 << " g, sigma " << a.mass_std_kg * 1e3 << " g); CoM z "
             << a.com_m.z() << " / " << b.com_m.z() << " m (diff " << std::abs(a.com_m.z() - b.com_m.z()) * 1e6
