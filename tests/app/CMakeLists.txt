@@ -52,3 +52,11 @@ target_compile_definitions(test_video PRIVATE HFPC_BINARY="$<TARGET_FILE:hfpc>")
 hfpc_add_test(test_view SOURCES test_view.cpp LIBS hfpc_io)
 add_dependencies(test_view hfpc)
 target_compile_definitions(test_view PRIVATE HFPC_BINARY="$<TARGET_FILE:hfpc>")
+# `hfpc calibrate SCENARIO --robot fri://... --ft netft://...` against `hfpc krc-sim` in a second process.
+hfpc_add_test(test_fri_calibrate SERIAL SOURCES test_fri_calibrate.cpp LIBS hfpc_app_lib)
+add_dependencies(test_fri_calibrate hfpc)
+target_compile_definitions(test_fri_calibrate PRIVATE HFPC_BINARY="$<TARGET_FILE:hfpc>")
+# `hfpc fri-check` (the first-run checklist's steps) against `hfpc krc-sim` in a second process.
+hfpc_add_test(test_fri_check SERIAL SOURCES test_fri_check.cpp LIBS hfpc_app_lib)
+add_dependencies(test_fri_check hfpc)
+target_compile_definitions(test_fri_check PRIVATE HFPC_BINARY="$<TARGET_FILE:hfpc>")

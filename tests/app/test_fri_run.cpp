@@ -110,6 +110,7 @@ Attempt run_against_krc_sim(const fs::path& dir, const std::string& calibration,
                                    "bad",
                                    "--answer-window",
                                    "0.9",
+                                   "--hold-until-command",
                                    "--duration-s",
                                    "40"};
   for (const std::string& kv : kShortDrag) {
@@ -241,6 +242,12 @@ TEST_F(FriRun, DragRulerOverLoopbackMatchesTheInProcessRun) {
   EXPECT_FALSE(j["force"].contains("true_error_rms_N"));
   EXPECT_FALSE(j["safety"].contains("max_true_force_N"));
   EXPECT_TRUE(j["success"].is_null());  // drag_ruler's overhang criterion needs the ruler's true pose
+  // The robot's clock is named for what it is; a simulation's real-time factor has no meaning here.
+  EXPECT_TRUE(j.contains("robot_time_s"));
+  EXPECT_FALSE(j.contains("sim_time_s"));
+  EXPECT_FALSE(j.contains("realtime_factor"));
+  EXPECT_NEAR(b.sim_time_s, j["robot_time_s"].get<double>(), 1e-9);
+  EXPECT_TRUE(nlohmann::json::parse(read_file(dir_ / "inproc" / "summary.json")).contains("sim_time_s"));
   const std::string header_a = read_file(dir_ / "inproc" / "log.csv").substr(0, 4000);
   const std::string log_b = read_file(remote_ / "log.csv");
   const std::string header_b = log_b.substr(0, log_b.find('\n'));
@@ -268,7 +275,11 @@ TEST_F(FriRun, BadRemoteInputIsExitCodeTwoNamingTheOption) {
       "run scenarios/drag_ruler.yaml --robot fri://127.0.0.1:1 --ft netft://127.0.0.1 --out \"" + dir_.string() + "\"",
       dir_ / "out.txt");
   EXPECT_EQ(code, 2) << text;
-  EXPECT_NE(text.find("--calibration FILE"), std::string::npos) << text;
+  // No calibration file: the exact command that makes one on the arm.
+  EXPECT_NE(text.find("hfpc calibrate scenarios/drag_ruler.yaml --robot fri://127.0.0.1:1 --ft netft://127.0.0.1 "
+                      "--out runs/calibration"),
+            std::string::npos)
+      << text;
   std::tie(code, text) =
       run_hfpc("run scenarios/drag_ruler.yaml --robot fri://127.0.0.1 --ft netft://127.0.0.1", dir_ / "out.txt");
   EXPECT_EQ(code, 2) << text;
