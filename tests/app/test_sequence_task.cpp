@@ -139,8 +139,7 @@ TEST_P(SequenceTask, TheShippedSequenceIsTheShorthandItReplaces) {
   EXPECT_LE(run.max_torque_difference_Nm, 1e-9);
 }
 
-INSTANTIATE_TEST_SUITE_P(Scenarios, SequenceTask,
-                         testing::Values("press_button", "drag_banana", "drag_ruler"));
+INSTANTIATE_TEST_SUITE_P(Scenarios, SequenceTask, testing::Values("press_button", "drag_banana", "drag_ruler"));
 
 std::string load_error(const fs::path& file, const std::vector<std::string>& overrides = {}) {
   const model::RobotModel model = model::RobotModel::from_urdf_file(hfpc::test::lwr_urdf_path());
