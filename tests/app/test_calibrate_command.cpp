@@ -17,6 +17,7 @@
 #include "sensing/payload.hpp"
 #include "sim/world_config.hpp"
 #include "support/robot_files.hpp"
+#include "support/text_file.hpp"
 
 namespace {
 
@@ -33,11 +34,6 @@ int hfpc(const std::string& args, const std::filesystem::path& output) {
 
 /// The simulated hand: the URDF hand, heavier by the realistic plant's default payload error.
 const double kTrueHandMass_kg = 0.6848 + hfpc::sim::PlantConfig{}.krc_payload_error_kg;
-
-std::string read_text(const std::filesystem::path& path) {
-  std::ifstream in(path);
-  return std::string(std::istreambuf_iterator<char>(in), {});
-}
 
 TEST(CalibrateCommand, RecoversTheTrueHandInSimulationAndWritesBothFiles) {
   const std::filesystem::path out = fresh("sim");
@@ -99,7 +95,7 @@ TEST(CalibrateCommand, IdentifiesOfflineFromARecordedCsv) {
   ASSERT_EQ(hfpc("calibrate --quiet --from-csv " + (dir / "readings.csv").string() + " --out " + out.string(),
                  dir / "log.txt"),
             0)
-      << read_text(dir / "log.txt");
+      << hfpc::test::read_text_file(dir / "log.txt");
   std::ifstream in(out / "calibration.json");
   const nlohmann::json j = nlohmann::json::parse(in);
   EXPECT_NEAR(j["mass_kg"].get<double>(), 0.5, 1e-9);
@@ -115,7 +111,8 @@ TEST(CalibrateCommand, MalformedCsvExitsTwoWithTheLineAndWritesNothing) {
   EXPECT_EQ(
       hfpc("calibrate --quiet --from-csv " + (dir / "bad.csv").string() + " --out " + out.string(), dir / "log.txt"),
       2);
-  EXPECT_NE(read_text(dir / "log.txt").find(":3"), std::string::npos) << read_text(dir / "log.txt");
+  EXPECT_NE(hfpc::test::read_text_file(dir / "log.txt").find(":3"), std::string::npos)
+      << hfpc::test::read_text_file(dir / "log.txt");
   EXPECT_FALSE(std::filesystem::exists(out));
 }
 
@@ -129,7 +126,8 @@ TEST(CalibrateCommand, TooFewDistinctOrientationsAreRefusedSayingWhy) {
   EXPECT_EQ(hfpc("calibrate --quiet --from-csv " + (dir / "one_direction.csv").string() + " --out " + out.string(),
                  dir / "log.txt"),
             1);
-  EXPECT_NE(read_text(dir / "log.txt").find("distinct"), std::string::npos) << read_text(dir / "log.txt");
+  EXPECT_NE(hfpc::test::read_text_file(dir / "log.txt").find("distinct"), std::string::npos)
+      << hfpc::test::read_text_file(dir / "log.txt");
   EXPECT_FALSE(std::filesystem::exists(out));
 }
 

@@ -16,19 +16,13 @@
 #include "io/config.hpp"
 #include "model/robot_model.hpp"
 #include "support/robot_files.hpp"
+#include "support/text_file.hpp"
 
 namespace hfpc::app {
 namespace {
 
 const std::string kSource = HFPC_SOURCE_DIR;
 const std::string kRuler = kSource + "/scenarios/drag_ruler.yaml";
-
-std::string read_text(const std::string& path) {
-  std::ifstream in(path);
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
 
 const model::RobotModel& robot() { return hfpc::test::lwr_model(); }
 
@@ -43,7 +37,7 @@ std::string load_error(const std::string& file, const std::vector<std::string>& 
 
 TEST(ConfigReference, DocsConfigMdIsTheGeneratedReference) {
   // Regenerate with: build/hfpc config --markdown > docs/config.md
-  EXPECT_EQ(read_text(kSource + "/docs/config.md"), scenario_params_markdown())
+  EXPECT_EQ(hfpc::test::read_text_file(kSource + "/docs/config.md"), scenario_params_markdown())
       << "docs/config.md is out of date: run `build/hfpc config --markdown > docs/config.md`";
 }
 

@@ -40,6 +40,7 @@
 
 #include "app/run_summary.hpp"
 #include "io/udp_socket.hpp"
+#include "support/text_file.hpp"
 #include "task/supervisor.hpp"
 
 namespace {
@@ -49,18 +50,11 @@ using namespace hfpc;
 using namespace std::chrono_literals;
 using Clock = std::chrono::steady_clock;
 
-std::string read_file(const fs::path& path) {
-  std::ifstream in(path);
-  std::stringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
-
 /// Runs hfpc with args, output into a file; returns the exit code and the output.
 std::pair<int, std::string> run_hfpc(const std::string& args, const fs::path& out) {
   const int status =
       std::system((std::string("\"") + HFPC_BINARY + "\" " + args + " > \"" + out.string() + "\" 2>&1").c_str());
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, read_file(out)};
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, hfpc::test::read_text_file(out)};
 }
 
 /// A short drag (about 6 s of task), the same for both runs and krc-sim's world.
@@ -144,7 +138,7 @@ Attempt run_against_krc_sim(const fs::path& dir, const std::string& calibration,
   pid_t done = 0;
   while ((done = waitpid(krc, &status, WNOHANG)) == 0 && Clock::now() < deadline) std::this_thread::sleep_for(10ms);
   if (done == 0) kill(krc, SIGKILL);
-  attempt.text = read_file(krc_out) + "\n" + remote_text;
+  attempt.text = hfpc::test::read_text_file(krc_out) + "\n" + remote_text;
   attempt.ran = done == krc && (remote_code == 0 || remote_code == 1);  // 1: a criterion missed or a safe stop
   if (done != krc) attempt.text += "\nkrc-sim did not stop within 10 s of SIGINT";
   return attempt;
@@ -236,7 +230,7 @@ TEST_F(FriRun, DragRulerOverLoopbackMatchesTheInProcessRun) {
   // No ground truth over FRI: said so, and the figures are absent rather than zero.
   EXPECT_TRUE(a.ground_truth);
   EXPECT_FALSE(b.ground_truth);
-  const nlohmann::json j = nlohmann::json::parse(read_file(remote_ / "summary.json"));
+  const nlohmann::json j = nlohmann::json::parse(hfpc::test::read_text_file(remote_ / "summary.json"));
   EXPECT_FALSE(j.contains("object"));
   EXPECT_FALSE(j.contains("plant"));
   EXPECT_FALSE(j["force"].contains("true_error_rms_N"));
@@ -247,9 +241,10 @@ TEST_F(FriRun, DragRulerOverLoopbackMatchesTheInProcessRun) {
   EXPECT_FALSE(j.contains("sim_time_s"));
   EXPECT_FALSE(j.contains("realtime_factor"));
   EXPECT_NEAR(b.sim_time_s, j["robot_time_s"].get<double>(), 1e-9);
-  EXPECT_TRUE(nlohmann::json::parse(read_file(dir_ / "inproc" / "summary.json")).contains("sim_time_s"));
-  const std::string header_a = read_file(dir_ / "inproc" / "log.csv").substr(0, 4000);
-  const std::string log_b = read_file(remote_ / "log.csv");
+  EXPECT_TRUE(
+      nlohmann::json::parse(hfpc::test::read_text_file(dir_ / "inproc" / "summary.json")).contains("sim_time_s"));
+  const std::string header_a = hfpc::test::read_text_file(dir_ / "inproc" / "log.csv").substr(0, 4000);
+  const std::string log_b = hfpc::test::read_text_file(remote_ / "log.csv");
   const std::string header_b = log_b.substr(0, log_b.find('\n'));
   EXPECT_NE(header_a.find("force_true_N"), std::string::npos);
   EXPECT_EQ(header_b.find("force_true_N"), std::string::npos) << header_b;

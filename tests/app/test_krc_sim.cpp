@@ -25,6 +25,7 @@
 #include "io/netft_rdt.hpp"
 #include "model/kinematics.hpp"
 #include "model/robot_model.hpp"
+#include "support/text_file.hpp"
 
 namespace {
 
@@ -32,19 +33,12 @@ using namespace hfpc;
 using namespace std::chrono_literals;
 using Clock = std::chrono::steady_clock;
 
-std::string read_file(const std::filesystem::path& path) {
-  std::ifstream in(path);
-  std::stringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
-
 /// Runs hfpc with args, output into a file; returns the exit code and the output.
 std::pair<int, std::string> run_hfpc(const std::string& args) {
   const auto out = std::filesystem::temp_directory_path() / ("hfpc_krc_sim_" + std::to_string(::getpid()) + ".txt");
   const int status =
       std::system((std::string("\"") + HFPC_BINARY + "\" " + args + " > \"" + out.string() + "\" 2>&1").c_str());
-  std::string text = read_file(out);
+  std::string text = hfpc::test::read_text_file(out);
   std::filesystem::remove(out);
   return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, text};
 }
@@ -197,7 +191,7 @@ TEST(KrcSim, StopsOnSigint) {
   while ((done = waitpid(pid, &status, WNOHANG)) == 0 && Clock::now() < deadline) std::this_thread::sleep_for(10ms);
   if (done == 0) kill(pid, SIGKILL);
   ASSERT_EQ(done, pid) << "krc-sim did not stop within 10 s of SIGINT";
-  const std::string text = read_file(out);
+  const std::string text = hfpc::test::read_text_file(out);
   std::filesystem::remove(out);
   ASSERT_TRUE(WIFEXITED(status)) << text;
   EXPECT_EQ(WEXITSTATUS(status), 0) << text;

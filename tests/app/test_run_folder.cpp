@@ -21,19 +21,13 @@
 #include "app/scenario.hpp"
 #include "model/robot_model.hpp"
 #include "support/robot_files.hpp"
+#include "support/text_file.hpp"
 #include "task/phase_plan.hpp"
 
 namespace {
 
 namespace fs = std::filesystem;
 using namespace hfpc;
-
-std::string read_text(const fs::path& file) {
-  std::ifstream in(file);
-  std::stringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
 
 void write_text(const fs::path& file, const std::string& text) { std::ofstream(file) << text; }
 
@@ -76,7 +70,7 @@ class RunFolder : public ::testing::Test {
 };
 
 TEST_F(RunFolder, SummaryRecordsWhatWasRun) {
-  ASSERT_EQ(exit_code_, app::kExitSuccess) << read_text(dir_ / "output.txt");
+  ASSERT_EQ(exit_code_, app::kExitSuccess) << hfpc::test::read_text_file(dir_ / "output.txt");
   const app::RunSummary s = app::read_run_summary(dir_ / "out" / "summary.json");
   EXPECT_TRUE(s.success);
   EXPECT_EQ(fs::path(s.scenario_file), fs::canonical(scenario_));
@@ -121,8 +115,8 @@ TEST_F(RunFolder, EarlierOutputsAreClearedAndForeignFilesKeptWithAWarning) {
   EXPECT_FALSE(fs::exists(out / "snapshot.png"));  // not rendered this time: the stale one is gone
   EXPECT_FALSE(fs::exists(out / "tracking.png"));
   EXPECT_FALSE(fs::exists(out / ".log.csv.tmp.2000000000.0"));
-  EXPECT_EQ(read_text(out / "notes.txt"), "mine");
-  const std::string output = read_text(dir_ / "output.txt");
+  EXPECT_EQ(hfpc::test::read_text_file(out / "notes.txt"), "mine");
+  const std::string output = hfpc::test::read_text_file(dir_ / "output.txt");
   EXPECT_NE(output.find("hfpc: warning: " + (out / "notes.txt").string() + " is not an hfpc output; left alone"),
             std::string::npos)
       << output;
@@ -160,7 +154,7 @@ TEST_F(RunFolder, ProgressPrintsOneLinePerPhaseTotalledByThePlan) {
   EXPECT_NEAR(plan.remaining_s(1, 100.0), press_s + release_s + retreat_s, 1e-12);
   EXPECT_NEAR(plan.remaining_in_safe_stop_s(task::Phase::safe_stop, 0.1), 0.3 - 0.1 + retreat_s, 1e-12);
 
-  const std::string output = read_text(dir_ / "output.txt");
+  const std::string output = hfpc::test::read_text_file(dir_ / "output.txt");
   char first[96];
   std::snprintf(first, sizeof first, "hfpc: approach  t = 0.00 s of %.2f s planned\n", planned_s);
   EXPECT_NE(output.find(first), std::string::npos) << output;
@@ -190,11 +184,11 @@ TEST_F(RunFolder, ARerunWithTheFoldersCalibrationKeepsItAndWritesNoLog) {
   const int code = run_hfpc("run \"" + scenario_ + "\" --quiet --log none --calibration \"" + calibration +
                                 "\" --out \"" + out.string() + "\"",
                             dir_ / "rerun.txt");
-  ASSERT_EQ(code, app::kExitSuccess) << read_text(dir_ / "rerun.txt");
+  ASSERT_EQ(code, app::kExitSuccess) << hfpc::test::read_text_file(dir_ / "rerun.txt");
   EXPECT_TRUE(fs::exists(calibration));       // an input, though under an output's name
   EXPECT_FALSE(fs::exists(out / "log.csv"));  // --log none: the earlier log is cleared, none written
   EXPECT_FALSE(fs::exists(out / "force.png"));
-  EXPECT_EQ(read_text(out / "notes.txt"), "mine");
+  EXPECT_EQ(hfpc::test::read_text_file(out / "notes.txt"), "mine");
   const app::RunSummary s = app::read_run_summary(out / "summary.json");
   EXPECT_EQ(fs::path(s.calibration_file.value_or("")), fs::canonical(calibration));
   EXPECT_EQ(s.log, "none");

@@ -21,6 +21,7 @@
 #include "sensing/payload.hpp"
 #include "sim/simulated_robot.hpp"
 #include "support/robot_files.hpp"
+#include "support/text_file.hpp"
 #include "task/contact_task.hpp"
 
 namespace hfpc::app {
@@ -28,16 +29,9 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string read_text(const fs::path& file) {
-  std::ifstream in(file);
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
-
 /// The shipped scenario with its task section replaced by `task_yaml`, written to a temporary file.
 fs::path with_task(const std::string& name, const std::string& task_yaml, const std::string& tag) {
-  std::string text = read_text(std::string(HFPC_SOURCE_DIR) + "/scenarios/" + name + ".yaml");
+  std::string text = hfpc::test::read_text_file(std::string(HFPC_SOURCE_DIR) + "/scenarios/" + name + ".yaml");
   const std::size_t begin = text.find("\ntask:\n") + 1;
   const std::size_t end = text.find("\ncontroller:\n") + 1;
   text.replace(begin, end - begin, task_yaml);
@@ -53,7 +47,8 @@ Scenario load(const fs::path& file, const model::RobotModel& model, std::vector<
 }
 
 Scenario shorthand(const std::string& name, const model::RobotModel& model) {
-  const std::string task = read_text(std::string(HFPC_SOURCE_DIR) + "/tests/app/data/shorthand/" + name + ".task.yaml");
+  const std::string task =
+      hfpc::test::read_text_file(std::string(HFPC_SOURCE_DIR) + "/tests/app/data/shorthand/" + name + ".task.yaml");
   return load(with_task(name, task.substr(task.find("\ntask:\n") + 1), "shorthand"), model);
 }
 
@@ -155,7 +150,7 @@ const std::string kWipe = std::string(HFPC_SOURCE_DIR) + "/scenarios/wipe_square
 
 /// "FILE.yaml:LINE: " of step `index` in a file of wipe_with_steps (one line per step after "steps:").
 std::string step_line(std::size_t index) {
-  const std::string text = read_text(kWipe);
+  const std::string text = hfpc::test::read_text_file(kWipe);
   const auto task_line =
       std::count(text.begin(), text.begin() + static_cast<long>(text.find("\ntask:\n") + 1), '\n') + 1;
   return "wipe_square.yaml:" + std::to_string(task_line + 3 + static_cast<long>(index)) + ": ";

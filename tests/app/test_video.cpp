@@ -20,18 +20,12 @@
 
 #include "app/exit_codes.hpp"
 #include "io/video_writer.hpp"
+#include "support/text_file.hpp"
 
 namespace {
 
 namespace fs = std::filesystem;
 using namespace hfpc;
-
-std::string read_text(const fs::path& file) {
-  std::ifstream in(file);
-  std::stringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
 
 /// `[ENV] hfpc ARGS` with stdout and stderr into a file; returns the exit code.
 int run_hfpc(const std::string& args, const fs::path& output, const std::string& env = "") {
@@ -82,7 +76,7 @@ std::vector<double> logged_times(const fs::path& csv) {
 
 /// summary.json without what depends on the wall clock (and so on the machine's load, video or not).
 nlohmann::json simulated_summary(const fs::path& file) {
-  nlohmann::json j = nlohmann::json::parse(read_text(file));
+  nlohmann::json j = nlohmann::json::parse(hfpc::test::read_text_file(file));
   for (const char* key : {"wall_time_s", "realtime_factor", "control_step_us"}) j.erase(key);
   return j;
 }
@@ -98,7 +92,7 @@ TEST(Video, WithoutFfmpegIsBadInputAndWritesNothing) {
   const int code = run_hfpc("run \"" + kScenario + "\" " + kShortRun + " --out \"" + (dir / "out").string() +
                                 "\" --video \"" + (dir / "run.mp4").string() + "\"",
                             dir / "output.txt", no_ffmpeg);
-  const std::string output = read_text(dir / "output.txt");
+  const std::string output = hfpc::test::read_text_file(dir / "output.txt");
   EXPECT_EQ(code, app::kExitBadInput) << output;
   EXPECT_NE(output.find("hfpc: --video"), std::string::npos) << output;
   EXPECT_NE(output.find("ffmpeg"), std::string::npos) << output;
@@ -111,15 +105,15 @@ TEST(Video, WithoutFfmpegIsBadInputAndWritesNothing) {
   EXPECT_EQ(run_hfpc("replay \"" + (dir / "folder").string() + "\" --video \"" + (dir / "r.mp4").string() + "\"",
                      dir / "output.txt", no_ffmpeg),
             app::kExitBadInput)
-      << read_text(dir / "output.txt");
+      << hfpc::test::read_text_file(dir / "output.txt");
   EXPECT_FALSE(fs::exists(dir / "r.mp4"));
   if (io::find_ffmpeg()) {
     EXPECT_EQ(run_hfpc("run \"" + kScenario + "\" --out \"" + (dir / "out").string() + "\" --video \"" +
                            (dir / "run.avi").string() + "\"",
                        dir / "output.txt"),
               app::kExitBadInput)
-        << read_text(dir / "output.txt");
-    EXPECT_NE(read_text(dir / "output.txt").find(".mp4"), std::string::npos);
+        << hfpc::test::read_text_file(dir / "output.txt");
+    EXPECT_NE(hfpc::test::read_text_file(dir / "output.txt").find(".mp4"), std::string::npos);
     EXPECT_FALSE(fs::exists(dir / "out"));
   }
   fs::remove_all(dir);
@@ -156,8 +150,9 @@ class VideoOfARun : public ::testing::Test {
 TEST_F(VideoOfARun, HasAFrameEveryThirtiethOfASimulatedSecondDecodesAndChangesNoResult) {
   const int filmed_code =
       run_hfpc(run_args("filmed") + " --video \"" + (dir_ / "filmed.mp4").string() + "\"", dir_ / "filmed.txt");
-  ASSERT_EQ(filmed_code, app::kExitFailed) << read_text(dir_ / "filmed.txt");  // the time limit's safe stop
-  ASSERT_TRUE(fs::exists(dir_ / "filmed.mp4")) << read_text(dir_ / "filmed.txt");
+  ASSERT_EQ(filmed_code, app::kExitFailed)
+      << hfpc::test::read_text_file(dir_ / "filmed.txt");  // the time limit's safe stop
+  ASSERT_TRUE(fs::exists(dir_ / "filmed.mp4")) << hfpc::test::read_text_file(dir_ / "filmed.txt");
   const Probe p = probe(dir_ / "filmed.mp4");
   EXPECT_EQ(p.width, 1280);
   EXPECT_EQ(p.height, 720);
@@ -169,7 +164,7 @@ TEST_F(VideoOfARun, HasAFrameEveryThirtiethOfASimulatedSecondDecodesAndChangesNo
   for (const fs::directory_entry& e : fs::directory_iterator(dir_))
     EXPECT_NE(e.path().filename().string().rfind(".filmed.mp4", 0), 0u) << e.path();
   // The same run without the video: the same summary but for the wall clock.
-  ASSERT_EQ(plain_code_, filmed_code) << read_text(dir_ / "plain.txt");
+  ASSERT_EQ(plain_code_, filmed_code) << hfpc::test::read_text_file(dir_ / "plain.txt");
   const nlohmann::json plain = simulated_summary(dir_ / "plain" / "summary.json");
   const nlohmann::json filmed = simulated_summary(dir_ / "filmed" / "summary.json");
   EXPECT_FALSE(plain.empty());
@@ -177,11 +172,11 @@ TEST_F(VideoOfARun, HasAFrameEveryThirtiethOfASimulatedSecondDecodesAndChangesNo
 }
 
 TEST_F(VideoOfARun, ReplayFilmsAFullLogAtThirtyFramesPerSecondAndADecimatedOneAtItsRowRate) {
-  ASSERT_EQ(plain_code_, app::kExitFailed) << read_text(dir_ / "plain.txt");
+  ASSERT_EQ(plain_code_, app::kExitFailed) << hfpc::test::read_text_file(dir_ / "plain.txt");
   const int code =
       run_hfpc("replay \"" + (dir_ / "plain").string() + "\" --video \"" + (dir_ / "replay.mp4").string() + "\"",
                dir_ / "replay.txt");
-  ASSERT_EQ(code, app::kExitSuccess) << read_text(dir_ / "replay.txt");
+  ASSERT_EQ(code, app::kExitSuccess) << hfpc::test::read_text_file(dir_ / "replay.txt");
   const Probe full = probe(dir_ / "replay.mp4");
   EXPECT_EQ(full.width, 1280);
   EXPECT_EQ(full.height, 720);
@@ -206,7 +201,7 @@ TEST_F(VideoOfARun, ReplayFilmsAFullLogAtThirtyFramesPerSecondAndADecimatedOneAt
   out.close();
   const int sparse_code = run_hfpc(
       "replay \"" + sparse.string() + "\" --video \"" + (dir_ / "sparse.mp4").string() + "\"", dir_ / "sparse.txt");
-  const std::string output = read_text(dir_ / "sparse.txt");
+  const std::string output = hfpc::test::read_text_file(dir_ / "sparse.txt");
   ASSERT_EQ(sparse_code, app::kExitSuccess) << output;
   EXPECT_NE(output.find("one row every 40 cycles"), std::string::npos) << output;
   EXPECT_NE(output.find("one frame per row"), std::string::npos) << output;

@@ -16,18 +16,12 @@
 
 #include "app/exit_codes.hpp"
 #include "io/video_writer.hpp"
+#include "support/text_file.hpp"
 
 namespace {
 
 namespace fs = std::filesystem;
 using namespace hfpc;
-
-std::string read_text(const fs::path& file) {
-  std::ifstream in(file);
-  std::stringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
 
 int run_shell(const std::string& command, const fs::path& output) {
   const int status = std::system((command + " > \"" + output.string() + "\" 2>&1").c_str());
@@ -71,7 +65,7 @@ TEST_F(View, RunsLiveUnderXvfbAndSavesAScreenshot) {
   const int code = run_shell("xvfb-run -a -s \"-screen 0 1280x800x24\" " + view_args("out") + " --screenshot \"" +
                                  shot.string() + "\" --screenshot-at-s 1.5",
                              dir_ / "output.txt");
-  const std::string output = read_text(dir_ / "output.txt");
+  const std::string output = hfpc::test::read_text_file(dir_ / "output.txt");
   EXPECT_EQ(code, app::kExitFailed) << output;  // the 2 s time limit's safe stop
   ASSERT_TRUE(fs::exists(shot)) << output;
   const auto [width, height] = png_size(shot);
@@ -83,7 +77,7 @@ TEST_F(View, RunsLiveUnderXvfbAndSavesAScreenshot) {
 
 TEST_F(View, WithoutADisplayIsBadInputAndWritesNothing) {
   const int code = run_shell("env -u DISPLAY -u WAYLAND_DISPLAY " + view_args("out"), dir_ / "output.txt");
-  const std::string output = read_text(dir_ / "output.txt");
+  const std::string output = hfpc::test::read_text_file(dir_ / "output.txt");
   EXPECT_EQ(code, app::kExitBadInput) << output;
   EXPECT_NE(output.find("no display"), std::string::npos) << output;
   EXPECT_FALSE(fs::exists(dir_ / "out"));

@@ -13,16 +13,10 @@
 #include "io/json_summary.hpp"
 #include "io_test_support.hpp"
 #include "support/alloc_counter.hpp"
+#include "support/text_file.hpp"
 
 namespace hfpc::io {
 namespace {
-
-std::string read_text(const std::filesystem::path& path) {
-  std::ifstream in(path);
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
 
 // An independent CSV parser (RFC 4180 quoting) for the round trip.
 std::vector<std::vector<std::string>> parse_csv(const std::string& text) {
@@ -81,9 +75,9 @@ TEST(AtomicFile, FailedRewriteKeepsTheOldFileAndCommitReplacesIt) {
     EXPECT_TRUE(std::filesystem::exists(file.temp_path()));
     EXPECT_EQ(file.temp_path().parent_path(), dir);
   }
-  EXPECT_EQ(read_text(path), "old");
+  EXPECT_EQ(hfpc::test::read_text_file(path), "old");
   write_file_atomic(path, "new");
-  EXPECT_EQ(read_text(path), "new");
+  EXPECT_EQ(hfpc::test::read_text_file(path), "new");
   EXPECT_EQ(test::count_entries(dir), 1u);
   std::filesystem::remove_all(dir);
 }
@@ -98,7 +92,7 @@ TEST(OutputDir, CreatesDirectoriesAndRejectsPaths) {
   const OutputDir out(dir / "runs" / "drag_ruler");
   EXPECT_TRUE(std::filesystem::is_directory(out.path()));
   out.write_text("notes.txt", "hello\n");
-  EXPECT_EQ(read_text(out.file("notes.txt")), "hello\n");
+  EXPECT_EQ(hfpc::test::read_text_file(out.file("notes.txt")), "hello\n");
   test::expect_error_containing<OutputError>([&] { out.file("../escape.txt"); }, {"not a plain file name"});
   {
     AtomicFile pending = out.open("log.csv");
@@ -153,7 +147,7 @@ TEST(CsvLog, HeaderAndRowsRoundTrip) {
     log.close();
     EXPECT_EQ(log.rows_written(), 101u);
   }
-  const auto rows = parse_csv(read_text(path));
+  const auto rows = parse_csv(hfpc::test::read_text_file(path));
   ASSERT_EQ(rows.size(), 102u);
   EXPECT_EQ(rows[0], (std::vector<std::string>{"t_s", "phase", "q1_rad", "fz_ws_N"}));
   for (std::size_t r = 0; r < written.size(); ++r) {
@@ -177,14 +171,14 @@ TEST(CsvLog, FixedSignificantDigitsAndTruncatedText) {
     log.end_row();
     log.close();
   }
-  EXPECT_EQ(read_text(dir / "log.csv"), "x_m,phase\n3.142,appr\n");
+  EXPECT_EQ(hfpc::test::read_text_file(dir / "log.csv"), "x_m,phase\n3.142,appr\n");
   {
     CsvLogWriter log(dir / "wide.csv", {{"x", "m"}}, 99);  // clamped to 17 digits: still round-trips
     log.set(0, -M_PI * 1e-300);
     log.end_row();
     log.close();
   }
-  EXPECT_EQ(std::stod(read_text(dir / "wide.csv").substr(4)), -M_PI * 1e-300);
+  EXPECT_EQ(std::stod(hfpc::test::read_text_file(dir / "wide.csv").substr(4)), -M_PI * 1e-300);
   std::filesystem::remove_all(dir);
 }
 
