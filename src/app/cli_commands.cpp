@@ -25,18 +25,11 @@ CLI::App* add_run_command(CLI::App& app, RunCommandLine& a) {
       ->capture_default_str();
   cmd->add_option("--calibration", a.calibration_file,
                   "calibration.yaml from `hfpc calibrate` (skips the calibration run; overrides calibration.file)");
-  cmd->add_option("--robot", a.robot_url,
-                  "fri://HOST:PORT: drive the robot behind FRI 1.0 (HOST:PORT: this PC's address on the KRC link "
-                  "and the port the KRC sends to, e.g. fri://192.168.0.1:49938; `hfpc krc-sim` on "
-                  "fri://127.0.0.1:49938); needs --ft and --calibration; no ground truth. Default: the "
-                  "in-process simulator. docs/fri.md");
-  cmd->add_option("--ft", a.ft_url, "netft://HOST[:PORT]: the ATI Net F/T box (RDT, port 49152 by default)");
-  cmd->add_option("--ft-counts-per-N", a.run.ft_counts_per_N, "Net F/T force scale (the box's calibration page)")
-      ->capture_default_str()
-      ->check(CLI::Range(1.0, 1e10));
-  cmd->add_option("--ft-counts-per-Nm", a.run.ft_counts_per_Nm, "Net F/T torque scale, counts/Nm")
-      ->capture_default_str()
-      ->check(CLI::Range(1.0, 1e10));
+  add_link_options(cmd, a.robot_url, a.link,
+                   "fri://HOST:PORT: drive the robot behind FRI 1.0 (HOST:PORT: this PC's address on the KRC link "
+                   "and the port the KRC sends to, e.g. fri://192.168.0.1:49938; `hfpc krc-sim` on "
+                   "fri://127.0.0.1:49938); needs --ft and --calibration; no ground truth. Default: the "
+                   "in-process simulator. docs/fri.md");
   cmd->add_flag("--render", a.run.render,
                 "Also write snapshot.png, a rendered frame at the end of the task (with a grasp: 1 s into the hold)");
   cmd->add_option("--video", a.video_file,
@@ -58,7 +51,9 @@ RunOptions run_options(const RunCommandLine& a) {
   if (!a.out_dir.empty()) run.out_dir = a.out_dir;
   if (!a.calibration_file.empty()) run.calibration_file = a.calibration_file;
   if (!a.robot_url.empty()) run.robot_url = a.robot_url;
-  if (!a.ft_url.empty()) run.ft_url = a.ft_url;
+  if (!a.link.ft_url.empty()) run.ft_url = a.link.ft_url;
+  run.ft_counts_per_N = a.link.ft_counts_per_N;
+  run.ft_counts_per_Nm = a.link.ft_counts_per_Nm;
   if (run.robot_url && run.render) throw io::ConfigError("--render needs the simulator (not with --robot)");
   if (!a.video_file.empty()) run.video = a.video_file;
   if (run.robot_url && run.video) throw io::ConfigError("--video needs the simulator (not with --robot)");

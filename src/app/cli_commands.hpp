@@ -20,7 +20,8 @@ struct RunCommandLine {
   std::string controller = "hybrid";
   std::uint64_t seed = 0;
   CLI::Option* seed_option = nullptr;
-  std::string out_dir, calibration_file, robot_url, ft_url, video_file;
+  std::string out_dir, calibration_file, robot_url, video_file;
+  RemoteLinkOptions link;  ///< --ft and the Net F/T scales (--robot is robot_url)
   std::string log_mode = "full";
 };
 
