@@ -96,7 +96,8 @@ struct HybridStatus {
   Vector6 x_im = Vector6::Zero();
   double z_l4_des_m = 0.0;
   double abs_sin_theta = 0.0;
-  double min_lambda_eigenvalue = 0.0;
+  double min_lambda_eigenvalue =
+      0.0;  ///< InnerLoopMatrices::min_eig_lambda_S_inv: exact below the threshold, a bound above
   bool torque_saturated = false;
   bool rate_limited = false;
   JointVector disturbance_Nm = JointVector::Zero();   ///< the observer's estimate

@@ -31,10 +31,17 @@ bool compute_inner_loop_matrices(const JointMatrix& B, const Jacobian& J_S_b, co
   out.B_inv = B_llt.solve(JointMatrix::Identity());
   const JacobianT B_inv_J_S_T = out.B_inv * J_S_b.transpose();
   const Matrix6 lambda_S_inv = J_S_b * B_inv_J_S_T;
-  const Eigen::SelfAdjointEigenSolver<Matrix6> eig(lambda_S_inv, Eigen::EigenvaluesOnly);
-  out.min_eig_lambda_S_inv = eig.eigenvalues()(0);
-  if (!(out.min_eig_lambda_S_inv >= min_eigenvalue)) return false;
-  out.lambda_S = lambda_S_inv.llt().solve(Matrix6::Identity());
+  const Eigen::LLT<Matrix6> lambda_S_inv_llt(lambda_S_inv);
+  const bool positive_definite = lambda_S_inv_llt.info() == Eigen::Success;
+  if (positive_definite) out.lambda_S = lambda_S_inv_llt.solve(Matrix6::Identity());
+  // For a positive-definite Lambda_S, lambda_min(Lambda_S^-1) = 1 / lambda_max(Lambda_S) >= 1 / trace(Lambda_S): the
+  // eigensolver (a fifth of the cycle) only runs when that bound does not already clear the threshold.
+  const double lower_bound = positive_definite ? 1.0 / out.lambda_S.trace() : 0.0;
+  out.min_eig_lambda_S_inv =
+      lower_bound >= min_eigenvalue
+          ? lower_bound
+          : Eigen::SelfAdjointEigenSolver<Matrix6>(lambda_S_inv, Eigen::EigenvaluesOnly).eigenvalues()(0);
+  if (!(positive_definite && out.min_eig_lambda_S_inv >= min_eigenvalue)) return false;
   // Lambda_A^-1 = J_A B^-1 J_S' (report section 3.1). J_A = M J_S with M = blkdiag(I, T^-1) R_ws_b [I, -(p_E -
   // p_S)^; 0, I] invertible, so Lambda_A = Lambda_S M^-1 and ws_xdd = J_A B^-1 J_S' gamma + J_A_dot qd holds exactly.
   const Matrix6 lambda_A_inv = J_A_ws * B_inv_J_S_T;

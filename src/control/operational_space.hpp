@@ -29,9 +29,12 @@ struct InnerLoopMatrices {
   Matrix6 lambda_A = Matrix6::Zero();                ///< (J_A B^-1 J_S')^-1 (report section 3.1)
   JacobianT Jbar_S = JacobianT::Zero();              ///< B^-1 J_S' Lambda_S
   JointMatrix null_projector = JointMatrix::Zero();  ///< I - J_S' Jbar_S'
-  double min_eig_lambda_S_inv = 0.0;                 ///< smallest eigenvalue of J_S B^-1 J_S' (1/kg, 1/(kg m^2) mixed)
+  /// The smallest eigenvalue of J_S B^-1 J_S' (1/kg, 1/(kg m^2) mixed) when it is below the threshold; above it, the
+  /// lower bound 1 / trace(Lambda_S) when that bound already clears the threshold.
+  double min_eig_lambda_S_inv = 0.0;
 };
-/// False when the smallest eigenvalue of J_S B^-1 J_S' is below min_eigenvalue (matrices then not usable).
+/// False when the smallest eigenvalue of J_S B^-1 J_S' is below min_eigenvalue or it is not positive-definite
+/// (matrices then not usable).
 bool compute_inner_loop_matrices(const JointMatrix& B, const Jacobian& J_S_b, const Jacobian& J_A_ws,
                                  double min_eigenvalue, InnerLoopMatrices& out);
 

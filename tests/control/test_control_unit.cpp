@@ -6,6 +6,8 @@
 #include <cmath>
 #include <numbers>
 
+#include <Eigen/Eigenvalues>
+
 #include "control/approach_controller.hpp"
 #include "control/filters.hpp"
 #include "control/hybrid_controller.hpp"
@@ -134,6 +136,34 @@ TEST(InnerLoop, DynamicallyConsistentInverseIsAGeneralizedInverse) {
   M.topLeftCorner<3, 3>() = f.table.R_ws_b();
   M.bottomRightCorner<3, 3>() = T_inv * f.table.R_ws_b();
   EXPECT_LT((op.J_A_ws - M * shift * f.terms.J_s).norm(), 1e-9);
+}
+
+// The singularity check against the exact eigenvalues (Eigen's eigensolver on J_S B^-1 J_S'): the same verdict on
+// every threshold from far below to far above the spectrum, a reported value that never exceeds the true smallest
+// eigenvalue, and the exact one whenever the check fails. Poses run from the working posture to a stretched wrist.
+TEST(InnerLoop, SingularityCheckAgreesWithTheExactSmallestEigenvalue) {
+  Fixture f;
+  int refused = 0, accepted = 0;
+  for (int k = 0; k < 40; ++k) {
+    JointVector q = perturbed_q(k);
+    q(5) = std::numbers::pi / 2 * (1.0 - std::pow(0.7, k % 12));  // towards the wrist singularity at a6 = 90 deg
+    model::compute_cycle_terms(f.model, f.data, f.frames, q, JointVector::Zero(), f.terms);
+    const Matrix6 lambda_S_inv = f.terms.J_s * f.terms.mass_matrix.inverse() * f.terms.J_s.transpose();
+    const double exact_min = Eigen::SelfAdjointEigenSolver<Matrix6>(lambda_S_inv).eigenvalues()(0);
+    const Jacobian J_A_ws = f.table.jacobian_in_ws(f.terms.J_s);  // any invertible J_A: the check is on J_S only
+    for (const double threshold : {1e-8, 1e-5, 1e-3, 1e-2, 0.1, 1.0, 10.0}) {
+      InnerLoopMatrices m;
+      const bool ok = compute_inner_loop_matrices(f.terms.mass_matrix, f.terms.J_s, J_A_ws, threshold, m);
+      EXPECT_EQ(ok, exact_min >= threshold) << "pose " << k << ", threshold " << threshold;
+      EXPECT_LE(m.min_eig_lambda_S_inv, exact_min * (1.0 + 1e-9));
+      if (!ok) {
+        EXPECT_NEAR(m.min_eig_lambda_S_inv, exact_min, 1e-9 * std::max(1.0, std::abs(exact_min)));
+      }
+      (ok ? accepted : refused) += 1;
+    }
+  }
+  EXPECT_GT(refused, 20);
+  EXPECT_GT(accepted, 20);
 }
 
 TEST(InnerLoop, AnalyticJacobianMatchesFiniteDifferences) {
