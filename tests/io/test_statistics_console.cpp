@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: Apache-2.0
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <numeric>
@@ -94,8 +95,18 @@ TEST(Console, ProgressLineShowsPercentPhaseTimeEtaAndRate) {
   EXPECT_STREQ(line, "[#...]  25.0 %  t = 1.00 / 4.00 s  ETA -  0.0x real time");
 }
 
-TEST(Console, ProgressOffTerminalPrintsOneLinePerPhase) {
+// A tmpfile is fully buffered, and glibc mallocs a stream's buffer on its first write (the sanitizer build's counter
+// sees malloc); hfpc's stream is stderr, which is unbuffered. The tests hand the file a buffer of their own, so the
+// count is the progress bar's alone.
+std::FILE* buffered_tmpfile(std::array<char, 4096>& buffer) {
   std::FILE* file = std::tmpfile();
+  if (file) std::setvbuf(file, buffer.data(), _IOFBF, buffer.size());
+  return file;
+}
+
+TEST(Console, ProgressOffTerminalPrintsOneLinePerPhase) {
+  std::array<char, 4096> stream_buffer{};
+  std::FILE* file = buffered_tmpfile(stream_buffer);
   ASSERT_NE(file, nullptr);
   std::size_t allocations = 0;
   {
@@ -121,7 +132,8 @@ TEST(Console, ProgressOffTerminalPrintsOneLinePerPhase) {
 }
 
 TEST(Console, ProgressBarIsSilentOffTerminalAndDrawsWhenForced) {
-  std::FILE* file = std::tmpfile();
+  std::array<char, 4096> stream_buffer{};
+  std::FILE* file = buffered_tmpfile(stream_buffer);
   ASSERT_NE(file, nullptr);
   {
     ProgressBar bar(1.0, file, {0.0, 0.0, 10, false});
