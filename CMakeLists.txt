@@ -68,7 +68,7 @@ add_subdirectory(src/app)
 # The build tree's data folder (app/data_dir.hpp): build/hfpc finds share/hfpc beside itself, as an installed
 # <prefix>/bin/hfpc finds <prefix>/share/hfpc.
 file(MAKE_DIRECTORY ${CMAKE_BINARY_DIR}/share/hfpc)
-foreach(data models scenarios)
+foreach(data arms models scenarios)
   if(NOT EXISTS ${CMAKE_BINARY_DIR}/share/hfpc/${data})
     file(CREATE_LINK ${HFPC_SOURCE_DIR}/${data} ${CMAKE_BINARY_DIR}/share/hfpc/${data} SYMBOLIC)
   endif()
@@ -86,7 +86,7 @@ install(TARGETS hfpc RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(TARGETS ${HFPC_EXPORTED_TARGETS} EXPORT hfpcTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR} INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(DIRECTORY src/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} FILES_MATCHING PATTERN "*.hpp")
-install(DIRECTORY models scenarios DESTINATION ${HFPC_INSTALL_DATADIR})
+install(DIRECTORY arms models scenarios DESTINATION ${HFPC_INSTALL_DATADIR})
 install(EXPORT hfpcTargets NAMESPACE hfpc:: DESTINATION ${HFPC_INSTALL_CMAKEDIR})
 configure_package_config_file(cmake/hfpcConfig.cmake.in ${CMAKE_BINARY_DIR}/hfpcConfig.cmake
                               INSTALL_DESTINATION ${HFPC_INSTALL_CMAKEDIR} PATH_VARS HFPC_INSTALL_DATADIR)

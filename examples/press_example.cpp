@@ -4,7 +4,9 @@
 // installed hfpc with find_package(hfpc) (examples/CMakeLists.txt); HFPC_EXAMPLE_DATA_DIR is hfpc_DATA_DIR.
 #include <cstdio>
 #include <string>
+#include <vector>
 
+#include "app/arm_file.hpp"
 #include "app/scenario.hpp"
 #include "app/sim_robot_adapter.hpp"
 #include "app/tare.hpp"
@@ -15,18 +17,20 @@
 int main() {
   using namespace hfpc;
   const std::string data = HFPC_EXAMPLE_DATA_DIR;
-  const model::RobotModel model = model::RobotModel::from_urdf_file(data + "/models/lwr4plus.urdf");
-  // The shipped experiment on the perfect twin, the F/T payload taken from the model and tared.
-  app::Scenario scenario =
-      app::load_scenario(data + "/scenarios/press_button.yaml", {"world.plant.profile=ideal"}, model);
-  scenario.world.urdf_path = data + "/models/lwr4plus.urdf";
+  // The shipped experiment on the perfect twin with the LWR4+'s arm file, the F/T payload taken from the model and
+  // tared. A program that builds its own arm fills a model::ArmDescription (model/arm_description.hpp) instead.
+  const std::string scenario_file = data + "/scenarios/press_button.yaml";
+  const std::vector<std::string> overrides = {"robot=" + data + "/arms/lwr4plus.yaml", "world.plant.profile=ideal"};
+  const app::LoadedArm arm = app::load_scenario_arm(scenario_file, overrides);
+  const model::RobotModel& model = arm.model;
+  app::Scenario scenario = app::load_scenario(scenario_file, overrides, model);
   sim::SimulatedRobot simulated(scenario.world);
   simulated.reset(scenario.initial_q_rad);
   simulated.ft_bias();
   app::SimRobotAdapter robot(simulated);
   const sensing::PayloadParameters payload = app::tare_payload_offsets(
-      robot, model, scenario.task.approach,
-      sensing::PayloadParameters::from_inertia(model.inertia_past_frame(model.frame_id("ft_sensor"))));
+      robot, model, scenario.task.approach, arm.arm.frames.sensor,
+      sensing::PayloadParameters::from_inertia(model.inertia_past_frame(model.frame_id(arm.arm.frames.sensor))));
   task::ContactTask task;
   task.configure(model, scenario.task, payload);
   const RobotMeasurement start = robot.measure();

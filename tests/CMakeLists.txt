@@ -62,6 +62,10 @@ add_test(NAME check_format_reports_unformatted_files
 add_test(NAME check_layering COMMAND ${HFPC_SOURCE_DIR}/scripts/check_layering ${HFPC_SOURCE_DIR})
 add_test(NAME check_layering_reports_violations
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/checks/test_check_layering.sh ${HFPC_SOURCE_DIR}/scripts/check_layering)
+# No robot's link named under src/ (issue 16: arms/*.yaml and their URDFs name them).
+add_test(NAME check_arm_names COMMAND ${HFPC_SOURCE_DIR}/scripts/check_arm_names ${HFPC_SOURCE_DIR})
+add_test(NAME check_arm_names_reports_link_names
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/checks/test_check_arm_names.sh ${HFPC_SOURCE_DIR}/scripts/check_arm_names)
 add_test(NAME check_sizes COMMAND ${HFPC_SOURCE_DIR}/scripts/check_sizes ${HFPC_SOURCE_DIR})
 add_test(NAME check_sizes_reports_long_files_and_functions
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/checks/test_check_sizes.sh ${HFPC_SOURCE_DIR}/scripts/check_sizes)

@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "app/calibrate.hpp"
+#include "app/arm_file.hpp"
 
 #include <iostream>
 
@@ -51,8 +52,10 @@ Identified identify_from_csv(const std::string& csv_file, const model::RobotMode
   return {accumulator.identify(), "CSV " + csv_file};
 }
 
-CalibrationJob plan_job(const CalibrateOptions& o, const model::RobotModel& model) {
+CalibrationJob plan_job(const CalibrateOptions& o, const LoadedArm& arm) {
+  const model::RobotModel& model = arm.model;
   CalibrationJob job;
+  apply_arm(arm.arm, job.config);
   if (o.scenario_file) {
     if (o.pose_options_given)
       throw io::ConfigError(
@@ -60,7 +63,6 @@ CalibrationJob plan_job(const CalibrateOptions& o, const model::RobotModel& mode
           "calibration.poses=4 --set calibration.samples_per_pose=20)");
     job.scenario = load_scenario(*o.scenario_file, o.overrides, model);
     if (o.scenario_seed) job.scenario->world.seed = *o.scenario_seed;
-    job.scenario->world.urdf_path = robot_urdf_path().string();
     job.config = planned_calibration(*job.scenario, model);
   } else {
     if (!o.overrides.empty()) throw io::ConfigError("--set: needs a scenario file (hfpc calibrate SCENARIO --set ...)");
@@ -123,14 +125,15 @@ Identified calibrate_over_fri(const CalibrateOptions& o, const CalibrationJob& j
   return {r.identification, "robot " + o.link->robot_url + " (FRI), F/T " + o.link->ft_url};
 }
 
-Identified calibrate_in_sim(const CalibrateOptions& o, const CalibrationJob& job, const model::RobotModel& model) {
+Identified calibrate_in_sim(const CalibrateOptions& o, const CalibrationJob& job, const LoadedArm& arm) {
+  const model::RobotModel& model = arm.model;
   sim::WorldConfig world;
-  JointVector q_start = sensing::calibration_home_configuration();
+  JointVector q_start = job.config.pose_grid.home_q_rad;
   if (job.scenario) {
     world = job.scenario->world;
     q_start = job.scenario->initial_q_rad;
   } else {
-    world.urdf_path = robot_urdf_path().string();
+    apply_arm(arm.arm, world);
     world.seed = o.seed;
   }
   sim::SimulatedRobot simulated(world);
@@ -163,10 +166,12 @@ void print_result(const sensing::IdentificationResult& result, const std::filesy
 }  // namespace
 
 int run_calibrate(const CalibrateOptions& options) {
-  const model::RobotModel model = model::RobotModel::from_urdf_file(robot_urdf_path());
+  const LoadedArm arm = options.scenario_file ? load_scenario_arm(*options.scenario_file, options.overrides)
+                                              : load_arm_file(default_arm_path());
+  const model::RobotModel& model = arm.model;
   if (!options.csv_file.empty() && (options.scenario_file || options.link))
     throw io::ConfigError("--from-csv: identifies offline; not with a scenario or --robot");
-  const CalibrationJob job = options.csv_file.empty() ? plan_job(options, model) : CalibrationJob{};
+  const CalibrationJob job = options.csv_file.empty() ? plan_job(options, arm) : CalibrationJob{};
   // An earlier run's files go before this one starts: a failed or interrupted run leaves none.
   io::clear_outputs(options.out_dir, {"calibration.yaml", "calibration.json"});
   Identified identified;
@@ -176,7 +181,7 @@ int run_calibrate(const CalibrateOptions& options) {
     else if (options.link)
       identified = calibrate_over_fri(options, job, model);
     else
-      identified = calibrate_in_sim(options, job, model);
+      identified = calibrate_in_sim(options, job, arm);
   } catch (const sensing::IdentificationError& e) {
     std::cerr << "hfpc calibrate: " << e.what() << "\n";
     return 1;

@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "app/config_command.hpp"
+#include "app/arm_file.hpp"
 
 #include <yaml-cpp/yaml.h>
 
@@ -26,7 +27,7 @@ CLI::App* add_config_command(CLI::App& app, ConfigOptions& options) {
 }
 
 std::string resolved_scenario_yaml(const std::string& file, const std::vector<std::string>& overrides) {
-  const model::RobotModel model = model::RobotModel::from_urdf_file(robot_urdf_path());
+  const model::RobotModel model = load_scenario_arm(file, overrides).model;
   load_scenario(file, overrides, model);  // every check; throws io::ConfigError
   return scenario_yaml_with_overrides(file, overrides);
 }

@@ -10,7 +10,7 @@ namespace hfpc::app {
 
 namespace {
 
-constexpr const char* kUrdf = "models/lwr4plus.urdf";
+constexpr const char* kUrdf = "arms/lwr4plus.yaml";  // the default arm: what marks a data folder
 
 bool holds_data(const std::filesystem::path& dir) {
   std::error_code ec;
@@ -35,7 +35,7 @@ std::filesystem::path find_data_dir(const char* environment_value, const std::fi
     looked += (looked.empty() ? "" : ", ") + dir.lexically_normal().string();
   }
   throw DataDirError("cannot find hfpc's data (" + std::string(kUrdf) + ") in " + looked +
-                     "; set HFPC_DATA_DIR to the folder that holds models/ and scenarios/");
+                     "; set HFPC_DATA_DIR to the folder that holds arms/, models/ and scenarios/");
 }
 
 std::filesystem::path data_dir() {
@@ -44,6 +44,6 @@ std::filesystem::path data_dir() {
   return find_data_dir(std::getenv("HFPC_DATA_DIR"), ec ? std::filesystem::current_path() : exe.parent_path());
 }
 
-std::filesystem::path robot_urdf_path() { return data_dir() / kUrdf; }
+std::filesystem::path default_arm_path() { return data_dir() / kUrdf; }
 
 }  // namespace hfpc::app

@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "app/fri_check.hpp"
+#include "app/arm_file.hpp"
 
 #include <CLI/CLI.hpp>
 
@@ -169,7 +170,7 @@ int run_fri_check(const FriCheckCommandLine& c) {
   if (!(o.duration_s > 0.0 && o.duration_s <= 600.0)) throw io::ConfigError("--duration-s: allowed (0, 600] s");
   const std::optional<RemoteLinkOptions> link = link_options(c.robot_url, o.link);
   if (!link) throw io::ConfigError("fri-check: needs --robot fri://HOST:PORT and --ft netft://HOST[:PORT]");
-  const model::RobotModel model = model::RobotModel::from_urdf_file(robot_urdf_path());
+  const model::RobotModel model = load_scenario_arm(o.scenario_file, o.overrides).model;
   const Scenario scenario = load_scenario(o.scenario_file, o.overrides, model);
   const double dt = scenario.world.control_period_s;
   RemoteSession session(fri_robot_config(*link, dt, static_cast<std::size_t>(o.duration_s / dt) + 64), o.quiet);

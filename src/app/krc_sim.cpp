@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "app/krc_sim.hpp"
+#include "app/arm_file.hpp"
 
 #include "app/krc_sim_server.hpp"
 
@@ -111,10 +112,9 @@ int run_krc_sim(const KrcSimOptions& o) {
     throw io::ConfigError("--duration-s: must be a finite number >= 0");
   if (!(o.answer_window >= 0.1 && o.answer_window <= 0.95))
     throw io::ConfigError("--answer-window: allowed [0.1, 0.95] of the cycle");
-  const model::RobotModel model = model::RobotModel::from_urdf_file(robot_urdf_path());
+  const model::RobotModel model = load_scenario_arm(o.scenario_file, o.overrides).model;
   Scenario scenario = load_scenario(o.scenario_file, o.overrides, model);
   sim::WorldConfig world = scenario.world;
-  world.urdf_path = robot_urdf_path().string();
   if (o.seed) world.seed = *o.seed;
   const double cycle_s = o.cycle_ms * 1e-3;
   const double steps = cycle_s / world.physics_timestep_s;

@@ -54,8 +54,8 @@ class KrcModelTerms {
   static constexpr double kHoldStiffness_Nm_per_rad = 1000.0;
   static constexpr double kHoldDampingRatio = 0.7;
 
-  explicit KrcModelTerms(const model::RobotModel& krc_model)
-      : model_(krc_model), data_(krc_model), tcp_(krc_model.frame_id("palm")) {}
+  KrcModelTerms(const model::RobotModel& krc_model, const std::string& tcp_frame)
+      : model_(krc_model), data_(krc_model), tcp_(krc_model.frame_id(tcp_frame)) {}
 
   /// msrJntPos (and cmdJntPos: with K = 0 the KRL set point adds no torque, krc-sim reports it at the measured
   /// position), msrJntTrq, msrCartPos (the TCP E in the base, 3 x 4 row major), the Jacobian (base axes, rows x y
@@ -114,7 +114,7 @@ class KrcSimServer {
       : o_(o),
         cycle_s_(krc_config.cycle_s),
         robot_(world),
-        krc_terms_((robot_.reset(scenario.initial_q_rad), robot_.krc_model())),
+        krc_terms_((robot_.reset(scenario.initial_q_rad), robot_.krc_model()), scenario.arm.frames.contact),
         fri_socket_("127.0.0.1", 0),
         ft_socket_("127.0.0.1", o.ft_port),
         remote_(io::make_endpoint("127.0.0.1", o.fri_port)),

@@ -97,7 +97,8 @@ int main(int argc, char** argv) {
 
   std::string urdf_path;  // default: the data folder's (app/data_dir.hpp), found when the command runs
   CLI::App* model_cmd = app.add_subcommand("model-check", "Print the robot's frames, masses and mass matrix");
-  model_cmd->add_option("--urdf", urdf_path, "Robot description (default: models/lwr4plus.urdf of the data folder)")
+  model_cmd
+      ->add_option("--urdf", urdf_path, "Robot description (default: the URDF of the data folder's arms/lwr4plus.yaml)")
       ->check(CLI::ExistingFile);
 
   hfpc::app::SweepOptions sweep;
@@ -124,9 +125,7 @@ int main(int argc, char** argv) {
     if (sweep_cmd->parsed()) return hfpc::app::run_sweep(sweep);
     if (krc_sim_cmd->parsed()) return hfpc::app::run_krc_sim(krc_sim);
     if (fri_check_cmd->parsed()) return hfpc::app::run_fri_check(fri_check);
-    if (model_cmd->parsed())
-      return hfpc::app::run_model_check(urdf_path.empty() ? hfpc::app::robot_urdf_path().string() : urdf_path,
-                                        std::cout);
+    if (model_cmd->parsed()) return hfpc::app::run_model_check(urdf_path, std::cout);
     if (config_cmd->parsed()) return hfpc::app::run_config_command(config, std::cout);
     if (replay_cmd->parsed()) return hfpc::app::run_replay(replay);
 #ifdef HFPC_HAVE_VIEWER

@@ -4,12 +4,16 @@
 #include <iomanip>
 #include <ostream>
 
+#include "app/arm_file.hpp"
+#include "app/data_dir.hpp"
 #include "model/kinematics.hpp"
 #include "model/zyz.hpp"
 
 namespace hfpc::app {
 
-int run_model_check(const std::filesystem::path& urdf_path, std::ostream& out) {
+int run_model_check(const std::filesystem::path& urdf, std::ostream& out) {
+  // No --urdf: the default arm's description (app/data_dir.hpp).
+  const std::filesystem::path urdf_path = urdf.empty() ? load_arm_file(default_arm_path()).arm.urdf_path : urdf;
   const model::RobotModel robot = model::RobotModel::from_urdf_file(urdf_path);
   model::RobotData data(robot);
   JointVector q;
@@ -31,8 +35,10 @@ int run_model_check(const std::filesystem::path& urdf_path, std::ostream& out) {
         << "  (" << in.com_m.transpose() << ")\n";
   }
   out << "  moving mass " << total << " kg\n";
-  const model::BodyInertia hand = robot.inertia_past_frame(robot.frame_id("ft_sensor"));
-  out << "  carried by the F/T sensor: " << hand.mass_kg << " kg, CoM (" << hand.com_m.transpose() << ") m in {s}\n";
+  if (robot.has_frame(model::kDefaultSensorFrame)) {
+    const model::BodyInertia hand = robot.inertia_past_frame(robot.frame_id(model::kDefaultSensorFrame));
+    out << "  carried by the F/T sensor: " << hand.mass_kg << " kg, CoM (" << hand.com_m.transpose() << ") m in {s}\n";
+  }
   out << "\nframes at q = [" << q.transpose() << "] rad (position m in {b}, ZYZ rad)\n";
   for (std::size_t f = 0; f < robot.frames().size(); ++f) {
     const Pose T = model::frame_pose(robot, data, static_cast<model::FrameId>(f));

@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "app/replay.hpp"
+#include "app/arm_file.hpp"
 
 #include <CLI/CLI.hpp>
 #include <cmath>
@@ -105,9 +106,8 @@ int run_replay(const ReplayOptions& options) {
   if (!std::filesystem::is_regular_file(csv))
     throw io::ConfigError(options.run_dir.string() + ": no log.csv (a run with --log none cannot be replayed)");
   check_video_option(options.video);
-  const model::RobotModel model = model::RobotModel::from_urdf_file(robot_urdf_path());
+  const model::RobotModel model = load_scenario_arm(scenario_file, {}).model;
   Scenario scenario = load_scenario(scenario_file, {}, model);
-  scenario.world.urdf_path = robot_urdf_path().string();
   const LoggedRun log = read_log(csv);
   const std::vector<double>* t = log.column("t_s");
   std::array<const std::vector<double>*, kNumJoints> q{};

@@ -217,7 +217,7 @@ RobotCalibrationResult calibrate_on_robot(RobotInterface& robot, const model::Ro
   CalibrationGuard guard(model, config, guard_config, robot);
   const double t0 = robot.measure().time_s;
   const JointVector q_start = robot.measure().q_msr_rad;
-  const JointVector q_home = sensing::calibration_home_configuration();
+  const JointVector q_home = config.pose_grid.home_q_rad;
   // Up and away from the table first; the tour of poses starts and ends at the home configuration. The task
   // itself waits for the arm to come to rest before sampling, so the move there need not.
   move_to_joints(robot, guard, model, config, q_home, false);

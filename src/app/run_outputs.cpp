@@ -74,8 +74,9 @@ nlohmann::json plant_json(const sim::WorldConfig& effective) {
   const sim::PlantConfig& p = effective.plant;
   const auto joints = [](const JointVector& v) { return std::vector<double>(v.data(), v.data() + kNumJoints); };
   return {{"profile", sim::to_string(p.profile)},
-          {"inertials_urdf",
-           p.inertials_urdf_path.empty() ? nlohmann::json("controller's URDF") : nlohmann::json(p.inertials_urdf_path)},
+          {"inertials_urdf", p.inertials_urdf_path.empty()
+                                 ? nlohmann::json("controller's URDF")
+                                 : nlohmann::json(std::filesystem::path(p.inertials_urdf_path).filename().string())},
           {"joint_coulomb_Nm", joints(p.joint_coulomb_Nm)},
           {"joint_viscous_Nms_per_rad", joints(p.joint_viscous_Nms_per_rad)},
           {"stiction_factor", p.stiction_factor},

@@ -2,6 +2,7 @@
 #include <filesystem>
 #include <iostream>
 
+#include "app/arm_file.hpp"
 #include "app/config_command.hpp"
 #include "app/data_dir.hpp"
 #include "app/run_parts.hpp"
@@ -48,7 +49,6 @@ void clear_earlier_outputs(const std::filesystem::path& out_dir, const std::vect
 PreparedRun prepare_run(const RunOptions& options, const model::RobotModel& model) {
   PreparedRun run{load_scenario(options.scenario_file, options.overrides, model), std::nullopt, {}, {}};
   Scenario& scenario = run.scenario;
-  scenario.world.urdf_path = robot_urdf_path().string();
   if (options.seed) scenario.world.seed = *options.seed;
   scenario.task.mode = options.controller;
   const std::string calibration_path =
@@ -63,7 +63,7 @@ PreparedRun prepare_run(const RunOptions& options, const model::RobotModel& mode
   }
   // The pre-contact pose must be reachable from the start.
   const control::IkSolution ik =
-      control::solve_ik(model, task::pre_contact_pose_b(scenario.task), scenario.initial_q_rad, scenario.task.approach);
+      control::solve_ik(model, task::pre_contact_pose_b(scenario.task), scenario.ik_seed_q_rad, scenario.task.approach);
   if (!ik.outcome.ok)
     throw io::ConfigError(scenario.file.string() + ": " + scenario.task_step_keys.front() +
                           ": the pre-contact pose is outside the workspace: " + ik.outcome.message);

@@ -90,7 +90,8 @@ int run_remote_scenario(const RunOptions& options, const model::RobotModel& mode
 
   PayloadSource payload;
   payload.record = *prepared.calibration_record;
-  payload.payload = tare_payload_offsets(robot, model, scenario.task.approach, to_payload(payload.record, model));
+  payload.payload = tare_payload_offsets(robot, model, scenario.task.approach, scenario.arm.frames.sensor,
+                                         to_payload(payload.record, model));
   task.configure(model, scenario.task, payload.payload);
   const RobotMeasurement start = robot.measure();
   const double t_task_start = start.time_s;

@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "app/run_scenario.hpp"
+#include "app/arm_file.hpp"
 
 #include <chrono>
 #include <iostream>
@@ -42,7 +43,8 @@ PayloadSource payload_for_run(PreparedRun& run, sim::SimulatedRobot& simulated, 
     source.record = *run.calibration_record;
     source.calibration_file = std::filesystem::absolute(run.calibration_path).lexically_normal().string();
     SimRobotAdapter robot(simulated);
-    source.payload = tare_payload_offsets(robot, model, scenario.task.approach, to_payload(source.record, model));
+    source.payload = tare_payload_offsets(robot, model, scenario.task.approach, scenario.arm.frames.sensor,
+                                          to_payload(source.record, model));
     return source;
   }
   const task::CalibrationTaskConfig calibration = planned_calibration(scenario, model);
@@ -67,7 +69,7 @@ void render_snapshot(const sim::SimulatedRobot& robot, const io::OutputDir& out,
 }
 
 int run_scenario(const RunOptions& options) {
-  const model::RobotModel model = model::RobotModel::from_urdf_file(robot_urdf_path());
+  const model::RobotModel model = load_scenario_arm(options.scenario_file, options.overrides).model;
   PreparedRun prepared = prepare_run(options, model);
   if (options.robot_url) return run_remote_scenario(options, model, prepared);
   if (options.ft_url) throw io::ConfigError("--ft " + *options.ft_url + " needs --robot fri://HOST:PORT");

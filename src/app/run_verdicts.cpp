@@ -35,7 +35,7 @@ double safety_limit_N(const Scenario& scenario) {
 
 SafetySummary safety_summary(const Scenario& scenario, const RunExtremes& x, const task::Supervisor& supervisor,
                              bool aborted, double t_task_start) {
-  const auto& capsules = model::lwr4plus_link_capsules();
+  const model::LinkCapsules& capsules = scenario.world.link_capsules;
   SafetySummary s;
   if (supervisor.faulted()) {
     s.supervisor_fault = supervisor.first_fault().reason;

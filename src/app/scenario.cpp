@@ -3,6 +3,7 @@
 
 #include <stdexcept>
 
+#include "app/arm_file.hpp"
 #include "app/scenario_checks.hpp"
 #include "app/scenario_params.hpp"
 #include "app/scenario_task.hpp"
@@ -70,7 +71,7 @@ void read_object(const Section& w, sim::WorldConfig& world) {
 
 void read_plant(const Section& plant, sim::PlantConfig& p) {
   p.profile = sim::plant_profile_from_string(plant.choice("profile"));
-  p.inertials_urdf_path = plant.choice("inertials") == "identified" ? "lwr4plus_identified.urdf" : "";
+  p.inertials_urdf_path = plant.choice("inertials");  // resolved from the arm file in apply_arm()
   p.joint_coulomb_Nm = vec<kNumJoints>(plant, "joint_coulomb_Nm");
   p.joint_viscous_Nms_per_rad = vec<kNumJoints>(plant, "joint_viscous_Nms_per_rad");
   p.joint_friction_scale = plant.number("joint_friction_scale");
@@ -104,7 +105,6 @@ void read_faults(const Section& faults, sim::FaultConfig& f) {
 
 void read_world(const Section& w, sim::WorldConfig& world) {
   world.physics_timestep_s = w.number("physics_timestep_s");
-  world.control_period_s = w.number("control_period_s");
   world.seed = static_cast<std::uint64_t>(w.integer("seed"));
 
   const Section contact = w.section("contact");
@@ -174,7 +174,6 @@ void read_controller(const Section& c, task::ContactTaskConfig& task) {
   h.gains.internal_motion.k_p_z = im.number("k_p_z");
   h.gains.internal_motion.k_p_att = im.number("k_p_att");
   h.gains.internal_motion.k_d = im.number("k_d");
-  h.max_torque_rate_Nm_per_s = c.number("torque_rate_limit_Nm_per_s");
   h.min_abs_sin_theta = c.number("min_abs_sin_theta");
   task.ft_filter_cutoff_Hz = c.number("ft_filter_cutoff_Hz");
   const Section observer = c.section("disturbance_observer");
@@ -186,7 +185,6 @@ void read_controller(const Section& c, task::ContactTaskConfig& task) {
   const Section approach = c.section("approach");
   task.approach.k_p = approach.number("k_p");
   task.approach.k_d = approach.number("k_d");
-  task.approach.max_torque_rate_Nm_per_s = h.max_torque_rate_Nm_per_s;
   const Section baseline = c.section("position_baseline");
   task.baseline_gains = read_gains(baseline, h.gains);
   task.baseline_hand_stiffness_N_m = baseline.number("hand_stiffness_N_m");
@@ -218,6 +216,30 @@ void read_calibration(const Section& calibration, Scenario& s) {
   s.calibration.settle_max_s = calibration.number("settle_max_s");
 }
 
+// The arm's fields (model::ArmDescription) in the configurations of every layer.
+void apply_arm_to_scenario(Scenario& s) {
+  const model::ArmDescription& arm = s.arm;
+  // world.plant.inertials: identified takes the arm's plant_urdf, urdf the controller's own.
+  const bool identified = s.world.plant.inertials_urdf_path == "identified";
+  app::apply_arm(arm, s.world);
+  if (!identified) s.world.plant.inertials_urdf_path.clear();
+  s.initial_q_rad = arm.start_q_rad;
+  s.ik_seed_q_rad = arm.ik_seed_q_rad;
+  control::HybridControllerConfig& h = s.task.hybrid;
+  h.sensor_frame = arm.frames.sensor;
+  h.palm_frame = arm.frames.contact;
+  h.link4_frame = arm.frames.elbow_height;
+  h.link5_frame = arm.frames.elbow_attitude;
+  h.max_torque_rate_Nm_per_s = arm.torque_rate_limit_Nm_per_s;
+  s.task.approach.palm_frame = arm.frames.contact;
+  s.task.approach.max_torque_rate_Nm_per_s = arm.torque_rate_limit_Nm_per_s;
+  s.task.approach.velocity_smoothing_alpha = arm.velocity_smoothing_alpha;
+  h.velocity_smoothing_alpha = arm.velocity_smoothing_alpha;
+  s.task.velocity_smoothing_alpha = arm.velocity_smoothing_alpha;
+  app::apply_arm(arm, s.calibration);
+  s.supervisor.link_capsules = arm.link_capsules;
+}
+
 // The values that follow from others.
 void derive(Scenario& s) {
   s.task.approach.p_ws_b_m = s.world.table.p_ws_b_m;
@@ -230,6 +252,19 @@ void derive(Scenario& s) {
   s.task.hybrid.stiffness_estimator.sample_rate_Hz = 1.0 / s.world.control_period_s;
   s.task.control_period_s = s.world.control_period_s;
   s.task.hybrid.stiffness_estimator.prior_N_m = s.task.hybrid.design_stiffness_N_m;
+}
+
+/// The arm file named by the scenario's `robot` key, which must be the one the caller's model describes.
+model::ArmDescription read_scenario_arm(const Section& root, const model::RobotModel& model) {
+  const io::ConfigReader robot = root.reader().at("robot");
+  const std::filesystem::path path = resolve_arm_path(root.string("robot"));
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec)) robot.fail("no arm file " + path.string());
+  LoadedArm loaded = load_arm_file(path);
+  if (loaded.model.joint_names() != model.joint_names() || loaded.model.body_names() != model.body_names())
+    robot.fail("the robot model given to load_scenario is not this arm's (" + loaded.model.source() +
+               "): load it with load_scenario_arm()");
+  return std::move(loaded.arm);
 }
 
 }  // namespace
@@ -250,9 +285,7 @@ Scenario load_scenario(const std::filesystem::path& file, const std::vector<std:
   Scenario s;
   s.file = file;
   s.name = root.string("name");
-  const model::JointLimits& lim = model.limits();
-  s.initial_q_rad = root_reader.get_joint_vector("initial_q_rad", lim.position_min_rad, lim.position_max_rad,
-                                                 root.spec("initial_q_rad").unit);
+  s.arm = read_scenario_arm(root, model);
   s.max_duration_s = root.number("max_duration_s");
   read_calibration(root.section("calibration"), s);
   read_world(root.section("world"), s.world);
@@ -267,6 +300,7 @@ Scenario load_scenario(const std::filesystem::path& file, const std::vector<std:
   s.success.button_travel_min_m = success.optional_number("button_travel_min_m");
   root_reader.finish();
 
+  apply_arm_to_scenario(s);
   check_scenario_across_keys(root_reader, s);
   derive(s);
   // The library structs' own invariants. Every one that a file can break is checked above at its key, so these

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "model/arm_description.hpp"
 #include "model/robot_model.hpp"
 #include "sim/world_config.hpp"
 #include "task/calibration_task.hpp"
@@ -26,7 +27,10 @@ struct SuccessCriteria {
 struct Scenario {
   std::string name;
   std::filesystem::path file;
-  JointVector initial_q_rad = JointVector::Zero();
+  /// The arm file named by the `robot` key (its fields are also copied into the sections below).
+  model::ArmDescription arm;
+  JointVector initial_q_rad = JointVector::Zero();  ///< the arm's start_q_rad
+  JointVector ik_seed_q_rad = JointVector::Zero();  ///< the arm's ik_seed_q_rad
   double max_duration_s = 60.0;
   std::string calibration_file;  ///< empty: calibrate first
   /// The calibration run; its poses are planned only when it runs (planned_calibration()).
@@ -46,7 +50,8 @@ struct Scenario {
 /// is done when a calibration runs, not at every load).
 task::CalibrationTaskConfig planned_calibration(const Scenario& scenario, const model::RobotModel& model);
 
-/// Load and check a scenario, with `--set KEY=VALUE` overrides applied first. Throws io::ConfigError.
+/// Load and check a scenario, with `--set KEY=VALUE` overrides applied first; `model` is the model of the arm it
+/// names (app::load_scenario_arm(), app/arm_file.hpp). Throws io::ConfigError.
 Scenario load_scenario(const std::filesystem::path& file, const std::vector<std::string>& overrides,
                        const model::RobotModel& model);
 

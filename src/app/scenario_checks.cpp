@@ -40,9 +40,9 @@ void check_world_across(const io::ConfigReader& root, const sim::WorldConfig& w)
     if (!ok) at_key(root, key).fail(num(value) + " is out of range: must be " + rule);
   };
   const double dt = w.physics_timestep_s, period = w.control_period_s, ratio = period / dt;
-  check(period >= dt, "world.control_period_s", period, ">= world.physics_timestep_s = " + num(dt) + " s");
-  check(std::abs(ratio - std::round(ratio)) < 1e-9 * ratio, "world.control_period_s", period,
-        "a whole multiple of world.physics_timestep_s = " + num(dt) + " s");
+  check(period >= dt, "world.physics_timestep_s", dt, "<= the arm's control_period_s = " + num(period) + " s");
+  check(std::abs(ratio - std::round(ratio)) < 1e-9 * ratio, "world.physics_timestep_s", dt,
+        "a whole fraction of the arm's control_period_s = " + num(period) + " s");
   if (w.self_collision && !w.link_geometry)
     at_key(root, "world.self_collision").fail("true needs world.link_geometry: true (nothing to collide)");
   check(w.contact_timeconst_s >= 2.0 * dt, "world.contact.timeconst_s", w.contact_timeconst_s,
@@ -57,13 +57,13 @@ void check_world_across(const io::ConfigReader& root, const sim::WorldConfig& w)
         "<= " + std::to_string(sim::FtSensorConfig::kMaxLatencySteps) +
             " physics steps = " + num(sim::FtSensorConfig::kMaxLatencySteps * dt) + " s");
   check(w.plant.timestamp_jitter_s <= 0.25 * period, "world.plant.timestamp_jitter_s", w.plant.timestamp_jitter_s,
-        "<= world.control_period_s / 4 = " + num(0.25 * period) + " s");
+        "<= the arm's control_period_s / 4 = " + num(0.25 * period) + " s");
   check(w.faults.ft_spike_rate_Hz * period <= 1.0, "world.faults.ft_spike_rate_Hz", w.faults.ft_spike_rate_Hz,
-        "<= 1 / world.control_period_s = " + num(1.0 / period) + " Hz");
+        "<= 1 / the arm's control_period_s = " + num(1.0 / period) + " Hz");
   check(w.faults.encoder_glitch_rate_Hz * period <= 1.0, "world.faults.encoder_glitch_rate_Hz",
-        w.faults.encoder_glitch_rate_Hz, "<= 1 / world.control_period_s = " + num(1.0 / period) + " Hz");
+        w.faults.encoder_glitch_rate_Hz, "<= 1 / the arm's control_period_s = " + num(1.0 / period) + " Hz");
   check(w.faults.timestamp_jitter_s < period, "world.faults.timestamp_jitter_s", w.faults.timestamp_jitter_s,
-        "< world.control_period_s = " + num(period) + " s");
+        "< the arm's control_period_s = " + num(period) + " s");
   const double payload = w.mismatch.payload_mass_kg;
   check(payload < 0.0 ? payload == -1.0 : payload > w.pad.mass_kg, "world.mismatch.payload_mass_kg", payload,
         "-1 (as the URDF) or > world.hand.pad_mass_kg = " + num(w.pad.mass_kg) + " kg");

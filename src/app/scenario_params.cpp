@@ -10,8 +10,6 @@ namespace {
 
 using T = io::ParamType;
 
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-
 // The declarations, in file order (a table: exempt from the function length rule). Bounds here are the ones a
 // scenario file gets; the library structs' own validate() checks are looser invariants these lie within, or share
 // their constants (WorldConfig::kMaxPhysicsTimestep_s, PadConfig::kMaxMass_kg, the stiffness estimator's range).
@@ -19,13 +17,10 @@ std::vector<io::ParamSpec> make_params() {
   std::vector<io::ParamSpec> params = {
       // Top level.
       {.path = "name", .type = T::string, .doc = "scenario name: the default output directory runs/<name>"},
-      {.path = "initial_q_rad",
-       .type = T::joint_vector,
-       .lo = kNaN,
-       .hi = kNaN,
-       .unit = "rad",
-       .doc = "start configuration, within the model's joint position limits",
-       .size = 7},
+      {.path = "robot",
+       .type = T::string,
+       .doc = "the arm file (arms/*.yaml: its URDF, frames, control period, poses; below): a relative path from the "
+              "working directory if it is there, else from the data folder"},
       {.path = "max_duration_s",
        .lo = 1.0,
        .hi = 3600.0,

@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "app/arm_file.hpp"
 #include "app/scenario_params.hpp"
 
 namespace hfpc::app {
@@ -162,6 +163,20 @@ void add_to_schema(json& root, const io::ParamSpec& spec) {
   if (!spec.optional && spec.when.empty()) parent["required"].push_back(leaf);
 }
 
+// One table per section of the declarations.
+void tables(std::ostringstream& out, const std::vector<io::ParamSpec>& params, const std::string& prefix) {
+  std::string current = "-";
+  for (const io::ParamSpec& spec : params) {
+    const std::string section = section_of(spec.path);
+    if (section != current) {
+      current = section;
+      out << "\n## " << prefix << (section.empty() ? "Top level" : "`" + section + "`") << "\n\n"
+          << "| Key | Type | Allowed | Description |\n|---|---|---|---|\n";
+    }
+    out << row(spec);
+  }
+}
+
 }  // namespace
 
 std::string scenario_params_markdown() {
@@ -177,16 +192,14 @@ std::string scenario_params_markdown() {
          "are checked after reading, at the key that breaks them (`src/app/scenario_checks.cpp`). "
          "`hfpc config --schema` prints the same declarations as a JSON Schema, and "
          "`hfpc config --dump SCENARIO.yaml [--set ...]` the checked scenario with its overrides applied.\n";
-  std::string current = "-";
-  for (const io::ParamSpec& spec : scenario_params()) {
-    const std::string section = section_of(spec.path);
-    if (section != current) {
-      current = section;
-      out << "\n## " << (section.empty() ? "Top level" : "`" + section + "`") << "\n\n"
-          << "| Key | Type | Allowed | Description |\n|---|---|---|---|\n";
-    }
-    out << row(spec);
-  }
+  tables(out, scenario_params(), "");
+  out << "\n# Arm file reference\n\n"
+         "Every key of an arm file (`arms/*.yaml`, the robot a scenario names with `robot`), declared once in "
+         "`src/app/arm_params.cpp` and read as strictly: every key is required, unknown keys are rejected, and an "
+         "error names the arm file, line and key. Paths are relative to the arm file. The fields that need the "
+         "robot model are checked against its URDF: every frame and capsule link exists between the base and the "
+         "tip, the chain has 7 joints, and every pose lies within the joint limits.\n";
+  tables(out, arm_params(), "arm file: ");
   return out.str();
 }
 

@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "app/sweep.hpp"
+#include "app/arm_file.hpp"
 
 #include <sys/wait.h>
 #include <unistd.h>
@@ -85,7 +86,6 @@ Scenario check_ranges(const SweepOptions& options, std::vector<VaryRange>& range
 std::filesystem::path calibrate_once(const Scenario& base, const std::filesystem::path& dir,
                                      const model::RobotModel& model, bool quiet) {
   sim::WorldConfig world = base.world;
-  world.urdf_path = robot_urdf_path().string();
   sim::SimulatedRobot robot(world);
   robot.reset(base.initial_q_rad);
   robot.ft_bias();
@@ -297,7 +297,7 @@ void print_sweep_result(const nlohmann::json& summary, int runs_started, int run
 
 int run_sweep(const SweepOptions& options) {
   std::vector<VaryRange> ranges;
-  const model::RobotModel model = model::RobotModel::from_urdf_file(robot_urdf_path());
+  const model::RobotModel model = load_scenario_arm(options.scenario_file, options.overrides).model;
   const Scenario base = check_sweep(options, ranges, model);
   const RunLogMode log_mode = parse_run_log_mode(options.log);
   const std::filesystem::path out_dir =

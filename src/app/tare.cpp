@@ -33,13 +33,13 @@ class TareCycle final : public CycleHandler {
 
 sensing::PayloadParameters tare_payload_offsets(RobotInterface& robot, const model::RobotModel& model,
                                                 const control::ApproachControllerConfig& approach,
-                                                sensing::PayloadParameters payload) {
+                                                const std::string& sensor_frame, sensing::PayloadParameters payload) {
   payload.force_offset_N.setZero();
   payload.torque_offset_Nm.setZero();
   TareCycle tare(model, approach, robot);
   run_control_loop(robot, tare);
   model::RobotData data(model);
-  const Vector3 g_s = sensing::gravity_in_frame(model, data, model.frame_id("ft_sensor"), robot.measure().q_msr_rad);
+  const Vector3 g_s = sensing::gravity_in_frame(model, data, model.frame_id(sensor_frame), robot.measure().q_msr_rad);
   const Wrench offsets = tare.mean_reading() - sensing::predict_static_reading(payload, g_s);
   payload.force_offset_N = offsets.head<3>();
   payload.torque_offset_Nm = offsets.tail<3>();

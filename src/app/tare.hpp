@@ -15,6 +15,6 @@ inline constexpr int kTareSamples = 100;
 /// and returns payload with its force and torque offsets replaced by the tared ones.
 sensing::PayloadParameters tare_payload_offsets(RobotInterface& robot, const model::RobotModel& model,
                                                 const control::ApproachControllerConfig& approach,
-                                                sensing::PayloadParameters payload);
+                                                const std::string& sensor_frame, sensing::PayloadParameters payload);
 
 }  // namespace hfpc::app

@@ -10,6 +10,7 @@
 #include "control/output_limits.hpp"
 #include "control/status.hpp"
 #include "control/trajectory.hpp"
+#include "model/hand_frames.hpp"
 #include "model/kinematics.hpp"
 #include "model/robot_io.hpp"
 #include "model/table_frame.hpp"
@@ -17,7 +18,7 @@
 namespace hfpc::control {
 
 struct ApproachControllerConfig {
-  std::string palm_frame = "palm";
+  std::string palm_frame = model::kDefaultContactFrame;
   Vector3 p_ws_b_m = Vector3(-0.7, 0.0, 0.075);
   double k_p = 700.0;  ///< 1/s^2 (the authors' public ROS package (2017))
   double k_d = 30.0;   ///< 1/s

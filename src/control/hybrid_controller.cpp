@@ -39,7 +39,8 @@ void HybridController::configure(const model::RobotModel& model, const HybridCon
   config.validate();
   auto m = std::make_unique<Model>(model);
   m->frames = {model.frame_id(config.sensor_frame), model.frame_id(config.palm_frame),
-               model.frame_id(config.link4_frame), model.frame_id(config.link5_frame)};
+               model.frame_id(config.link4_frame.empty() ? model.body_names()[3] : config.link4_frame),
+               model.frame_id(config.link5_frame.empty() ? model.body_names()[4] : config.link5_frame)};
   m->table = model::TableFrame::from_offset(config.p_ws_b_m);
   m_ = std::move(m);
   config_ = config;

@@ -20,6 +20,7 @@
 #include "control/output_limits.hpp"
 #include "control/status.hpp"
 #include "control/trajectory.hpp"
+#include "model/hand_frames.hpp"
 #include "model/robot_io.hpp"
 
 namespace hfpc::control {
@@ -39,10 +40,12 @@ struct HybridGains {
 };
 
 struct HybridControllerConfig {
-  std::string sensor_frame = "ft_sensor";
-  std::string palm_frame = "palm";
-  std::string link4_frame = "link_4";
-  std::string link5_frame = "link_5";
+  std::string sensor_frame = model::kDefaultSensorFrame;
+  std::string palm_frame = model::kDefaultContactFrame;
+  /// The null-space task's frames (report section 3.2.1, an arm file's frames.elbow_height and
+  /// frames.elbow_attitude); empty: the bodies of joints 4 and 5.
+  std::string link4_frame;
+  std::string link5_frame;
   Vector3 p_ws_b_m = Vector3(-0.7, 0.0, 0.075);                          ///< table origin W in {b} (report §4.3.1)
   DofMask force_controlled = {false, false, true, false, false, false};  ///< default: z force-controlled
   /// -F feedback in the position laws of eq. 8 (report: x, y). Off by default: see docs/control.md.

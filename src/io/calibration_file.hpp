@@ -7,6 +7,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "model/hand_frames.hpp"
 #include "model/types.hpp"
 
 namespace hfpc::io {
@@ -18,7 +19,7 @@ class CalibrationFileError : public std::runtime_error {
 };
 
 struct CalibrationRecord {
-  std::string sensor_frame = "ft_sensor";
+  std::string sensor_frame = model::kDefaultSensorFrame;
   double mass_kg = 0.0;
   Vector3 com_m = Vector3::Zero();             ///< c, from S to the CoM, in {s}
   Vector3 force_offset_N = Vector3::Zero();    ///< f_off (the report's -m g0), {s}

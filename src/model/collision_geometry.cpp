@@ -6,27 +6,6 @@
 
 namespace hfpc::model {
 
-const std::array<LinkCapsule, kNumLinkCapsules>& lwr4plus_link_capsules() {
-  // Link frames as in models/lwr4plus.urdf (each at its joint); the public kuka-lwr URDF uses the same frames.
-  static const std::array<LinkCapsule, kNumLinkCapsules> capsules = {{
-      {"link_1", "link_1", Vector3(0.0, 0.0, 0.0), Vector3(0.0, 0.06, 0.2), 0.07, CapsuleRole::arm},
-      {"link_2", "link_2", Vector3(0.0, -0.06, 0.0), Vector3(0.0, 0.0, 0.2), 0.07, CapsuleRole::arm},
-      {"link_3", "link_3", Vector3(0.0, 0.0, 0.0), Vector3(0.0, -0.06, 0.2), 0.07, CapsuleRole::arm},
-      {"link_4", "link_4", Vector3(0.0, 0.06, 0.0), Vector3(0.0, 0.0, 0.2), 0.07, CapsuleRole::arm},
-      {"link_5", "link_5", Vector3(0.0, 0.0, 0.0), Vector3(0.0, 0.04, 0.19), 0.07, CapsuleRole::arm},
-      // Wrist: from the a5 axis towards the flange (link_7 starts 0.078 m past a5, at the flange).
-      {"wrist", "link_6", Vector3(0.0, 0.0, 0.0), Vector3(0.0, 0.0, 0.038), 0.04, CapsuleRole::arm},
-      // Link 7: the public URDF's cylinder r 0.04 over z -0.025..0.025 about the flange, as a capsule.
-      {"flange", "link_7", Vector3(0.0, 0.0, -0.015), Vector3(0.0, 0.0, 0.015), 0.04, CapsuleRole::arm},
-      // ATI Mini45 (r 0.0225) and its support, from the flange to S (0.041 m).
-      {"ft_sensor", "ft_sensor", Vector3(0.0, 0.0, -0.0185), Vector3(0.0, 0.0, -0.0225), 0.0225, CapsuleRole::arm},
-      // The hand past S up to 0.01 m before E (0.129 m past S): behind the wedge palm, whose surface leans
-      // towards the tip (models/lwr4plus.urdf), the cap stays >= 13 mm behind the palm's plane.
-      {"hand", "ft_sensor", Vector3(0.0, 0.0, 0.035), Vector3(0.0, 0.0, 0.119), 0.035, CapsuleRole::hand},
-  }};
-  return capsules;
-}
-
 double point_box_distance_m(const Vector3& p_m, const AlignedBox& box) {
   const Vector3 outside = (box.min_m - p_m).cwiseMax(p_m - box.max_m).cwiseMax(0.0);
   return outside.norm();

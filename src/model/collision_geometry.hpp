@@ -1,20 +1,11 @@
 // SPDX-License-Identifier: Apache-2.0
 #pragma once
-// Collision capsules of the LWR4+ arm, its F/T sensor and the hand (issue 17): the one description both the
-// simulator (src/sim/mjcf_builder.cpp: MuJoCo geoms) and the supervisor (src/task/supervisor.cpp: its own
-// clearance from the controller's model) use, and the distances the supervisor needs. Allocation-free.
-//
-// Sources (NOTICE): links 1-5 and link 7 are the collision elements of the public kuka-lwr URDF
-// (CentroEPiaggio/kuka-lwr, lwr_description/model/kuka_lwr.urdf.xacro, commit f9b638a3): on links 1-5 two spheres
-// of r = 0.07 m at the joint ends joined by a tilted cylinder of the same radius, i.e. a capsule; on link 7 a
-// cylinder r = 0.04 m, 0.05 m long, about the flange. Its wrist (link 6) is one sphere r = 0.08 m about the a5
-// axis; here a capsule of the flange radius along the wrist. The F/T sensor is the ATI Mini45 (datasheet: 45 mm
-// diameter) on its support, 0.041 m from flange to S (models/lwr4plus.urdf). The hand is the report's cylinder
-// (section 4.3.1: r = 0.0475 m about the hand axis) narrowed to 0.035 m and ending 0.01 m before E, so that it
-// stays >= 13 mm behind the palm's plane (E's plane, tilted 0.25 rad towards the tip: models/lwr4plus.urdf), more
-// than a 300 N/m pad compresses at 3 N: the fingers are not modelled (issue 17), and the pad alone touches what
-// the palm presses on.
+// Collision capsules of an arm, its F/T sensor and the hand (issue 17): the one description both the simulator
+// (src/sim/mjcf_builder.cpp: MuJoCo geoms) and the supervisor (src/task/supervisor.cpp: its own clearance from the
+// controller's model) use, and the distances the supervisor needs. Allocation-free. Each arm file (arms/*.yaml)
+// gives its capsules and their sources.
 #include <array>
+#include <string>
 
 #include "model/types.hpp"
 
@@ -24,8 +15,8 @@ namespace hfpc::model {
 enum class CapsuleRole {
   /// Links 1-5, the wrist, the flange and the F/T sensor: the simulator measures their clearance to the table,
   /// the objects and the button housing (issue 17: >= 3 cm in the scenarios, no contact), and the supervisor
-  /// keeps them supervisor.link_clearance_min_m clear of the believed table. The wedge palm
-  /// (models/lwr4plus.urdf) lifts the wrist side off the pressed surface.
+  /// keeps them supervisor.link_clearance_min_m clear of the believed table. The wedge palm (the hand part of
+  /// each URDF) lifts the wrist side off the pressed surface.
   arm,
   /// The hand body: it carries the pad and is the tool, like the pad and the fingers (both excluded by the
   /// issue); >= 13 mm behind the palm's plane by construction, so it collides but is not measured.
@@ -34,20 +25,22 @@ enum class CapsuleRole {
 
 /// A capsule fixed to a URDF link: the segment a-b in that link's frame, swept by a sphere of radius_m.
 struct LinkCapsule {
-  const char* name;  ///< geom name, also the name the supervisor and the summary report
-  const char* link;  ///< the URDF link whose frame a and b are given in
-  Vector3 a_link_m;
-  Vector3 b_link_m;
-  double radius_m;
-  CapsuleRole role;
+  std::string name;  ///< geom name, also the name the supervisor and the summary report
+  std::string link;  ///< the URDF link whose frame a and b are given in
+  Vector3 a_link_m = Vector3::Zero();
+  Vector3 b_link_m = Vector3::Zero();
+  double radius_m = 0.0;
+  CapsuleRole role = CapsuleRole::arm;
   /// Measured by the simulator's ground truth and checked by the supervisor (every capsule but the hand).
-  bool measured() const { return role == CapsuleRole::arm; }
+  bool measured() const { return role == CapsuleRole::arm && !link.empty(); }
+  bool present() const { return !link.empty(); }
 };
 
 inline constexpr int kNumLinkCapsules = 9;
 
-/// The capsules in chain order: link_1 .. link_5, link_6 (wrist), link_7 (flange), ft_sensor, hand.
-const std::array<LinkCapsule, kNumLinkCapsules>& lwr4plus_link_capsules();
+/// An arm's capsules in chain order (links 1-5, the wrist, the flange, the F/T sensor, the hand: arms/*.yaml). A
+/// capsule with an empty link is absent (the default: a world or supervisor without an arm file has none).
+using LinkCapsules = std::array<LinkCapsule, kNumLinkCapsules>;
 
 /// An axis-aligned box given by its lower and upper corners.
 struct AlignedBox {

@@ -168,7 +168,8 @@ RobotModel RobotModel::from_urdf_string(const std::string& urdf_xml, const std::
   auto fail = [&](const std::string& what) { return ModelError(source_name + ": " + what); };
   const urdf::ModelInterfaceSharedPtr urdf_model = urdf::parseURDF(urdf_xml);
   if (!urdf_model) throw fail("not a valid URDF (malformed XML or missing robot, link or joint elements)");
-  const urdf::LinkConstSharedPtr base = urdf_model->getLink(options.base_link);
+  const urdf::LinkConstSharedPtr base =
+      options.base_link.empty() ? urdf_model->getRoot() : urdf_model->getLink(options.base_link);
   if (!base) throw fail("no link named '" + options.base_link + "' (the requested base)");
   const urdf::LinkConstSharedPtr tip = urdf_model->getLink(options.tip_link);
   if (!tip) throw fail("no link named '" + options.tip_link + "' (the requested tip)");
@@ -180,7 +181,7 @@ RobotModel RobotModel::from_urdf_string(const std::string& urdf_xml, const std::
     if (link == base) break;
   }
   if (path.front() != base)
-    throw fail("not a serial chain from '" + options.base_link + "' to '" + options.tip_link +
+    throw fail("not a serial chain from '" + base->name + "' to '" + options.tip_link +
                "': the tip is not below the base");
 
   RobotModel model;
@@ -196,8 +197,8 @@ RobotModel RobotModel::from_urdf_string(const std::string& urdf_xml, const std::
     const Pose origin = to_pose(joint.parent_to_joint_origin_transform);
     if (is_moving(joint)) {
       if (num_moving == kNumJoints)
-        throw fail("not a 7-joint chain: more than 7 moving joints from '" + options.base_link + "' to '" +
-                   options.tip_link + "'");
+        throw fail("not a 7-joint chain: more than 7 moving joints from '" + base->name + "' to '" + options.tip_link +
+                   "'");
       const std::size_t k = static_cast<std::size_t>(num_moving);
       model.joint_names_[k] = joint.name;
       model.body_names_[k] = path[i]->name;
@@ -225,8 +226,8 @@ RobotModel RobotModel::from_urdf_string(const std::string& urdf_xml, const std::
     }
   }
   if (num_moving != kNumJoints)
-    throw fail("not a 7-joint chain: " + std::to_string(num_moving) + " moving joints from '" + options.base_link +
-               "' to '" + options.tip_link + "'");
+    throw fail("not a 7-joint chain: " + std::to_string(num_moving) + " moving joints from '" + base->name + "' to '" +
+               options.tip_link + "'");
 
   const std::vector<LinkEntry> entries = link_entries(path, path_body, path_T_body_link, source_name);
   for (const LinkEntry& e : entries) {

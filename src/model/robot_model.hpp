@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: Apache-2.0
 #pragma once
-// The immutable robot model (Pinocchio's Model): kinematic tree of the LWR4+ parsed from URDF, with every
+// The immutable robot model (Pinocchio's Model): kinematic tree of a 7-joint arm parsed from URDF, with every
 // link that hangs on a joint through fixed joints merged into that joint's body and kept as a named frame.
 #include <array>
 #include <filesystem>
@@ -9,6 +9,7 @@
 #include <string_view>
 #include <vector>
 
+#include "model/hand_frames.hpp"
 #include "model/types.hpp"
 
 namespace hfpc::model {
@@ -49,9 +50,10 @@ struct Frame {
 };
 
 struct ModelOptions {
-  std::string base_link = "base_link";
+  /// The root of the chain; empty: the URDF's root link.
+  std::string base_link;
   /// The last link of the chain; links past it are ignored.
-  std::string tip_link = "palm";
+  std::string tip_link = kDefaultContactFrame;
   Vector3 gravity_b = Vector3(0.0, 0.0, -9.81);
 };
 

@@ -43,41 +43,53 @@ CalibrationPoseSet calibration_pose_set_from_string(const std::string& name) {
 
 const char* to_string(CalibrationPoseSet set) { return enum_name(kPoseSetNames, set, "report60"); }
 
-JointVector calibration_home_configuration() {
-  JointVector q;
-  q << 0.0, 0.0, 0.0, 0.9, 0.0, -0.9, 0.0;
-  return q;
+model::CalibrationPoseGrid default_calibration_pose_grid() {
+  model::CalibrationPoseGrid grid;
+  grid.home_q_rad << 0.0, 0.0, 0.0, 0.9, 0.0, -0.9, 0.0;
+  grid.centre_rad.setZero();
+  grid.step_rad << 0.0, 0.0, 0.0, 0.3, 0.6, 0.3, 0.6;
+  grid.steps = {0, 0, 0, 4, 4, 6, 4};
+  return grid;
 }
 
-std::vector<JointVector> calibration_pose_candidates(const model::RobotModel& model) {
+JointVector calibration_home_configuration() { return default_calibration_pose_grid().home_q_rad; }
+
+std::vector<JointVector> calibration_pose_candidates(const model::RobotModel& model,
+                                                     const model::CalibrationPoseGrid& grid,
+                                                     const CalibrationCandidateFrames& frames) {
   constexpr double kLimitMargin_rad = 0.25, kMinHeight_b_m = 0.35, kUpperArmClearance_m = 0.15;
   constexpr double kHandLength_m = 0.31;
   const model::JointLimits& limits = model.limits();
   model::RobotData data(model);
-  const model::FrameId sensor = model.frame_id("ft_sensor");
-  const model::FrameId palm = model.frame_id("palm");
-  const model::FrameId elbow = model.frame_id("link_4");
+  const model::FrameId sensor = model.frame_id(frames.sensor);
+  const model::FrameId palm = model.frame_id(frames.contact);
+  const model::FrameId elbow = model.frame_id(frames.elbow.empty() ? model.body_names()[3] : frames.elbow);
   std::vector<JointVector> candidates;
-  JointVector q = JointVector::Zero();
-  for (int i3 = -4; i3 <= 4; ++i3)
-    for (int i4 = -4; i4 <= 4; ++i4)
-      for (int i5 = -6; i5 <= 6; ++i5)
-        for (int i6 = -4; i6 <= 4; ++i6) {
-          q << 0.0, 0.0, 0.0, 0.3 * i3, 0.6 * i4, 0.3 * i5, 0.6 * i6;
-          if ((q.array() < limits.position_min_rad.array() + kLimitMargin_rad).any() ||
-              (q.array() > limits.position_max_rad.array() - kLimitMargin_rad).any())
-            continue;
-          model::forward_kinematics(model, data, q);
-          const Pose T_b_s = model::frame_pose(model, data, sensor);
-          const Vector3 elbow_b = model::frame_pose(model, data, elbow).translation();
-          const Vector3 hand_points_b[] = {T_b_s.translation(), model::frame_pose(model, data, palm).translation(),
-                                           T_b_s * Vector3(0.0, 0.0, kHandLength_m)};
-          bool safe = true;
-          for (const Vector3& p : hand_points_b)
-            safe = safe && p.z() > kMinHeight_b_m &&
-                   distance_to_segment(p, Vector3::Zero(), elbow_b) > kUpperArmClearance_m;
-          if (safe) candidates.push_back(q);
-        }
+  // Every grid point, the last joint counting fastest: k_i = -steps_i .. steps_i.
+  std::array<int, kNumJoints> k;
+  for (int i = 0; i < kNumJoints; ++i) k[static_cast<std::size_t>(i)] = -grid.steps[static_cast<std::size_t>(i)];
+  JointVector q;
+  for (bool more = true; more;) {
+    for (int i = 0; i < kNumJoints; ++i) q[i] = grid.centre_rad[i] + grid.step_rad[i] * k[static_cast<std::size_t>(i)];
+    more = false;
+    for (int i = kNumJoints - 1; i >= 0 && !more; --i) {
+      const auto u = static_cast<std::size_t>(i);
+      more = ++k[u] <= grid.steps[u];
+      if (!more) k[u] = -grid.steps[u];
+    }
+    if ((q.array() < limits.position_min_rad.array() + kLimitMargin_rad).any() ||
+        (q.array() > limits.position_max_rad.array() - kLimitMargin_rad).any())
+      continue;
+    model::forward_kinematics(model, data, q);
+    const Pose T_b_s = model::frame_pose(model, data, sensor);
+    const Vector3 elbow_b = model::frame_pose(model, data, elbow).translation();
+    const Vector3 hand_points_b[] = {T_b_s.translation(), model::frame_pose(model, data, palm).translation(),
+                                     T_b_s * Vector3(0.0, 0.0, kHandLength_m)};
+    bool safe = true;
+    for (const Vector3& p : hand_points_b)
+      safe = safe && p.z() > kMinHeight_b_m && distance_to_segment(p, Vector3::Zero(), elbow_b) > kUpperArmClearance_m;
+    if (safe) candidates.push_back(q);
+  }
   return candidates;
 }
 

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "model/arm_description.hpp"
 #include "model/kinematics.hpp"
 #include "sensing/identification.hpp"
 
@@ -24,9 +25,19 @@ enum class CalibrationPoseSet {
 CalibrationPoseSet calibration_pose_set_from_string(const std::string& name);
 const char* to_string(CalibrationPoseSet set);
 
-/// Where a calibration run starts and ends: upper arm vertical, elbow and wrist bent, the hand hanging free
-/// well above the table (z_b > 0.6 m), next to the calibration poses. It is the first of the optimal poses.
+/// The report's arm's (the LWR4+'s, arms/lwr4plus.yaml) calibration grid, the default of the library's
+/// configuration: home upper arm vertical, elbow and wrist bent, the hand hanging free well above the table
+/// (z_b > 0.6 m), next to the calibration poses; the grid below.
+model::CalibrationPoseGrid default_calibration_pose_grid();
+/// Where a calibration run starts and ends, the first of the optimal poses: default_calibration_pose_grid().home_q_rad.
 JointVector calibration_home_configuration();
+
+/// The frames calibration_pose_candidates() keeps clear; an empty elbow frame is the body of joint 4.
+struct CalibrationCandidateFrames {
+  std::string sensor = model::kDefaultSensorFrame;
+  std::string contact = model::kDefaultContactFrame;
+  std::string elbow;
+};
 
 /// Built-in pose set: 60 joint configurations from a low-discrepancy (Roberts R_4) sequence over the elbow and
 /// the three wrist joints (a3, a4, a5, a6 in [-1, 1], [-2.6, 2.6], [-1.6, 1.6], [-2.6, 2.6] rad; a1 = a2 = e1 = 0:
@@ -39,7 +50,10 @@ std::vector<JointVector> default_calibration_poses();
 /// where every joint is >= 0.25 rad inside its limits, the hand (S, E and the point 0.31 m along z_s) is above
 /// z_b = 0.35 m (the table top is at 0.075 m) and 0.15 m clear of the upper arm. With the upper arm vertical, a1 and e1
 /// do not change gravity in {s}, so they stay 0.
-std::vector<JointVector> calibration_pose_candidates(const model::RobotModel& model);
+/// The grid is the arm file's (calibration.centre_rad, step_rad, steps); the default is the one above.
+std::vector<JointVector> calibration_pose_candidates(
+    const model::RobotModel& model, const model::CalibrationPoseGrid& grid = default_calibration_pose_grid(),
+    const CalibrationCandidateFrames& frames = {});
 
 /// Information matrix H(g_s)^T H(g_s) of one still pose; H_n^T H_n is the sum over the poses (report 4.3).
 using PayloadInformation = Eigen::Matrix<double, kNumPayloadParameters, kNumPayloadParameters>;
@@ -50,7 +64,8 @@ double information_log_det(const PayloadInformation& information);
 /// log det(H_n^T H_n + ridge I) of the stacked regressor of the poses' gravity directions in {s} (report 4.3).
 /// The ridge keeps rank-deficient sets comparable: 1e-6 against entries of order |g|^2 n.
 double calibration_information_log_det(const model::RobotModel& model, const std::vector<JointVector>& poses_rad,
-                                       const std::string& sensor_frame = "ft_sensor", double ridge = 1e-6);
+                                       const std::string& sensor_frame = model::kDefaultSensorFrame,
+                                       double ridge = 1e-6);
 
 /// D-optimal design: starts from `first_rad` and adds, `count - 1` times, the candidate (not yet chosen) that
 /// maximises log det(H_n^T H_n + 1e-6 I) of all poses so far (greedy), then exchanges chosen poses (never the
@@ -58,7 +73,7 @@ double calibration_information_log_det(const model::RobotModel& model, const std
 /// `first_rad` first. Throws std::invalid_argument when count < 1 or there are fewer candidates than needed.
 std::vector<JointVector> d_optimal_calibration_poses(const model::RobotModel& model, const JointVector& first_rad,
                                                      int count, const std::vector<JointVector>& candidates_rad,
-                                                     const std::string& sensor_frame = "ft_sensor");
+                                                     const std::string& sensor_frame = model::kDefaultSensorFrame);
 
 /// The pose set of a calibration run: `count` optimal poses from the home configuration over
 /// calibration_pose_candidates(), or the first `count` of default_calibration_poses().
@@ -73,7 +88,8 @@ Vector3 gravity_in_frame(const model::RobotModel& model, model::RobotData& data,
 
 class CalibrationAccumulator {
  public:
-  explicit CalibrationAccumulator(const model::RobotModel& model, const std::string& sensor_frame = "ft_sensor");
+  explicit CalibrationAccumulator(const model::RobotModel& model,
+                                  const std::string& sensor_frame = model::kDefaultSensorFrame);
 
   /// Start a still pose at joint configuration q (gravity in {s} from forward kinematics).
   void begin_pose(const JointVector& q_rad);

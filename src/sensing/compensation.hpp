@@ -9,6 +9,7 @@
 // with g_s = R_b_s^T g_b and a_cm the acceleration of the identified CoM point, a_cm = J_c qdd + Jdot_c qd.
 #include <string>
 
+#include "model/hand_frames.hpp"
 #include "model/kinematics.hpp"
 #include "model/table_frame.hpp"
 #include "sensing/payload.hpp"
@@ -16,8 +17,8 @@
 namespace hfpc::sensing {
 
 struct CompensationOptions {
-  std::string sensor_frame = "ft_sensor";  ///< S
-  std::string contact_frame = "palm";      ///< E, the contact point for wrench_at_contact_s()
+  std::string sensor_frame = model::kDefaultSensorFrame;    ///< S
+  std::string contact_frame = model::kDefaultContactFrame;  ///< E, the contact point for wrench_at_contact_s()
   /// Add the rotational terms of eq. 20 (needs params.inertia_com_kgm2); the report neglects them (eqs. 21, 22).
   bool rotational_terms = false;
 };

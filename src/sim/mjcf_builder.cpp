@@ -26,9 +26,6 @@ using mjcf_detail::pad_inertia_in_pad;
 using mjcf_detail::visual_capsule;
 using mjcf_detail::Xml;
 
-constexpr const char* kSensorLink = "ft_sensor";
-constexpr const char* kPalmLink = "palm";
-
 struct Hinge {
   std::string name;
   Vector3 axis = Vector3::UnitZ();
@@ -75,8 +72,15 @@ model::BodyInertia link_inertia(const urdf::Link& link) {
   return out;
 }
 
+/// The MuJoCo name of a body or site: the URDF link's, but the sensor body and the palm site get hfpc's names.
+std::string mjcf_name(const std::string& link, const WorldConfig& config) {
+  if (link == config.sensor_frame) return mjcf_names::hand_body;
+  if (link == config.contact_frame) return mjcf_names::palm_site;
+  return link;
+}
+
 void visit(const urdf::ModelInterface& urdf_model, const urdf::Link& link, BodySpec& body, const Pose& T_body_link,
-           const std::string& source) {
+           const std::string& source, const std::string& sensor_link) {
   body.inertia = model::combine(body.inertia, model::transform(link_inertia(link), T_body_link));
   if (link.name != body.name) body.sites.push_back({link.name, T_body_link});
   for (const auto& joint : link.child_joints) {
@@ -86,7 +90,7 @@ void visit(const urdf::ModelInterface& urdf_model, const urdf::Link& link, BodyS
     const bool hinge = joint->type == urdf::Joint::REVOLUTE || joint->type == urdf::Joint::CONTINUOUS;
     if (joint->type != urdf::Joint::FIXED && !hinge)
       throw std::runtime_error(source + ": joint '" + joint->name + "' has a type the simulator does not support");
-    if (hinge || child->name == kSensorLink) {
+    if (hinge || child->name == sensor_link) {
       auto child_body = std::make_unique<BodySpec>();
       child_body->name = child->name;
       child_body->T_parent_body = T_body_child;
@@ -99,10 +103,10 @@ void visit(const urdf::ModelInterface& urdf_model, const urdf::Link& link, BodyS
         child_body->hinge.upper_rad = joint->limits->upper;
       }
       body.child_origins.push_back(T_body_child.translation());
-      visit(urdf_model, *child, *child_body, Pose::Identity(), source);
+      visit(urdf_model, *child, *child_body, Pose::Identity(), source, sensor_link);
       body.children.push_back(std::move(child_body));
     } else {
-      visit(urdf_model, *child, body, T_body_child, source);
+      visit(urdf_model, *child, body, T_body_child, source, sensor_link);
     }
   }
 }
@@ -139,8 +143,8 @@ void set_joint_friction(BodySpec& body, const PlantConfig& plant, int& next_join
 /// narrow phase (SimulatedRobot, kLinkClearanceRange_m), not in every physics step.
 void collision_capsules(Xml& xml, const std::string& link, const Pose& T_body_link, const WorldConfig& config) {
   if (!config.link_geometry) return;
-  for (const model::LinkCapsule& c : model::lwr4plus_link_capsules()) {
-    if (link != c.link) continue;
+  for (const model::LinkCapsule& c : config.link_capsules) {
+    if (!c.present() || link != c.link) continue;
     xml.out() << "<geom name=\"" << c.name << "\" type=\"capsule\" contype=\"" << (config.self_collision ? 6 : 2)
               << "\" conaffinity=\"" << (config.self_collision ? 4 : 0) << "\" group=\"2\" size=\"" << c.radius_m
               << "\" fromto=\"";
@@ -153,7 +157,7 @@ void collision_capsules(Xml& xml, const std::string& link, const Pose& T_body_li
 
 void emit_body(Xml& xml, const BodySpec& body, const WorldConfig& config, bool is_root, const SoftHandModel* hand) {
   auto& o = xml.out();
-  o << "<body name=\"" << body.name << '"';
+  o << "<body name=\"" << mjcf_name(body.name, config) << '"';
   xml.pose_attrs(body.T_parent_body);
   o << ">\n";
   if (body.has_hinge) {
@@ -167,9 +171,9 @@ void emit_body(Xml& xml, const BodySpec& body, const WorldConfig& config, bool i
       << "\" solreffriction=\"" << 2.0 * config.physics_timestep_s << " 1\" solimpfriction=\"0.999 0.9999 0.001\"/>\n";
   }
   if (body.inertia.mass_kg > 0.0) xml.inertial(body.inertia);
-  const bool is_hand = body.name == mjcf_names::hand_body;
+  const bool is_hand = body.name == config.sensor_frame;
   for (const SiteSpec& s : body.sites) {
-    o << "<site name=\"" << s.name << '"';
+    o << "<site name=\"" << mjcf_name(s.name, config) << '"';
     xml.pose_attrs(s.T_body_site);
     o << " size=\"0.005\" group=\"3\"/>\n";
   }
@@ -177,17 +181,19 @@ void emit_body(Xml& xml, const BodySpec& body, const WorldConfig& config, bool i
     o << "<site name=\"" << mjcf_names::ft_site << "\" pos=\"0 0 0\" size=\"0.006\" group=\"3\"/>\n";
     visual_capsule(xml, Vector3(0, 0, 0.035), Vector3(0, 0, 0.2), 0.04, "0.2 0.2 0.2 1");
   } else if (!is_root) {
-    for (const Vector3& p : body.child_origins) visual_capsule(xml, Vector3::Zero(), p, 0.055, "0.95 0.55 0.1 1");
+    for (const Vector3& p : body.child_origins)
+      visual_capsule(xml, Vector3::Zero(), p, config.visual.link_radius_m, "0.95 0.55 0.1 1");
     if (body.child_origins.empty()) visual_capsule(xml, Vector3::Zero(), Vector3(0, 0, 0.04), 0.035, "0.6 0.6 0.6 1");
   } else {
-    o << "<geom type=\"cylinder\" contype=\"0\" conaffinity=\"0\" group=\"1\" size=\"0.08 0.055\" pos=\"0 0 0.055\""
-         " rgba=\"0.6 0.6 0.6 1\"/>\n";
+    const double h = config.visual.base_half_height_m;
+    o << "<geom type=\"cylinder\" contype=\"0\" conaffinity=\"0\" group=\"1\" size=\"" << config.visual.base_radius_m
+      << ' ' << h << "\" pos=\"0 0 " << h << "\" rgba=\"0.6 0.6 0.6 1\"/>\n";
   }
   collision_capsules(xml, body.name, Pose::Identity(), config);
   for (const SiteSpec& s : body.sites) collision_capsules(xml, s.name, s.T_body_site, config);
   if (is_hand) {
     for (const SiteSpec& s : body.sites)
-      if (s.name == kPalmLink) {
+      if (s.name == config.contact_frame) {
         emit_pad(xml, config, s.T_body_site);
         if (hand) emit_fingers(xml, *hand, s.T_body_site);
       }
@@ -222,14 +228,16 @@ std::string build_world_mjcf(const WorldConfig& config) {
 
   BodySpec root;
   root.name = root_link->name;
-  visit(*urdf_model, *root_link, root, Pose::Identity(), source);
+  visit(*urdf_model, *root_link, root, Pose::Identity(), source, config.sensor_frame);
 
-  BodySpec* hand = find_body(root, mjcf_names::hand_body);
-  if (!hand) throw std::runtime_error(source + ": has no link '" + std::string(kSensorLink) + "'");
+  BodySpec* hand = find_body(root, config.sensor_frame);
+  if (!hand) throw std::runtime_error(source + ": has no link '" + config.sensor_frame + "' (the sensor frame)");
   const SiteSpec* palm = nullptr;
   for (const SiteSpec& s : hand->sites)
-    if (s.name == kPalmLink) palm = &s;
-  if (!palm) throw std::runtime_error(source + ": has no link '" + std::string(kPalmLink) + "' past the sensor");
+    if (s.name == config.contact_frame) palm = &s;
+  if (!palm)
+    throw std::runtime_error(source + ": has no link '" + config.contact_frame +
+                             "' (the contact frame) past the sensor");
 
   scale_hinged(root, config.mismatch.link_mass_scale);
   int joint = 0;
@@ -270,11 +278,11 @@ std::string build_world_mjcf(const WorldConfig& config) {
   o << "<contact>\n";
   if (config.object == ObjectKind::button)
     o << "<exclude body1=\"button_base\" body2=\"" << mjcf_names::object_body << "\"/>\n";
-  // Self-collision: MuJoCo skips parent-child pairs; the wrist is compact, so link 5's a5 housing overlaps the
-  // flange of link 7, and the wrist the sensor and hand, at every wrist angle: those pairs are not contacts.
+  // Self-collision: MuJoCo skips parent-child pairs; a compact wrist overlaps itself at every wrist angle (the
+  // arm file's self_collision_exclude): those pairs are not contacts.
   if (config.self_collision)
-    o << "<exclude body1=\"link_5\" body2=\"link_7\"/>\n<exclude body1=\"link_6\" body2=\"" << mjcf_names::hand_body
-      << "\"/>\n";
+    for (const auto& [a, b] : config.self_collision_exclude)
+      o << "<exclude body1=\"" << mjcf_name(a, config) << "\" body2=\"" << mjcf_name(b, config) << "\"/>\n";
   o << "</contact>\n";
   o << "<sensor>\n<force name=\"" << mjcf_names::force_sensor << "\" site=\"" << mjcf_names::ft_site
     << "\"/>\n<torque name=\"" << mjcf_names::torque_sensor << "\" site=\"" << mjcf_names::ft_site

@@ -14,9 +14,9 @@ namespace hfpc::sim {
 
 /// Names used in the generated MJCF (bodies, joints, sites, sensors, camera).
 namespace mjcf_names {
-inline constexpr const char* hand_body = "ft_sensor";  ///< the body that starts at S: the hand side of the sensor
+inline constexpr const char* hand_body = "hand_side";  ///< the body that starts at S: the hand side of the sensor
 inline constexpr const char* ft_site = "ft_site";
-inline constexpr const char* palm_site = "palm";
+inline constexpr const char* palm_site = "palm_centre";  ///< E
 inline constexpr const char* pad_body = "palm_pad";
 inline constexpr const char* pad_joint = "palm_pad_slide";
 inline constexpr const char* pad_geom = "palm_pad";

@@ -22,8 +22,9 @@ JointVector palm_down_seed() {
 }
 
 std::optional<JointVector> palm_down_configuration(const model::RobotModel& model, const model::TableFrame& table,
-                                                   const Vector3& p_ee_ws, double yaw_rad, const JointVector& q_seed) {
-  const model::FrameId palm = model.frame_id("palm");
+                                                   const Vector3& p_ee_ws, double yaw_rad, const JointVector& q_seed,
+                                                   const std::string& contact_frame) {
+  const model::FrameId palm = model.frame_id(contact_frame);
   model::RobotData data(model);
   const Vector3 p_target_b = table.point_in_b(p_ee_ws);
   const Matrix3 R_target_b = table.T_b_ws().linear() * palm_down_rotation_ws(yaw_rad);

@@ -131,8 +131,7 @@ SimulatedRobot::SimulatedRobot(const WorldConfig& config)
     hand_actuator_reduction_ = hand.motor.actuator_reduction;
   }
   init_link_clearance_geoms();
-  JointVector q0 = JointVector::Zero();
-  reset(q0);
+  reset(config_.home_q_rad);
 }
 
 SimulatedRobot::~SimulatedRobot() {

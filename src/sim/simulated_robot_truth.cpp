@@ -22,10 +22,10 @@ void SimulatedRobot::init_link_clearance_geoms() {
   geom_link_capsule_.assign(static_cast<std::size_t>(m_->ngeom), -1);
   geom_is_obstacle_.assign(static_cast<std::size_t>(m_->ngeom), 0);
   if (!config_.link_geometry) return;
-  const auto& capsules = model::lwr4plus_link_capsules();
+  const model::LinkCapsules& capsules = config_.link_capsules;
   for (int k = 0; k < model::kNumLinkCapsules; ++k) {
     const model::LinkCapsule& c = capsules[static_cast<std::size_t>(k)];
-    if (c.measured()) geom_link_capsule_[static_cast<std::size_t>(require_id(m_, mjOBJ_GEOM, c.name))] = k;
+    if (c.measured()) geom_link_capsule_[static_cast<std::size_t>(require_id(m_, mjOBJ_GEOM, c.name.c_str()))] = k;
   }
   geom_is_obstacle_[static_cast<std::size_t>(require_id(m_, mjOBJ_GEOM, mjcf_names::table_geom))] = 1;
   const int housing = mj_name2id(m_, mjOBJ_BODY, "button_base");

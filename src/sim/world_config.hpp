@@ -4,7 +4,10 @@
 // Plain data: a scenario fills it, validate() checks it, SimulatedRobot builds the world from it.
 #include <cstdint>
 #include <string>
+#include <utility>
+#include <vector>
 
+#include "model/arm_description.hpp"
 #include "model/types.hpp"
 #include "sim/fault_injection.hpp"
 
@@ -191,6 +194,15 @@ struct WorldConfig {
   /// The arm's collision capsules (issue 17). false: the arm is visual only, as before issue 17, and the link
   /// clearance reads kLinkClearanceRange_m; bench/sim times both side by side.
   bool link_geometry = true;
+  /// The arm (an arm file's fields, model::ArmDescription): the frames of the sensor centre S (the hand body
+  /// starts there) and of the palm centre E, the pose at construction, the collision capsules (none by default),
+  /// the body pairs that are no self-collision contacts, and the drawing.
+  std::string sensor_frame = model::kDefaultSensorFrame;
+  std::string contact_frame = model::kDefaultContactFrame;
+  JointVector home_q_rad = JointVector::Zero();
+  model::LinkCapsules link_capsules{};
+  std::vector<std::pair<std::string, std::string>> self_collision_exclude;
+  model::ArmVisual visual;
   /// Number of physics steps per control cycle (valid after validate()).
   int substeps() const;
   /// The world as simulated: with plant.profile ideal every plant effect off, the F/T stream delivered at every

@@ -126,8 +126,9 @@ std::vector<JointVector> order_calibration_tour(const model::RobotModel& model, 
 std::vector<JointVector> plan_calibration_poses(const model::RobotModel& model, const CalibrationTaskConfig& config,
                                                 sensing::CalibrationPoseSet set, int count, double time_weight_per_s) {
   if (set == sensing::CalibrationPoseSet::report60) return sensing::calibration_poses(model, set, count);
-  const JointVector home = sensing::calibration_home_configuration();
-  const std::vector<JointVector> candidates = sensing::calibration_pose_candidates(model);
+  const JointVector home = config.pose_grid.home_q_rad;
+  const std::vector<JointVector> candidates = sensing::calibration_pose_candidates(
+      model, config.pose_grid, {config.sensor_frame, config.contact_frame, config.elbow_frame});
   std::vector<JointVector> tour = order_calibration_tour(
       model, config, home, sensing::d_optimal_calibration_poses(model, home, count, candidates, config.sensor_frame));
   model::RobotData data(model);

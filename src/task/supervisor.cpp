@@ -4,6 +4,8 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <mutex>
+#include <set>
 #include <stdexcept>
 #include <string>
 
@@ -54,13 +56,13 @@ bool identical(const Wrench& a, const Wrench& b) {
   return true;
 }
 
-/// The link_clearance fault's reason, naming the link (static strings: SupervisorVerdict::reason is kept).
-const char* clearance_reason(int capsule) {
-  static constexpr const char* kReasons[model::kNumLinkCapsules] = {
-      "link_1 too close to the table", "link_2 too close to the table",    "link_3 too close to the table",
-      "link_4 too close to the table", "link_5 too close to the table",    "wrist too close to the table",
-      "flange too close to the table", "ft_sensor too close to the table", "hand too close to the table"};
-  return capsule >= 0 && capsule < model::kNumLinkCapsules ? kReasons[capsule] : "a link too close to the table";
+/// The link_clearance fault's reason naming the capsule, as a string that lives as long as the process
+/// (SupervisorVerdict::reason is kept): interned once per name at configuration time.
+const char* interned_clearance_reason(const std::string& capsule_name) {
+  static std::mutex mutex;
+  static std::set<std::string> reasons;
+  const std::lock_guard<std::mutex> lock(mutex);
+  return reasons.insert(capsule_name + " too close to the table").first->c_str();
 }
 
 }  // namespace
@@ -110,9 +112,11 @@ void Supervisor::configure(const model::RobotModel& model, const SupervisorConfi
   model_ = &model;
   config_ = config;
   data_ = std::make_unique<model::RobotData>(model);
-  const auto& capsules = model::lwr4plus_link_capsules();
-  for (int k = 0; k < model::kNumLinkCapsules; ++k)
-    capsule_frame_[static_cast<std::size_t>(k)] = model.frame_id(capsules[static_cast<std::size_t>(k)].link);
+  for (std::size_t k = 0; k < config.link_capsules.size(); ++k) {
+    const model::LinkCapsule& c = config.link_capsules[k];
+    capsule_frame_[k] = c.present() ? model.frame_id(c.link) : -1;
+    clearance_reason_[k] = c.present() ? interned_clearance_reason(c.name) : "a link too close to the table";
+  }
   reset();
 }
 
@@ -157,9 +161,8 @@ void Supervisor::update_link_clearance(const JointVector& q_rad, double table_he
     table_b.max_m.z() += table_height_error_m;
   }
   model::forward_kinematics(*model_, *data_, q_rad);
-  const auto& capsules = model::lwr4plus_link_capsules();
   for (int k = 0; k < model::kNumLinkCapsules; ++k) {
-    const model::LinkCapsule& c = capsules[static_cast<std::size_t>(k)];
+    const model::LinkCapsule& c = config_.link_capsules[static_cast<std::size_t>(k)];
     if (!c.measured()) continue;  // the hand: the tool, >= 13 mm behind the palm's plane by construction
     const Pose T_b_link = model::frame_pose(*model_, *data_, capsule_frame_[static_cast<std::size_t>(k)]);
     const double clearance_m =
@@ -285,7 +288,8 @@ SupervisorVerdict Supervisor::evaluate(double dt_s, const RobotMeasurement& raw,
   // Links 1-7, the wrist and the F/T sensor against the believed table (computed in check()).
   if (link_clearance_m_ < config_.link_clearance_min_m) {
     SupervisorVerdict v = fault(FaultCode::link_clearance, -1, link_clearance_m_, config_.link_clearance_min_m);
-    v.reason = clearance_reason(closest_link_);
+    v.reason = closest_link_ >= 0 ? clearance_reason_[static_cast<std::size_t>(closest_link_)]
+                                  : "a link too close to the table";
     return v;
   }
   return SupervisorVerdict{};

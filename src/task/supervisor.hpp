@@ -96,6 +96,8 @@ struct SupervisorConfig {
   /// not checked) must stay this far from the believed table, computed every cycle from the measured q and the
   /// model's capsules (capsule-to-box distances); 0: off.
   double link_clearance_min_m = 0.02;
+  /// The arm's capsules (an arm file's link_capsules); none by default, and then no link is checked.
+  model::LinkCapsules link_capsules{};
   /// The table as the controller believes it, a box in {b} (its top at the believed height p_ws.z); the caller
   /// sets it from the world's table layout. Default: sim::TableConfig's defaults.
   model::AlignedBox table_b_m{Vector3(-0.95, -0.6, 0.035), Vector3(-0.2, 0.6, 0.075)};
@@ -123,7 +125,7 @@ class Supervisor {
   std::uint64_t rejected_q_samples() const { return rejected_q_samples_; }
 
   /// The smallest clearance of the checked capsules to the believed table at the last check (m; +inf before any, or
-  /// when the check is off) and the index into model::lwr4plus_link_capsules() of that link (-1).
+  /// when the check is off) and the index into SupervisorConfig::link_capsules of that link (-1).
   double link_clearance_m() const { return link_clearance_m_; }
   int closest_link() const { return closest_link_; }
 
@@ -166,6 +168,7 @@ class Supervisor {
 
   std::unique_ptr<model::RobotData> data_;
   std::array<model::FrameId, model::kNumLinkCapsules> capsule_frame_{};
+  std::array<const char*, model::kNumLinkCapsules> clearance_reason_{};
   double link_clearance_m_ = 0.0;
   int closest_link_ = -1;
 

@@ -60,3 +60,4 @@ target_compile_definitions(test_fri_calibrate PRIVATE HFPC_BINARY="$<TARGET_FILE
 hfpc_add_test(test_fri_check SERIAL SOURCES test_fri_check.cpp LIBS hfpc_app_lib)
 add_dependencies(test_fri_check hfpc)
 target_compile_definitions(test_fri_check PRIVATE HFPC_BINARY="$<TARGET_FILE:hfpc>")
+hfpc_add_test(test_arm_file SOURCES test_arm_file.cpp LIBS hfpc_app_lib)

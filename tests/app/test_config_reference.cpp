@@ -122,8 +122,10 @@ TEST(ConfigReference, OneBoundAndOneMessagePerKey) {
   EXPECT_NE(detect.find("task.steps[1].contact.detect_N: 0.5 is out of range: must be < task.steps[1].contact.force_N"),
             std::string::npos)
       << detect;
-  const std::string period = load_error(kRuler, {"world.control_period_s=0.00175"});
-  EXPECT_NE(period.find("--set world.control_period_s: 0.00175 is out of range: must be a whole multiple"),
+  // The physics step against the arm file's control period (3 ms: 0.7 ms does not divide it).
+  const std::string period = load_error(kRuler, {"world.physics_timestep_s=0.0007"});
+  EXPECT_NE(period.find("--set world.physics_timestep_s: 0.0007 is out of range: must be a whole fraction of the "
+                        "arm's control_period_s = 0.003 s"),
             std::string::npos)
       << period;
 }

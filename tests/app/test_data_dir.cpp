@@ -17,8 +17,8 @@ namespace {
 namespace fs = std::filesystem;
 
 fs::path with_model(const fs::path& data) {
-  fs::create_directories(data / "models");
-  std::ofstream(data / "models" / "lwr4plus.urdf") << "<robot/>";
+  fs::create_directories(data / "arms");
+  std::ofstream(data / "arms" / "lwr4plus.yaml") << "name: lwr4plus\n";
   return data;
 }
 
@@ -51,7 +51,7 @@ TEST(DataDir, EnvironmentThenInstalledThenBuildTree) {
 
 TEST(DataDir, TheTestsFindTheSourceTree) {
   // ctest sets HFPC_DATA_DIR to the source tree for every test binary (tests/CMakeLists.txt).
-  EXPECT_EQ(fs::canonical(robot_urdf_path()), fs::canonical(fs::path(HFPC_SOURCE_DIR) / "models" / "lwr4plus.urdf"));
+  EXPECT_EQ(fs::canonical(default_arm_path()), fs::canonical(fs::path(HFPC_SOURCE_DIR) / "arms" / "lwr4plus.yaml"));
 }
 
 }  // namespace

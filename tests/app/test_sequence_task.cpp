@@ -223,7 +223,7 @@ TEST(SequenceSteps, HandStepsAndASecondContactAfterCartesianMoves) {
   task::ContactTask task;
   task.configure(model, s.task,
                  tare_payload_offsets(
-                     adapter, model, s.task.approach,
+                     adapter, model, s.task.approach, s.arm.frames.sensor,
                      sensing::PayloadParameters::from_inertia(model.inertia_past_frame(model.frame_id("ft_sensor")))));
   RobotMeasurement m = robot.measure();
   ASSERT_TRUE(task.start(m.time_s, m, robot.applied_command_Nm()).ok);

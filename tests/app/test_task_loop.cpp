@@ -43,7 +43,7 @@ void expect_heap_free_drag(bool ground_truth) {
   simulated.ft_bias();
   SimRobotAdapter robot(simulated);
   const sensing::PayloadParameters payload = tare_payload_offsets(
-      robot, model, scenario.task.approach,
+      robot, model, scenario.task.approach, scenario.arm.frames.sensor,
       sensing::PayloadParameters::from_inertia(model.inertia_past_frame(model.frame_id("ft_sensor"))));
   task::ContactTask task;
   task.configure(model, scenario.task, payload);
@@ -109,7 +109,8 @@ TEST(TaskLoop, TheTareLoopIsHeapFree) {
       sensing::PayloadParameters::from_inertia(model.inertia_past_frame(model.frame_id("ft_sensor")));
   const double t0 = robot.measure().time_s;
   const test::AllocationScope scope;  // the tare's setup and its RobotData allocate; its cycles must not
-  const sensing::PayloadParameters tared = tare_payload_offsets(robot, model, scenario.task.approach, urdf_payload);
+  const sensing::PayloadParameters tared =
+      tare_payload_offsets(robot, model, scenario.task.approach, scenario.arm.frames.sensor, urdf_payload);
   const std::size_t allocations = scope.count();
   EXPECT_NEAR(robot.measure().time_s - t0, kTareSamples * scenario.world.control_period_s, 1e-3);
   EXPECT_TRUE(tared.force_offset_N.allFinite());

@@ -42,6 +42,8 @@ inline sim::WorldConfig world_config(bool sensor_noise, bool link_geometry = fal
   sim::WorldConfig config;
   config.urdf_path = hfpc::test::lwr_urdf_path();
   config.link_geometry = link_geometry;
+  config.link_capsules = hfpc::test::lwr_link_capsules();
+  config.self_collision_exclude = hfpc::test::lwr_self_collision_exclude();
   // The controllers' own closed-loop properties, on the perfect twin; scenario tests run them on the realistic
   // plant.
   config.plant.profile = sim::PlantProfile::ideal;

@@ -54,7 +54,7 @@ TEST(LinkClearance, SegmentBoxDistanceMatchesDenseSampling) {
 /// Model clearance of capsule k to `box` at q (the supervisor's route).
 double model_clearance_m(const model::RobotModel& model, model::RobotData& data, const JointVector& q, int k,
                          const model::AlignedBox& box) {
-  const model::LinkCapsule& c = model::lwr4plus_link_capsules()[static_cast<std::size_t>(k)];
+  const model::LinkCapsule& c = hfpc::test::lwr_link_capsules()[static_cast<std::size_t>(k)];
   model::forward_kinematics(model, data, q);
   const Pose T_b_link = model::frame_pose(model, data, model.frame_id(c.link));
   return model::capsule_box_clearance_m(T_b_link * c.a_link_m, T_b_link * c.b_link_m, c.radius_m, box);
@@ -73,7 +73,7 @@ TEST(LinkClearance, MujocoGroundTruthMatchesTheModelCapsules) {
       robot.reset(q);
       const sim::GroundTruth truth = robot.ground_truth();
       for (int k = 0; k < model::kNumLinkCapsules; ++k) {
-        if (!model::lwr4plus_link_capsules()[static_cast<std::size_t>(k)].measured()) continue;
+        if (!hfpc::test::lwr_link_capsules()[static_cast<std::size_t>(k)].measured()) continue;
         const double expected_m = model_clearance_m(model, data, q, k, kTable_b);
         const double truth_m = truth.link_clearance_m[static_cast<std::size_t>(k)];
         if (expected_m < sim::kLinkClearanceRange_m - 1e-3) {
@@ -139,9 +139,9 @@ TEST(LinkClearance, WedgePalmLiftsTheWristSideAsTheClosedFormSays) {
   robot.reset(*q);
   const sim::GroundTruth truth = robot.ground_truth();
   for (int k = 0; k < model::kNumLinkCapsules; ++k) {
-    if (!model::lwr4plus_link_capsules()[static_cast<std::size_t>(k)].measured()) continue;
+    if (!hfpc::test::lwr_link_capsules()[static_cast<std::size_t>(k)].measured()) continue;
     const double m = model_clearance_m(model, data, *q, k, kTable_b);
-    EXPECT_GE(m, 0.033) << model::lwr4plus_link_capsules()[static_cast<std::size_t>(k)].name;
+    EXPECT_GE(m, 0.033) << hfpc::test::lwr_link_capsules()[static_cast<std::size_t>(k)].name;
     EXPECT_NEAR(truth.link_clearance_m[static_cast<std::size_t>(k)], std::min(m, sim::kLinkClearanceRange_m), 1e-5);
   }
   EXPECT_EQ(truth.link_contact_count, 0);
@@ -182,6 +182,7 @@ ElbowPushRun push_elbow_down(bool react) {
   EXPECT_TRUE(controller.activate(m, sensing.update(m, dt)).ok);
   task::SupervisorConfig sup_config;
   sup_config.ft_stale_cycles = 0;  // noise-free sensor
+  sup_config.link_capsules = hfpc::test::lwr_link_capsules();
   task::Supervisor supervisor;
   supervisor.configure(model, sup_config);
   task::TaskStatus status;

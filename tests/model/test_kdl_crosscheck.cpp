@@ -10,17 +10,16 @@
 #include "model/kinematics.hpp"
 #include "support/kdl_chain.hpp"
 #include "support/robot_files.hpp"
+#include "support/text_file.hpp"
 
 namespace hfpc::model {
 namespace {
 
-const RobotModel& lwr() { return hfpc::test::lwr_model(); }
-
-JointVector random_q(std::mt19937& rng) {
+JointVector random_q(std::mt19937& rng, const RobotModel& model) {
   JointVector q;
   for (int j = 0; j < kNumJoints; ++j) {
-    std::uniform_real_distribution<double> u(0.95 * lwr().limits().position_min_rad[j],
-                                             0.95 * lwr().limits().position_max_rad[j]);
+    std::uniform_real_distribution<double> u(0.95 * model.limits().position_min_rad[j],
+                                             0.95 * model.limits().position_max_rad[j]);
     q[j] = u(rng);
   }
   return q;
@@ -32,17 +31,17 @@ KDL::JntArray to_kdl(const JointVector& v) {
   return out;
 }
 
-TEST(KdlCrossCheck, MassMatrixCoriolisGravityAndPalmJacobianAgree) {
-  const RobotModel& model = lwr();
+/// B, C qd, G, the palm's Jacobian and pose of the model against KDL's solvers on the same URDF's chain.
+void expect_model_equals_kdl(const RobotModel& model, const KDL::Chain& chain) {
   RobotData data(model);
-  KDL::ChainDynParam dyn(hfpc::test::lwr_kdl_chain(), KDL::Vector(0, 0, -9.81));
-  KDL::ChainJntToJacSolver jac_solver(hfpc::test::lwr_kdl_chain());
-  KDL::ChainFkSolverPos_recursive fk(hfpc::test::lwr_kdl_chain());
+  KDL::ChainDynParam dyn(chain, KDL::Vector(0, 0, -9.81));
+  KDL::ChainJntToJacSolver jac_solver(chain);
+  KDL::ChainFkSolverPos_recursive fk(chain);
   std::mt19937 rng(1);
   std::normal_distribution<double> n(0.0, 1.0);
   const FrameId palm = model.frame_id("palm");
   for (int trial = 0; trial < 50; ++trial) {
-    const JointVector q = random_q(rng);
+    const JointVector q = random_q(rng, model);
     JointVector qd;
     for (int j = 0; j < kNumJoints; ++j) qd[j] = n(rng);
     forward_kinematics(model, data, q, qd);
@@ -64,6 +63,10 @@ TEST(KdlCrossCheck, MassMatrixCoriolisGravityAndPalmJacobianAgree) {
     const Pose T = frame_pose(model, data, palm);
     EXPECT_LT((T.translation() - Vector3(F.p.x(), F.p.y(), F.p.z())).norm(), 1e-12);
   }
+}
+
+TEST(KdlCrossCheck, MassMatrixCoriolisGravityAndPalmJacobianAgree) {
+  expect_model_equals_kdl(hfpc::test::lwr_model(), hfpc::test::lwr_kdl_chain());
 }
 
 }  // namespace

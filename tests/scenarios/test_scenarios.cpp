@@ -329,7 +329,11 @@ TEST(ScenarioInput, BadInputExitsWith2AndWritesNothing) {
   EXPECT_EQ(run_binary("run " + scenario + " --set world.tabel.height_offset_m=0" + common), 2);
   EXPECT_EQ(run_binary("run " + scenario + " --set world.table.height_offset_m=abc" + common), 2);
   EXPECT_EQ(run_binary("run " + scenario + " --set world.object.mass_kg=-1" + common), 2);
-  EXPECT_EQ(run_binary("run " + scenario + " --set world.control_period_s=0" + common), 2);
+  EXPECT_EQ(run_binary("run " + scenario + " --set world.physics_timestep_s=0.0007" + common), 2);
+  EXPECT_EQ(run_binary("run " + scenario + " --set robot=/nonexistent_arm.yaml" + common), 2);
+  EXPECT_EQ(run_binary("run " + scenario + " --set robot=" + HFPC_SOURCE_DIR +
+                       "/tests/app/data/arm_home_outside_limits.yaml" + common),
+            2);
   EXPECT_EQ(run_binary("run " + scenario + " --set task.steps[2].drag.displacement_ws_m=[-0.4,0]" + common), 2);
   EXPECT_EQ(run_binary("run " + scenario + " --set world.plant.profile=perfect" + common), 2);
   EXPECT_EQ(run_binary("run " + scenario + " --set world.plant.command_delay_cycles=9" + common), 2);

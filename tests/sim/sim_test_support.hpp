@@ -19,6 +19,8 @@ inline WorldConfig test_config() {
   // They press with the palm flat (ZYZ theta = pi/2), where link 5 reaches into the table: without the arm's
   // collision capsules, which tests/control_sim/test_link_clearance_sim.cpp covers (issue 17).
   config.link_geometry = false;
+  config.link_capsules = hfpc::test::lwr_link_capsules();
+  config.self_collision_exclude = hfpc::test::lwr_self_collision_exclude();
   return config;
 }
 

@@ -362,8 +362,9 @@ TEST(Plant, FrictionScaleMultipliesBothFrictionVectors) {
   WorldConfig c;
   c.plant.joint_friction_scale = 2.0;
   const WorldConfig e = c.effective();
-  EXPECT_EQ(e.plant.joint_coulomb_Nm, 2.0 * WorldConfig{}.plant.joint_coulomb_Nm);
-  EXPECT_EQ(e.plant.joint_viscous_Nms_per_rad, 2.0 * WorldConfig{}.plant.joint_viscous_Nms_per_rad);
+  const PlantConfig defaults;
+  EXPECT_EQ(e.plant.joint_coulomb_Nm, 2.0 * defaults.joint_coulomb_Nm);
+  EXPECT_EQ(e.plant.joint_viscous_Nms_per_rad, 2.0 * defaults.joint_viscous_Nms_per_rad);
   EXPECT_EQ(e.plant.joint_friction_scale, 1.0);  // applied once: effective() of the result changes nothing
   EXPECT_EQ(e.effective().plant.joint_coulomb_Nm, e.plant.joint_coulomb_Nm);
 }

@@ -25,7 +25,8 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 /// A nominal pressing cycle: joints mid-range at rest, a noisy F/T reading, 3 N pressed at a 3 N set point,
 /// the palm on the table inside the box. Each step() advances cycle and time stamp by one period.
 struct Bench {
-  explicit Bench(const SupervisorConfig& config = {}) {
+  explicit Bench(SupervisorConfig config = {}) {
+    config.link_capsules = hfpc::test::lwr_link_capsules();
     supervisor.configure(model, config);
     status.phase = Phase::task;
     status.x_ws << 0.0, 0.0, 0.01, -1.57, 1.57, 0.0;
@@ -482,7 +483,7 @@ std::map<std::string, double> sampled_clearances(const model::RobotModel& model,
   model::RobotData data(model);
   model::forward_kinematics(model, data, q);
   std::map<std::string, double> out;
-  for (const model::LinkCapsule& c : model::lwr4plus_link_capsules()) {
+  for (const model::LinkCapsule& c : hfpc::test::lwr_link_capsules()) {
     if (!c.measured()) continue;
     const Pose T = model::frame_pose(model, data, model.frame_id(c.link));
     const Vector3 a = T * c.a_link_m, b = T * c.b_link_m;

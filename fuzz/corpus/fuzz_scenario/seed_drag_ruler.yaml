@@ -3,7 +3,7 @@
 # Frames: {b} robot base, {ws} table frame (origin on the believed table top at p_ws = (-0.7, 0, 0.075) m in {b}).
 # Forces are magnitudes pressed onto the surface: positive pushes down.
 name: drag_ruler
-initial_q_rad: [0.525, 0.800, -0.272, -1.391, -1.549, 1.266, -0.949]  # start, hand 25 cm over the table (rad)
+robot: arms/lwr4plus.yaml
 max_duration_s: 60.0              # safety stop after this long in the task (s)
 
 calibration:
@@ -18,7 +18,6 @@ calibration:
 
 world:
   physics_timestep_s: 0.0005      # MuJoCo step (s): 0.5 ms keeps the light objects' contacts quiet (README)
-  control_period_s: 0.003         # FRI cycle (s), the report's 3 ms
   seed: 1                         # sensor noise seed
   plant:                          # the arm behind FRI as a real LWR4+ (docs/sim.md: sources of every value)
     profile: realistic            # realistic | ideal (every effect below and the F/T timing off: a perfect twin)
@@ -154,7 +153,6 @@ controller:
     k_p_z: 500.0                  # link-4 height stiffness (N/m)
     k_p_att: 100.0                # link-5 phi stiffness (Nm/rad)
     k_d: 10.0                     # damping on every internal-motion rate
-  torque_rate_limit_Nm_per_s: 1000.0  # 1 Nm per ms
   min_abs_sin_theta: 0.1          # ZYZ singularity threshold on |sin theta|
   ft_filter_cutoff_Hz: 8.0        # the report's F/T low-pass (6.1.1), here in software; the observer gets the unfiltered wrench (Hz; 0: off)
   disturbance_observer:           # momentum observer cancelling residual friction (docs/control.md)

@@ -1,0 +1,43 @@
+// SPDX-License-Identifier: Apache-2.0
+#pragma once
+// An arm file (arms/*.yaml), the robot a scenario names with its `robot` key, read strictly like the scenario:
+// every key declared once (arm_params.cpp: type, bounds, unit, doc; docs/config.md), unknown keys rejected, errors
+// naming the arm file, line and key (io::ConfigError, exit code 2). Its fields that need the robot model (frames,
+// poses within the joint limits) are checked against the URDF it names.
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "io/config.hpp"
+#include "model/arm_description.hpp"
+#include "model/robot_model.hpp"
+#include "sim/world_config.hpp"
+#include "task/calibration_task.hpp"
+
+namespace hfpc::app {
+
+/// Every declared arm-file key, in file order.
+const std::vector<io::ParamSpec>& arm_params();
+
+/// An arm and the controller's model of it.
+struct LoadedArm {
+  model::ArmDescription arm;
+  model::RobotModel model;
+};
+
+/// A scenario's `robot` value as a file: an absolute path as is; a relative one from the working directory when it
+/// exists there, else from the data folder (app/data_dir.hpp).
+std::filesystem::path resolve_arm_path(const std::string& robot);
+
+/// Read and check an arm file, and build its model. Throws io::ConfigError naming the file, line and key.
+LoadedArm load_arm_file(const std::filesystem::path& file);
+
+/// The arm's fields in the simulated world (URDF and plant inertials, frames, home pose, period, table, capsules,
+/// drawing) and in a calibration run (frames, the candidate grid and its home).
+void apply_arm(const model::ArmDescription& arm, sim::WorldConfig& world);
+void apply_arm(const model::ArmDescription& arm, task::CalibrationTaskConfig& calibration);
+
+/// The arm of a scenario file: its `robot` key (with `--set` overrides applied), read by load_arm_file().
+LoadedArm load_scenario_arm(const std::filesystem::path& scenario_file, const std::vector<std::string>& overrides);
+
+}  // namespace hfpc::app

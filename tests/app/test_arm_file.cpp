@@ -1,0 +1,97 @@
+// SPDX-License-Identifier: Apache-2.0
+// Arm files (arms/*.yaml, app/arm_file.hpp): both shipped arms load and agree with what the tests assume, and a
+// bad arm file is refused naming the file, the line and the field.
+#include <gtest/gtest.h>
+
+#include <unistd.h>
+#include <filesystem>
+#include <fstream>
+#include <regex>
+#include <string>
+
+#include "app/arm_file.hpp"
+#include "app/scenario.hpp"
+#include "support/robot_files.hpp"
+#include "support/text_file.hpp"
+
+namespace hfpc::app {
+namespace {
+
+namespace fs = std::filesystem;
+
+/// arms/lwr4plus.yaml with one regex replacement, written to a temporary file with its paths made absolute.
+fs::path edited_lwr_arm(const std::string& pattern, const std::string& replacement) {
+  std::string text = hfpc::test::read_text_file(hfpc::test::lwr_arm_path());
+  const std::string models = std::string(HFPC_SOURCE_DIR) + "/models/";
+  text = std::regex_replace(text, std::regex("\\.\\./models/"), models);
+  const std::string edited = std::regex_replace(text, std::regex(pattern), replacement);
+  EXPECT_NE(edited, text) << "the pattern " << pattern << " matched nothing";
+  const fs::path file = fs::temp_directory_path() / ("hfpc_arm_" + std::to_string(::getpid()) + "_" +
+                                                     std::to_string(std::hash<std::string>{}(pattern)) + ".yaml");
+  std::ofstream(file) << edited;
+  return file;
+}
+
+std::string load_error(const fs::path& file) {
+  try {
+    load_arm_file(file);
+  } catch (const io::ConfigError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(ArmFile, TheLwrFileIsWhatTheTestsAssume) {
+  const LoadedArm lwr = load_arm_file(hfpc::test::lwr_arm_path());
+  EXPECT_EQ(lwr.arm.name, "lwr4plus");
+  EXPECT_EQ(fs::canonical(lwr.arm.urdf_path), fs::canonical(hfpc::test::lwr_urdf_path()));
+  EXPECT_EQ(lwr.arm.control_period_s, 0.003);
+  EXPECT_EQ(lwr.model.body_names(), hfpc::test::lwr_model().body_names());
+  for (std::size_t k = 0; k < lwr.arm.link_capsules.size(); ++k) {
+    const model::LinkCapsule &a = lwr.arm.link_capsules[k], &b = hfpc::test::lwr_link_capsules()[k];
+    EXPECT_EQ(a.name, b.name);
+    EXPECT_EQ(a.link, b.link);
+    EXPECT_EQ(a.a_link_m, b.a_link_m) << a.name;
+    EXPECT_EQ(a.b_link_m, b.b_link_m) << a.name;
+    EXPECT_EQ(a.radius_m, b.radius_m) << a.name;
+    EXPECT_EQ(a.role, b.role) << a.name;
+  }
+  EXPECT_EQ(lwr.arm.self_collision_exclude, hfpc::test::lwr_self_collision_exclude());
+}
+
+TEST(ArmFile, AMissingFrameIsNamedWithFileAndLine) {
+  const fs::path file = edited_lwr_arm("elbow_height: link_4", "elbow_height: link_44");
+  const std::string what = load_error(file);
+  EXPECT_NE(what.find(file.string() + ":"), std::string::npos) << what;
+  EXPECT_NE(what.find("frames.elbow_height"), std::string::npos) << what;
+  EXPECT_NE(what.find("link_44"), std::string::npos) << what;
+  fs::remove(file);
+}
+
+TEST(ArmFile, AHomePoseOutsideTheLimitsIsNamed) {
+  const std::string what = load_error(std::string(HFPC_SOURCE_DIR) + "/tests/app/data/arm_home_outside_limits.yaml");
+  EXPECT_NE(what.find("arm_home_outside_limits.yaml:"), std::string::npos) << what;
+  EXPECT_NE(what.find("home_q_rad[3]"), std::string::npos) << what;
+  EXPECT_NE(what.find("outside joint 4's limits"), std::string::npos) << what;
+}
+
+TEST(ArmFile, AChainOfOtherThanSevenJointsIsRefused) {
+  // The tip at link_6: six moving joints between the base and the tip.
+  const fs::path file = edited_lwr_arm("tip: palm", "tip: link_6");
+  const std::string what = load_error(file);
+  EXPECT_NE(what.find("not a 7-joint chain"), std::string::npos) << what;
+  EXPECT_NE(what.find(file.string() + ":"), std::string::npos) << what;
+  fs::remove(file);
+}
+
+TEST(ArmFile, UnknownKeysAndBadValuesAreRefused) {
+  const fs::path unknown = edited_lwr_arm("control_period_s:", "control_periods_s: 0.003\ncontrol_period_s:");
+  EXPECT_NE(load_error(unknown).find("unknown key 'control_periods_s'"), std::string::npos) << load_error(unknown);
+  fs::remove(unknown);
+  const fs::path bad = edited_lwr_arm("control_period_s: 0.003", "control_period_s: 2.0");
+  EXPECT_NE(load_error(bad).find("control_period_s: 2 is out of range"), std::string::npos) << load_error(bad);
+  fs::remove(bad);
+}
+
+}  // namespace
+}  // namespace hfpc::app
