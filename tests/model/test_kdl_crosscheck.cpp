@@ -69,5 +69,13 @@ TEST(KdlCrossCheck, MassMatrixCoriolisGravityAndPalmJacobianAgree) {
   expect_model_equals_kdl(hfpc::test::lwr_model(), hfpc::test::lwr_kdl_chain());
 }
 
+// The Panda (models/panda.urdf, arms/panda.yaml): its rotated base, its alternating +-pi/2 joint frames and the
+// identified full inertia tensors.
+TEST(KdlCrossCheck, ThePandaAgreesToo) {
+  const std::string urdf = hfpc::test::read_text_file(hfpc::test::panda_urdf_path());
+  const RobotModel model = RobotModel::from_urdf_string(urdf, "panda.urdf");
+  expect_model_equals_kdl(model, hfpc::test::kdl_chain_from_urdf_string(urdf, "panda.urdf", "base_link", "palm"));
+}
+
 }  // namespace
 }  // namespace hfpc::model

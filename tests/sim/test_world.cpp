@@ -70,6 +70,23 @@ TEST(SimWorld, InertiaAndBiasEqualTheModelLibrary) {
   EXPECT_LT(err.bias_rel, 1e-9);
 }
 
+// The Panda (models/panda.urdf): MuJoCo's bias torque against G(q) + C(q, qd) qd on another arm's description.
+TEST(SimWorld, ThePandaInertiaAndBiasEqualTheModelLibrary) {
+  WorldConfig config = test_config();
+  config.urdf_path = hfpc::test::panda_urdf_path();
+  config.plant.inertials_urdf_path.clear();             // one inertial set
+  config.home_q_rad = hfpc::test::panda_ready_q_rad();  // q = 0 is outside its joint 4's range
+  config.table.p_ws_b_m = Vector3(-0.6, 0.0, 0.075);
+  config.pad.compliant = false;
+  const SimulatedRobot robot(config);
+  ASSERT_EQ(robot.mj_model()->nv, kNumJoints);
+  const DynamicsError err = max_dynamics_error(robot, 50);
+  // Its inertia tensors are full (the LWR's are diagonal): MuJoCo stores them in principal axes from its own
+  // eigen-decomposition, which leaves 1.3e-8 of B (measured), not 1e-9; G dominates the bias.
+  EXPECT_LT(err.mass_matrix_rel, 1e-7);
+  EXPECT_LT(err.bias_rel, 1e-9);
+}
+
 TEST(SimWorld, InertiaCheckSeesALinkMassMismatch) {
   WorldConfig config = test_config();
   config.pad.compliant = false;
