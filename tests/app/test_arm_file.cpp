@@ -59,6 +59,18 @@ TEST(ArmFile, TheLwrFileIsWhatTheTestsAssume) {
   EXPECT_EQ(lwr.arm.self_collision_exclude, hfpc::test::lwr_self_collision_exclude());
 }
 
+TEST(ArmFile, ThePandaFileLoadsWithItsPosesInsideTheLimits) {
+  const LoadedArm panda = load_arm_file(std::string(HFPC_SOURCE_DIR) + "/arms/panda.yaml");
+  EXPECT_EQ(panda.arm.control_period_s, 0.001);             // libfranka's 1 kHz
+  EXPECT_EQ(panda.arm.torque_rate_limit_Nm_per_s, 1000.0);  // libfranka's limit
+  const model::JointLimits& lim = panda.model.limits();
+  EXPECT_LT(lim.position_max_rad[3], 0.0);  // the Panda's joint 4 never reaches 0
+  for (const JointVector& q :
+       {panda.arm.home_q_rad, panda.arm.start_q_rad, panda.arm.ik_seed_q_rad, panda.arm.calibration.home_q_rad})
+    EXPECT_TRUE((q.array() >= lim.position_min_rad.array()).all() && (q.array() <= lim.position_max_rad.array()).all())
+        << q.transpose();
+}
+
 TEST(ArmFile, AMissingFrameIsNamedWithFileAndLine) {
   const fs::path file = edited_lwr_arm("elbow_height: link_4", "elbow_height: link_44");
   const std::string what = load_error(file);
@@ -91,6 +103,24 @@ TEST(ArmFile, UnknownKeysAndBadValuesAreRefused) {
   const fs::path bad = edited_lwr_arm("control_period_s: 0.003", "control_period_s: 2.0");
   EXPECT_NE(load_error(bad).find("control_period_s: 2 is out of range"), std::string::npos) << load_error(bad);
   fs::remove(bad);
+}
+
+TEST(ArmFile, AScenarioTakesItsArmFromTheRobotKey) {
+  const std::string ruler = std::string(HFPC_SOURCE_DIR) + "/scenarios/drag_ruler.yaml";
+  const std::string panda = std::string("robot=") + HFPC_SOURCE_DIR + "/arms/panda.yaml";
+  const LoadedArm arm = load_scenario_arm(ruler, {panda});
+  const Scenario s = load_scenario(ruler, {panda}, arm.model);
+  EXPECT_EQ(s.arm.name, "panda");
+  EXPECT_EQ(s.world.control_period_s, 0.001);
+  EXPECT_EQ(s.task.hybrid.link4_frame, "panda_link4");
+  EXPECT_EQ(s.initial_q_rad, arm.arm.start_q_rad);
+  // The LWR's model with the Panda's arm file is refused at the robot key.
+  try {
+    load_scenario(ruler, {panda}, hfpc::test::lwr_model());
+    ADD_FAILURE() << "the wrong model was accepted";
+  } catch (const io::ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("robot"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace
