@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include <urdf_parser/urdf_parser.h>
+#include <Eigen/Eigenvalues>
 
 namespace hfpc::model {
 namespace {
@@ -32,6 +33,29 @@ BodyInertia link_inertia(const urdf::Link& link) {
   out.com_m = T_link_inertial.translation();
   out.inertia_com_kgm2 = T_link_inertial.linear() * I_local * T_link_inertial.linear().transpose();
   return out;
+}
+
+/// A link's inertia tensor must be physically possible: positive-definite, and its principal moments must satisfy
+/// the triangle inequality (I_1 + I_2 >= I_3 for every ordering; equality is a lamina or a rod). MuJoCo refuses a
+/// body that breaks either later, naming no link. A relative 1e-9 of the trace tolerates rounding in the file.
+void check_inertia(const urdf::Link& link, const std::string& source_name) {
+  if (!link.inertial) return;
+  const urdf::Inertial& in = *link.inertial;
+  Matrix3 I;
+  I << in.ixx, in.ixy, in.ixz, in.ixy, in.iyy, in.iyz, in.ixz, in.iyz, in.izz;
+  auto fail = [&](const std::string& what) { return ModelError(source_name + ": link '" + link.name + "': " + what); };
+  if (!I.allFinite() || !std::isfinite(in.mass)) throw fail("inertial has a non-finite mass or inertia");
+  if (in.mass == 0.0 && I.isZero(0.0)) return;  // a massless marker link
+  if (!(in.mass > 0.0)) throw fail("mass " + std::to_string(in.mass) + " kg is not positive");
+  const Vector3 moments = Eigen::SelfAdjointEigenSolver<Matrix3>(I, Eigen::EigenvaluesOnly).eigenvalues();
+  std::ostringstream list;
+  list << moments(0) << ", " << moments(1) << ", " << moments(2) << " kg m^2";
+  if (!(moments(0) > 0.0)) throw fail("inertia tensor is not positive-definite (principal moments " + list.str() + ")");
+  // Sorted ascending, so the one inequality that can fail is I_1 + I_2 >= I_3.
+  const double tolerance = 1e-9 * moments.sum();
+  if (moments(0) + moments(1) < moments(2) - tolerance)
+    throw fail("inertia breaks the triangle inequality: principal moments " + list.str() + ", " +
+               "the two smaller sum to less than the largest");
 }
 
 const char* joint_type_name(int type) {
@@ -229,6 +253,7 @@ RobotModel RobotModel::from_urdf_string(const std::string& urdf_xml, const std::
                "' to '" + options.tip_link + "'");
 
   const std::vector<LinkEntry> entries = link_entries(path, path_body, path_T_body_link, source_name);
+  for (const LinkEntry& e : entries) check_inertia(*e.link, source_name);
   for (const LinkEntry& e : entries) {
     model.frames_.push_back({e.link->name, e.body, e.T_body_link});
     if (e.body >= 0) {

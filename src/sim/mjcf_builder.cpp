@@ -32,6 +32,7 @@ constexpr const char* kPalmLink = "palm";
 struct Hinge {
   std::string name;
   Vector3 axis = Vector3::UnitZ();
+  bool limited = true;  ///< false for a continuous joint
   double lower_rad = 0.0;
   double upper_rad = 0.0;
   double viscous_Nms_per_rad = 0.0;
@@ -95,6 +96,8 @@ void visit(const urdf::ModelInterface& urdf_model, const urdf::Link& link, BodyS
         child_body->hinge.name = joint->name;
         child_body->hinge.axis = Vector3(joint->axis.x, joint->axis.y, joint->axis.z).normalized();
         if (!joint->limits) throw std::runtime_error(source + ": joint '" + joint->name + "' has no <limit>");
+        // A continuous joint has no position range, as in model::RobotModel (its limits are +-inf there).
+        child_body->hinge.limited = joint->type == urdf::Joint::REVOLUTE;
         child_body->hinge.lower_rad = joint->limits->lower;
         child_body->hinge.upper_rad = joint->limits->upper;
       }
@@ -162,9 +165,13 @@ void emit_body(Xml& xml, const BodySpec& body, const WorldConfig& config, bool i
     // Residual joint friction (docs/sim.md): viscous as MuJoCo joint damping (implicit in the Euler integrator),
     // Coulomb with stiction as a frictionloss constraint whose level SimulatedRobot sets every physics step; a
     // hard constraint impedance (solimpfriction 0.999) so that a joint below break-away creeps < 0.2 mrad/s.
-    o << "\" limited=\"true\" range=\"" << body.hinge.lower_rad << ' ' << body.hinge.upper_rad << "\" damping=\""
-      << body.hinge.viscous_Nms_per_rad << "\" armature=\"0\" frictionloss=\"" << body.hinge.breakaway_Nm
-      << "\" solreffriction=\"" << 2.0 * config.physics_timestep_s << " 1\" solimpfriction=\"0.999 0.9999 0.001\"/>\n";
+    if (body.hinge.limited)
+      o << "\" limited=\"true\" range=\"" << body.hinge.lower_rad << ' ' << body.hinge.upper_rad;
+    else
+      o << "\" limited=\"false";
+    o << "\" damping=\"" << body.hinge.viscous_Nms_per_rad << "\" armature=\"0\" frictionloss=\""
+      << body.hinge.breakaway_Nm << "\" solreffriction=\"" << 2.0 * config.physics_timestep_s
+      << " 1\" solimpfriction=\"0.999 0.9999 0.001\"/>\n";
   }
   if (body.inertia.mass_kg > 0.0) xml.inertial(body.inertia);
   const bool is_hand = body.name == mjcf_names::hand_body;

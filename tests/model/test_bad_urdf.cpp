@@ -120,6 +120,45 @@ TEST(BadUrdf, MovingLinkWithoutInertial) {
   expect_error(file.path(), "link 'link_4' after moving joint 'joint_a3' has no <inertial>");
 }
 
+/// link_4's <inertia .../> replaced by `inertia` (its mass and CoM stay).
+std::string with_link4_inertia(const std::string& inertia) {
+  std::string text = good_urdf_text();
+  const std::size_t begin = text.find("<inertia ", text.find(R"(<link name="link_4">)"));
+  const std::size_t end = text.find("/>", begin);
+  EXPECT_NE(end, std::string::npos);
+  text.replace(begin, end + 2 - begin, inertia);
+  return text;
+}
+
+TEST(BadUrdf, InertiaNotPositiveDefinite) {
+  // Diagonal entries all positive, but ixy = 0.01 > sqrt(ixx iyy): one principal moment is negative.
+  const TempUrdf file("inertia_not_pd", with_link4_inertia(R"(<inertia ixx="0.016058" ixy="0.01" ixz="0" )"
+                                                           R"(iyy="0.003525" iyz="0" izz="0.013943"/>)"));
+  expect_error(file.path(), "link 'link_4': inertia tensor is not positive-definite");
+}
+
+TEST(BadUrdf, InertiaBreaksTheTriangleInequality) {
+  // Positive-definite, but 0.003 + 0.004 < 0.012: no mass distribution has these principal moments.
+  const TempUrdf file("inertia_triangle", with_link4_inertia(R"(<inertia ixx="0.003" ixy="0" ixz="0" )"
+                                                             R"(iyy="0.004" iyz="0" izz="0.012"/>)"));
+  expect_error(file.path(), "link 'link_4': inertia breaks the triangle inequality");
+}
+
+TEST(BadUrdf, InertiaTriangleInequalityIsJudgedOnThePrincipalMoments) {
+  // The moments (0.003, 0.004, 0.012) turned 45 deg about x: the diagonal 0.003, 0.008, 0.008 passes
+  // Ixx + Iyy >= Izz in every order, the principal moments do not.
+  const TempUrdf file("inertia_rotated", with_link4_inertia(R"(<inertia ixx="0.003" ixy="0" ixz="0" )"
+                                                            R"(iyy="0.008" iyz="0.004" izz="0.008"/>)"));
+  expect_error(file.path(), "link 'link_4': inertia breaks the triangle inequality");
+}
+
+TEST(BadUrdf, LaminaOnTheTriangleBoundLoads) {
+  // A flat plate: Izz = Ixx + Iyy exactly, the limit of the inequality, physically possible.
+  const TempUrdf file("inertia_lamina", with_link4_inertia(R"(<inertia ixx="0.004" ixy="0" ixz="0" )"
+                                                           R"(iyy="0.009" iyz="0" izz="0.013"/>)"));
+  EXPECT_EQ(load_error(file.path()), "");
+}
+
 TEST(BadUrdf, MovingBranch) {
   const std::string branch = R"(
   <joint name="extra_joint" type="revolute">

@@ -1,11 +1,16 @@
 // SPDX-License-Identifier: Apache-2.0
 // The world against the model library: inertia and bias forces, gravity compensation, flags, errors, seeds.
+#include <cmath>
 #include <cstring>
+#include <filesystem>
+#include <fstream>
 #include <random>
+#include <sstream>
 #include <vector>
 
 #include <mujoco/mujoco.h>
 
+#include "sim/mjcf_builder.hpp"
 #include "sim_test_support.hpp"
 #include "support/alloc_counter.hpp"
 
@@ -77,6 +82,40 @@ TEST(SimWorld, InertiaCheckSeesALinkMassMismatch) {
   const DynamicsError err = max_dynamics_error(SimulatedRobot(config), 5);
   EXPECT_GT(err.mass_matrix_rel, 1e-3);
   EXPECT_GT(err.bias_rel, 1e-3);
+}
+
+TEST(SimWorld, ContinuousJointIsUnlimitedInTheModelAndInTheMjcf) {
+  // joint_a6 (the 7th) made continuous (its <limit> keeps velocity and effort; urdfdom ignores lower/upper on it).
+  std::ifstream in(hfpc::test::lwr_urdf_path());
+  std::stringstream text;
+  text << in.rdbuf();
+  std::string urdf = text.str();
+  const std::string revolute = R"(<joint name="joint_a6" type="revolute">)";
+  const std::size_t at = urdf.find(revolute);
+  ASSERT_NE(at, std::string::npos);
+  urdf.replace(at, revolute.size(), R"(<joint name="joint_a6" type="continuous">)");
+  const std::filesystem::path path = std::filesystem::temp_directory_path() / "hfpc_test_continuous_a6.urdf";
+  std::ofstream(path) << urdf;
+
+  const model::RobotModel model = model::RobotModel::from_urdf_file(path);
+  WorldConfig config = test_config();
+  config.urdf_path = path.string();
+  mjModel* m = load_mjcf_string(build_world_mjcf(config));
+  std::filesystem::remove(path);
+  ASSERT_NE(m, nullptr);
+  const model::JointLimits& lim = model.limits();
+  for (int i = 0; i < kNumJoints; ++i) {
+    const int id = mj_name2id(m, mjOBJ_JOINT, model.joint_names()[static_cast<std::size_t>(i)].c_str());
+    ASSERT_GE(id, 0) << i;
+    const bool model_limited = std::isfinite(lim.position_min_rad[i]) && std::isfinite(lim.position_max_rad[i]);
+    EXPECT_EQ(model_limited, i != 6) << "joint " << i + 1;
+    EXPECT_EQ(m->jnt_limited[id] != 0, model_limited) << "joint " << i + 1;
+    if (model_limited) {
+      EXPECT_NEAR(m->jnt_range[2 * id], lim.position_min_rad[i], 1e-5) << "joint " << i + 1;  // 6 digits in the MJCF
+      EXPECT_NEAR(m->jnt_range[2 * id + 1], lim.position_max_rad[i], 1e-5) << "joint " << i + 1;
+    }
+  }
+  mj_deleteModel(m);
 }
 
 TEST(SimWorld, JointDampingArmatureAndFrictionAreZero) {
