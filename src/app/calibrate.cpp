@@ -88,9 +88,9 @@ CalibrationJob plan_job(const CalibrateOptions& o, const model::RobotModel& mode
     throw io::ConfigError("--robot " + o.link->robot_url +
                           ": needs a scenario file (hfpc calibrate SCENARIO --robot ...): its world.control_period_s, "
                           "calibration.* and supervisor.* keys");
-  if (o.link && job.scenario->supervisor.ft_stale_cycles <= 0)
+  if (o.link && job.scenario->supervisor.ft_stale_s <= 0.0)
     throw io::ConfigError(job.scenario->file.string() +
-                          ": supervisor.ft_stale_cycles = 0 turns the stale-F/T check off; over Net F/T it is what "
+                          ": supervisor.ft_stale_s = 0 turns the stale-F/T check off; over Net F/T it is what "
                           "stops the run when the stream stalls: must be > 0 with --robot");
   return job;
 }

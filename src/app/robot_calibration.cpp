@@ -24,7 +24,7 @@ class CalibrationGuard {
  public:
   CalibrationGuard(const model::RobotModel& model, const task::CalibrationTaskConfig& config,
                    const CalibrationGuardConfig& guard, const RobotInterface& robot)
-      : guard_(guard), rates_(config.approach.velocity_smoothing_alpha) {
+      : guard_(guard), rates_(config.approach.velocity_smoothing_time_constant_s) {
     hold_.configure(model, config.approach);
     rates_.reset(robot.measure().q_msr_rad);
     rated_cycle_ = robot.measure().cycle;
@@ -125,7 +125,7 @@ class JointMoveStage final : public GuardedStage {
       : GuardedStage(guard),
         config_(config),
         until_still_(until_still),
-        rates_(config.approach.velocity_smoothing_alpha) {
+        rates_(config.approach.velocity_smoothing_time_constant_s) {
     const RobotMeasurement measurement = robot.measure();
     mover_.configure(model, config.approach);
     mover_.activate(measurement, robot.applied_command_Nm());

@@ -37,10 +37,10 @@ io::FriRobotConfig remote_config(const RunOptions& options, const PreparedRun& p
                           options.scenario_file.string() + " --robot " + link.robot_url + " --ft " + link.ft_url +
                           " --out runs/calibration\nthen give --calibration runs/calibration/calibration.yaml (or "
                           "calibration.file); the offsets are tared again on the robot before the task");
-  if (scenario.supervisor.ft_stale_cycles <= 0)
+  if (scenario.supervisor.ft_stale_s <= 0.0)
     throw io::ConfigError(
         scenario.file.string() +
-        ": supervisor.ft_stale_cycles = 0 turns the stale-F/T check off; over Net F/T it is what stops the task "
+        ": supervisor.ft_stale_s = 0 turns the stale-F/T check off; over Net F/T it is what stops the task "
         "when the stream stalls: must be > 0 with --robot");
   return config;
 }

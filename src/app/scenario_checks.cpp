@@ -121,7 +121,8 @@ void check_task_across(const io::ConfigReader& root, const Scenario& s) {
   check(s.task.ft_filter_cutoff_Hz < 0.5 / period, "controller.ft_filter_cutoff_Hz", s.task.ft_filter_cutoff_Hz,
         "< half the control rate = " + num(0.5 / period) + " Hz");
   const task::SupervisorConfig& sup = s.supervisor;
-  check(sup.ft_stale_cycles != 1, "supervisor.ft_stale_cycles", sup.ft_stale_cycles, "0 (off) or >= 2");
+  check(sup.ft_stale_s == 0.0 || sup.ft_stale_s >= 2.0 * period, "supervisor.ft_stale_s", sup.ft_stale_s,
+        "0 (off) or >= 2 x world.control_period_s = " + num(2.0 * period) + " s");
   for (int i = 0; i < 3; ++i)
     check(sup.workspace_max_ws_m[i] > sup.workspace_min_ws_m[i], "supervisor.workspace_max_ws_m",
           sup.workspace_max_ws_m[i], "> supervisor.workspace_min_ws_m on every axis (axis " + std::to_string(i) + ")");

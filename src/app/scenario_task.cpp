@@ -154,6 +154,7 @@ void read_task(const Section& t, task::ContactTaskConfig& task, std::vector<std:
   step_keys.clear();
   task.grasp.enabled = false;
   const std::string kind = t.choice("kind");
+  task.contact_detect_s = t.number("contact_detect_s");
   if (kind == "sequence")
     read_sequence(t, task, step_keys);
   else

@@ -52,7 +52,8 @@ void ApproachControllerConfig::validate() const {
   require(std::isfinite(k_p) && k_p > 0.0, "k_p", "> 0 (1/s^2)");
   require(std::isfinite(k_d) && k_d > 0.0, "k_d", "> 0 (1/s)");
   require(p_ws_b_m.allFinite(), "p_ws_b_m", "finite");
-  require(velocity_smoothing_alpha > 0.0 && velocity_smoothing_alpha <= 1.0, "velocity_smoothing_alpha", "in (0, 1]");
+  require(std::isfinite(velocity_smoothing_time_constant_s) && velocity_smoothing_time_constant_s >= 0.0,
+          "velocity_smoothing_time_constant_s", "finite and >= 0 s");
   require(max_torque_rate_Nm_per_s > 0.0, "max_torque_rate_Nm_per_s", "> 0 (Nm/s)");
   require(joint_limit_margin_rad >= 0.0 && joint_limit_margin_rad < 0.5, "joint_limit_margin_rad", "in [0, 0.5) rad");
   require(velocity_limit_fraction > 0.0 && velocity_limit_fraction <= 1.0, "velocity_limit_fraction", "in (0, 1]");
@@ -145,7 +146,7 @@ void ApproachController::configure(const model::RobotModel& model, const Approac
   m->table = model::TableFrame::from_offset(config.p_ws_b_m);
   m_ = std::move(m);
   config_ = config;
-  rates_.set_alpha(config.velocity_smoothing_alpha);
+  rates_.set_time_constant(config.velocity_smoothing_time_constant_s);
   limiter_.configure(model.limits().torque_max_Nm, config.max_torque_rate_Nm_per_s);
   active_ = false;
   status_ = {};

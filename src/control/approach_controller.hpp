@@ -21,7 +21,7 @@ struct ApproachControllerConfig {
   Vector3 p_ws_b_m = Vector3(-0.7, 0.0, 0.075);
   double k_p = 700.0;  ///< 1/s^2 (the authors' public ROS package (2017))
   double k_d = 30.0;   ///< 1/s
-  double velocity_smoothing_alpha = 0.2;
+  double velocity_smoothing_time_constant_s = kVelocitySmoothingTimeConstant_s;  ///< report 6.1.2 (filters.hpp)
   double max_torque_rate_Nm_per_s = 1000.0;
   double joint_limit_margin_rad = 0.05;  ///< IK solutions closer than this to a limit are rejected
   double velocity_limit_fraction = 0.8;  ///< peak planned joint speed must stay below this share of the limit

@@ -45,7 +45,7 @@ void HybridController::configure(const model::RobotModel& model, const HybridCon
   config_ = config;
   gains_ = gains_target_ = config.gains;
   force_weight_target_ = mask_to_vector(config.force_controlled);
-  rates_.set_alpha(config.velocity_smoothing_alpha);
+  rates_.set_time_constant(config.velocity_smoothing_time_constant_s);
   limiter_.configure(model.limits().torque_max_Nm, config.max_torque_rate_Nm_per_s);
   observer_.set_gain(config.observer_gain_per_s);
   stiffness_.configure(config.stiffness_estimator);
@@ -107,6 +107,7 @@ Outcome HybridController::activate(const RobotMeasurement& measurement, const Wr
                      : config_.link4_height_offset_m;
   l5_phi_des_rad_ = std::isnan(config_.link5_phi_des_rad) ? model::rotation_to_zyz(m_->terms.T_b_l5.linear())(2)
                                                           : config_.link5_phi_des_rad;
+  q_posture_ref_rad_ = q;
   limiter_.reset(tau_previous_Nm);
   observer_.reset(m_->terms.mass_matrix, JointVector::Zero());
   recent_commands_Nm_.fill(tau_previous_Nm);
@@ -140,6 +141,14 @@ const RobotCommand& HybridController::hold(double dt_s, const JointVector& qd, C
   return command_;
 }
 
+JointVector HybridController::null_space_torque(const JointVector& q, const JointVector& qd, double& z_l4_des) {
+  z_l4_des = m_->terms.T_b_ee.translation().z() + l4_offset_m_;
+  if (config_.null_space == NullSpaceTask::joint_posture)
+    return joint_posture_torque(q, qd, q_posture_ref_rad_, gains_.joint_posture);
+  return internal_motion_torque(m_->terms, qd, z_l4_des, l5_phi_des_rad_, gains_.internal_motion,
+                                config_.min_abs_sin_theta, im_);
+}
+
 void HybridController::filter_gains(double dt_s) {
   // Run-time changes: first-order filters on gains and the selection blend.
   first_order_toward(gains_.stiffness, gains_target_.stiffness, dt_s, config_.gain_time_constant_s);
@@ -152,6 +161,10 @@ void HybridController::filter_gains(double dt_s) {
   first_order_toward(gains_.internal_motion.k_p_att, gains_target_.internal_motion.k_p_att, dt_s,
                      config_.gain_time_constant_s);
   first_order_toward(gains_.internal_motion.k_d, gains_target_.internal_motion.k_d, dt_s, config_.gain_time_constant_s);
+  first_order_toward(gains_.joint_posture.K_q_Nm_per_rad, gains_target_.joint_posture.K_q_Nm_per_rad, dt_s,
+                     config_.gain_time_constant_s);
+  first_order_toward(gains_.joint_posture.D_q_Nms_per_rad, gains_target_.joint_posture.D_q_Nms_per_rad, dt_s,
+                     config_.gain_time_constant_s);
   const double max_blend_step = config_.selection_switch_time_s > 0.0 ? dt_s / config_.selection_switch_time_s : 1.0;
   force_weight_ += (force_weight_target_ - force_weight_).cwiseMax(-max_blend_step).cwiseMin(max_blend_step);
 }
@@ -275,9 +288,8 @@ const RobotCommand& HybridController::update(double t_s, double dt_s, const Robo
   double force_gain_scale = 1.0;
   const Vector6 a_cmd = commanded_acceleration(force_ws, force_error, dt_s, force_gain_scale);
 
-  const double z_l4_des = m_->terms.T_b_ee.translation().z() + l4_offset_m_;
-  const JointVector gamma_0 = internal_motion_torque(m_->terms, qd, z_l4_des, l5_phi_des_rad_, gains_.internal_motion,
-                                                     config_.min_abs_sin_theta, im_);
+  double z_l4_des = 0.0;
+  const JointVector gamma_0 = null_space_torque(q, qd, z_l4_des);
   JointVector disturbance_Nm;
   const JointVector compensation_Nm =
       disturbance_compensation(qd, w_S_b, observer_contact_wrench_s, dt_s, disturbance_Nm);

@@ -26,6 +26,14 @@ namespace hfpc::control {
 
 using DofMask = std::array<bool, 6>;
 
+/// gamma_0 of eq. 18 (report 3.2.1), through Khatib's dynamically consistent projector either way.
+/// elbow_height_roll: the report's link-4 height and link-5 phi (internal_motion_torque); joint_posture: the joint
+/// posture at activation (joint_posture_torque).
+enum class NullSpaceTask { elbow_height_roll, joint_posture };
+const char* to_string(NullSpaceTask task);
+/// Throws std::invalid_argument on anything but the two names.
+NullSpaceTask null_space_task_from_string(const std::string& name);
+
 /// Gains of eq. 8 (the report's ratios K/M, B/M) and of the internal motion; filtered at run time.
 struct HybridGains {
   Vector6 stiffness = Vector6::Constant(450.0);     ///< K (1/s^2) of position/attitude laws
@@ -34,7 +42,8 @@ struct HybridGains {
   Vector6 force_damping = Vector6::Constant(30.0);  ///< B_f (1/s)
   /// K_i (1/(kg s)): integral of F_des - F added to the force law (docs/control.md, "Integral action"); 0 = eq. 8.
   Vector6 force_integral_gain = Vector6::Constant(3.0);
-  InternalMotionGains internal_motion{};
+  InternalMotionGains internal_motion{};  ///< NullSpaceTask::elbow_height_roll
+  JointPostureGains joint_posture{};      ///< NullSpaceTask::joint_posture
   void validate() const;
 };
 
@@ -48,6 +57,7 @@ struct HybridControllerConfig {
   /// -F feedback in the position laws of eq. 8 (report: x, y). Off by default: see docs/control.md.
   DofMask position_force_feedback = {false, false, false, false, false, false};
   HybridGains gains{};
+  NullSpaceTask null_space = NullSpaceTask::elbow_height_roll;
   /// Link-4 height set point = z_ee (b) + offset; NaN takes the offset at activation.
   double link4_height_offset_m = std::numeric_limits<double>::quiet_NaN();
   /// Link-5 ZYZ phi set point; the report uses 0 (comfortable in its set-up); NaN holds the value at activation.
@@ -55,8 +65,8 @@ struct HybridControllerConfig {
   double gain_time_constant_s = 0.05;  ///< first-order filter of gain changes
   /// Anti-windup: |a_I| of the force integral is clamped to this (m/s^2; times Lambda_z ~ 1.2 kg gives N).
   double force_integral_limit_m_s2 = 2.0;
-  double selection_switch_time_s = 0.3;      ///< blend time of a force <-> position switch
-  double velocity_smoothing_alpha = 0.2;     ///< report section 6.1.2
+  double selection_switch_time_s = 0.3;  ///< blend time of a force <-> position switch
+  double velocity_smoothing_time_constant_s = kVelocitySmoothingTimeConstant_s;  ///< report 6.1.2 (filters.hpp)
   double min_abs_sin_theta = 0.1;            ///< ZYZ singularity threshold on R_ws_ee
   double min_lambda_eigenvalue = 1e-3;       ///< on the eigenvalues of J_S B^-1 J_S'
   double max_torque_rate_Nm_per_s = 1000.0;  ///< 1 Nm per ms
@@ -158,6 +168,8 @@ class HybridController {
   struct Model;
   bool compute_terms(const JointVector& q, const JointVector& qd);
   const RobotCommand& hold(double dt_s, const JointVector& qd, ControlReason reason);
+  /// gamma_0 of the configured null-space task; z_l4_des: the elbow task's link-4 height set point (status).
+  JointVector null_space_torque(const JointVector& q, const JointVector& qd, double& z_l4_des);
   /// The run-time gain changes and the selection blend, one cycle of their first-order filters.
   void filter_gains(double dt_s);
   /// Eq. 8 on every DoF, both laws blended by the selection weight, with the integral force action and the
@@ -185,6 +197,7 @@ class HybridController {
   bool force_integral_enabled_ = false;
   double l4_offset_m_ = 0.0;
   double l5_phi_des_rad_ = 0.0;
+  JointVector q_posture_ref_rad_ = JointVector::Zero();  ///< joint_posture's q_ref: q at activation
   ExponentialRateEstimator<kNumJoints> rates_;
   QuinticTrajectory<6> pose_traj_;
   CubicTrajectory<6> force_traj_;

@@ -1,9 +1,11 @@
 // SPDX-License-Identifier: Apache-2.0
 // HybridGains and HybridControllerConfig: the checks a C++ user's values get at configure().
+#include <array>
 #include <cmath>
 #include <string>
 
 #include "control/hybrid_controller.hpp"
+#include "model/enum_names.hpp"
 #include "model/require.hpp"
 
 namespace hfpc::control {
@@ -12,11 +14,20 @@ namespace {
 
 constexpr Require require{"HybridControllerConfig"};
 
+constexpr std::array<EnumName<NullSpaceTask>, 2> kNullSpaceTaskNames{
+    {{NullSpaceTask::elbow_height_roll, "elbow_height_roll"}, {NullSpaceTask::joint_posture, "joint_posture"}}};
+
 void require_nonnegative(const Vector6& v, const char* field) {
   require(v.allFinite() && (v.array() >= 0.0).all(), field, "finite and >= 0 for every DoF");
 }
 
 }  // namespace
+
+const char* to_string(NullSpaceTask task) { return enum_name(kNullSpaceTaskNames, task, "elbow_height_roll"); }
+
+NullSpaceTask null_space_task_from_string(const std::string& name) {
+  return enum_from_name(kNullSpaceTaskNames, name, "control::NullSpaceTask", "null_space");
+}
 
 void HybridGains::validate() const {
   require_nonnegative(stiffness, "gains.stiffness");
@@ -28,6 +39,10 @@ void HybridGains::validate() const {
   require(std::isfinite(internal_motion.k_p_att) && internal_motion.k_p_att >= 0.0, "gains.internal_motion.k_p_att",
           ">= 0");
   require(std::isfinite(internal_motion.k_d) && internal_motion.k_d >= 0.0, "gains.internal_motion.k_d", ">= 0");
+  require(std::isfinite(joint_posture.K_q_Nm_per_rad) && joint_posture.K_q_Nm_per_rad >= 0.0,
+          "gains.joint_posture.K_q_Nm_per_rad", ">= 0 Nm/rad");
+  require(std::isfinite(joint_posture.D_q_Nms_per_rad) && joint_posture.D_q_Nms_per_rad >= 0.0,
+          "gains.joint_posture.D_q_Nms_per_rad", ">= 0 Nm s/rad");
 }
 
 void HybridControllerConfig::validate() const {
@@ -41,7 +56,8 @@ void HybridControllerConfig::validate() const {
           "finite and >= 0 (m/s^2)");
   require(gain_time_constant_s >= 0.0 && gain_time_constant_s < 10.0, "gain_time_constant_s", "in [0, 10) s");
   require(selection_switch_time_s >= 0.0 && selection_switch_time_s < 10.0, "selection_switch_time_s", "in [0, 10) s");
-  require(velocity_smoothing_alpha > 0.0 && velocity_smoothing_alpha <= 1.0, "velocity_smoothing_alpha", "in (0, 1]");
+  require(std::isfinite(velocity_smoothing_time_constant_s) && velocity_smoothing_time_constant_s >= 0.0,
+          "velocity_smoothing_time_constant_s", "finite and >= 0 s");
   require(min_abs_sin_theta > 0.0 && min_abs_sin_theta < 1.0, "min_abs_sin_theta", "in (0, 1)");
   require(min_lambda_eigenvalue > 0.0, "min_lambda_eigenvalue", "> 0");
   require(max_torque_rate_Nm_per_s > 0.0, "max_torque_rate_Nm_per_s", "> 0 (Nm/s)");

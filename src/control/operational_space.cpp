@@ -91,4 +91,9 @@ Vector6 dual_force_ws(const model::CycleTerms& terms, const model::TableFrame& t
   return force_ws;
 }
 
+JointVector joint_posture_torque(const JointVector& q, const JointVector& qd, const JointVector& q_ref,
+                                 const JointPostureGains& gains) {
+  return gains.K_q_Nm_per_rad * (q_ref - q) - gains.D_q_Nms_per_rad * qd;
+}
+
 }  // namespace hfpc::control

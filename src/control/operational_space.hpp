@@ -50,7 +50,8 @@ Wrench hand_wrench_at_s_b(const model::CycleTerms& terms, const Wrench& contact_
 Vector6 dual_force_ws(const model::CycleTerms& terms, const model::TableFrame& table, const Wrench& w_S_b,
                       const Vector3& zyz_ws);
 
-/// Internal-motion controller of section 3.2.1: x_im = [p_l4 in b; ZYZ of R_b_l5].
+/// Internal-motion controller of section 3.2.1 (the elbow_height_roll null-space task): x_im = [p_l4 in b; ZYZ of
+/// R_b_l5].
 /// Defaults: the report's k_d; k_p_z and k_p_att raised from the authors' public ROS package (2017) (0.001, 3), which
 /// do not bring link 4 or link 5 back after an elbow push at all on this model (docs/control.md, "Null space").
 struct InternalMotionGains {
@@ -67,5 +68,14 @@ struct InternalMotionState {
 JointVector internal_motion_torque(const model::CycleTerms& terms, const JointVector& qd, double z_l4_des_m,
                                    double phi_l5_des_rad, const InternalMotionGains& gains, double min_abs_sin_theta,
                                    InternalMotionState& state);
+
+/// The joint_posture null-space task (issue 16): gamma_0 = K_q (q_ref - q) - D_q qd, q_ref the posture at activation,
+/// through the same projector as the elbow task. Needs no frames and has no ZYZ singularity.
+struct JointPostureGains {
+  double K_q_Nm_per_rad = 20.0;
+  double D_q_Nms_per_rad = 5.0;
+};
+JointVector joint_posture_torque(const JointVector& q, const JointVector& qd, const JointVector& q_ref,
+                                 const JointPostureGains& gains);
 
 }  // namespace hfpc::control

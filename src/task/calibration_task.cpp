@@ -194,7 +194,7 @@ control::Outcome CalibrationTask::start(double t_s, const RobotMeasurement& meas
   accumulator_->reserve(order_.size());
   const control::Outcome outcome = approach_.activate(measurement, tau_previous_Nm);
   if (!outcome.ok) return outcome;
-  joint_rates_.set_alpha(config_.approach.velocity_smoothing_alpha);
+  joint_rates_.set_time_constant(config_.approach.velocity_smoothing_time_constant_s);
   joint_rates_.reset(measurement.q_msr_rad);
   next_ = 0;
   late_poses_ = 0;

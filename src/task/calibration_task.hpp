@@ -17,7 +17,7 @@ struct CalibrationTaskConfig {
   double min_move_duration_s = 1.0;
   double joint_speed_fraction = 0.6;  ///< quintic peak speed as a share of each joint's velocity limit
   /// Settling after each move: once the quintic has ended, sampling starts when every joint's estimated speed
-  /// (exponential smoothing of the measured q, approach.velocity_smoothing_alpha) has stayed below
+  /// (exponential smoothing of the measured q, approach.velocity_smoothing_time_constant_s) has stayed below
   /// settle_speed_rad_s for settle_hold_s, covering the 8 Hz sensor filter too; after settle_max_s it samples
   /// anyway (counted in late_poses()). A large settle_speed_rad_s makes it a fixed wait of settle_hold_s.
   double settle_speed_rad_s = 0.05;

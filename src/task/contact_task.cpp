@@ -83,7 +83,7 @@ void ContactTask::begin_place(double t_s) {
 
 void ContactTask::update_place(double t_s, double pressing_N, double hand_closure) {
   contact_cycles_ = pressing_N >= config_.contact_detect_N ? contact_cycles_ + 1 : 0;
-  if (contact_cycles_ >= config_.contact_detect_cycles) {
+  if (contact_cycles_ >= contact_detect_cycles_) {
     open_from_closure_ = std::clamp(hand_closure, 0.0, config_.grasp.closure);
     // Open under force control of z at the release force: as the grip lets go, the squeezed pad pushes the object
     // onto the table, and the hand gives way instead of pressing the pad's spring force into it.

@@ -55,7 +55,7 @@ struct GraspConfig {
   double hold_s = 3.0;
   /// Putting the object back: down under position control to kPlaceStartHeight_m above the grasp point, then a
   /// guarded move down at this mean speed until the compensated force shows the table (task.contact.detect_N for
-  /// task.contact detection's cycles), at most kPlaceOvertravel_m below the grasp point.
+  /// task.contact_detect_s), at most kPlaceOvertravel_m below the grasp point.
   double place_speed_m_s = 0.01;
   static constexpr double kPlaceStartHeight_m = 0.015;
   static constexpr double kPlaceOvertravel_m = 0.03;
@@ -74,7 +74,8 @@ struct ContactTaskConfig {
 
   /// The steps, run in order (task_step.hpp; validate_steps() gives the rules).
   std::vector<TaskStep> steps;
-  int contact_detect_cycles = 5;  ///< a contact step's detection: this many consecutive cycles
+  /// A contact step's detection: the force above detect_N in contact_detect_cycles() consecutive cycles.
+  double contact_detect_s = 0.015;
   double safe_stop_hold_s = 0.3;  ///< hold (position control, damping) before the safe-stop retreat
   GraspConfig grasp{};            ///< the grasp step's (enabled: the steps hold one)
   /// Set by configure() from the steps, for the grasp's place and open stages: the last contact step's detect_N
@@ -89,7 +90,8 @@ struct ContactTaskConfig {
   double report_force_gain = 2.5;               ///< report mode: K_f of eq. 8 (1/kg), report 6.2-6.4
   double report_force_damping = 45.0;           ///< report mode: B_f of eq. 8 (1/s)
 
-  double velocity_smoothing_alpha = 0.2;  ///< joint rate estimates for compensation (report 6.1.2)
+  /// Joint rate estimates for compensation (report 6.1.2; control/filters.hpp).
+  double velocity_smoothing_time_constant_s = control::kVelocitySmoothingTimeConstant_s;
   /// The report's 8 Hz low-pass in software (docs/control.md, "Two F/T paths"): > 0 filters the F/T reading at the
   /// control rate (1 / control_period_s) before compensation, and the disturbance observer is given the unfiltered
   /// contact wrench. 0: the reading arrives filtered by the sensor box and both use it.
@@ -97,6 +99,9 @@ struct ContactTaskConfig {
   double control_period_s = 0.003;  ///< the sample rate of that filter
   control::HybridControllerConfig hybrid{};
   control::ApproachControllerConfig approach{};
+
+  /// ceil(contact_detect_s / control_period_s) (a relative 1e-9 below an integer counts as it), at least 1: 5 at 3 ms.
+  int contact_detect_cycles() const;
 
   /// Throws std::invalid_argument naming the field and its range.
   void validate() const;
@@ -229,6 +234,7 @@ class ContactTask {
   Vector6 grasp_pose_ws_ = Vector6::Zero();  ///< E at the grasp point
   double open_from_closure_ = 0.0;           ///< the measured closure where the opening ramp starts
   int contact_cycles_ = 0;
+  int contact_detect_cycles_ = 5;  ///< config_.contact_detect_cycles(), at configure()
   bool rates_started_ = false;
   bool finished_ = false;
   bool segment_open_ = false;

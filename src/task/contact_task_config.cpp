@@ -53,9 +53,13 @@ Pose pre_contact_pose_b(const ContactTaskConfig& config) {
   return model::TableFrame::from_offset(config.hybrid.p_ws_b_m).T_b_ws() * T_ws_ee;
 }
 
+int ContactTaskConfig::contact_detect_cycles() const {
+  return std::max(1, static_cast<int>(std::ceil(contact_detect_s / control_period_s * (1.0 - 1e-9))));
+}
+
 void ContactTaskConfig::validate() const {
   validate_steps(steps);
-  require(contact_detect_cycles >= 1, "contact_detect_cycles", ">= 1");
+  require(std::isfinite(contact_detect_s) && contact_detect_s >= 0.0, "contact_detect_s", "finite and >= 0 s");
   require(non_negative(safe_stop_hold_s), "safe_stop_hold_s", ">= 0 s");
   require(grasp.enabled == has_grasp(steps), "grasp.enabled", "true exactly when the steps hold a grasp");
   if (grasp.enabled) grasp.validate();
@@ -63,7 +67,8 @@ void ContactTaskConfig::validate() const {
   require(positive(baseline_press_duration_s), "baseline_press_duration_s", "> 0 s");
   require(non_negative(report_force_gain), "report_force_gain", ">= 0 (1/kg)");
   require(non_negative(report_force_damping), "report_force_damping", ">= 0 (1/s)");
-  require(velocity_smoothing_alpha > 0.0 && velocity_smoothing_alpha <= 1.0, "velocity_smoothing_alpha", "in (0, 1]");
+  require(std::isfinite(velocity_smoothing_time_constant_s) && velocity_smoothing_time_constant_s >= 0.0,
+          "velocity_smoothing_time_constant_s", "finite and >= 0 s");
   require(control_period_s > 0.0 && control_period_s <= 0.1, "control_period_s", "in (0, 0.1] s");
   require(ft_filter_cutoff_Hz >= 0.0 && ft_filter_cutoff_Hz < 0.5 / control_period_s, "ft_filter_cutoff_Hz",
           "in [0, half the control rate) Hz");
@@ -95,7 +100,8 @@ void ContactTask::configure(const model::RobotModel& model, const ContactTaskCon
   compensation.sensor_frame = config.hybrid.sensor_frame;
   compensation.contact_frame = config.hybrid.palm_frame;
   compensator_ = std::make_unique<sensing::WrenchCompensator>(model, payload, compensation);
-  rates_.set_alpha(config.velocity_smoothing_alpha);
+  rates_.set_time_constant(config.velocity_smoothing_time_constant_s);
+  contact_detect_cycles_ = config.contact_detect_cycles();
   if (config.ft_filter_cutoff_Hz > 0.0) ft_filter_.configure(config.ft_filter_cutoff_Hz, 1.0 / config.control_period_s);
   ft_filter_started_ = false;
   control::HybridControllerConfig hybrid = config.hybrid;

@@ -67,6 +67,11 @@ const char* clearance_reason(int capsule) {
 
 const char* to_string(FaultCode code) { return enum_name(kFaultCodeNames, code, "unknown fault"); }
 
+int stale_ft_readings(double ft_stale_s, double dt_s) {
+  if (!(ft_stale_s > 0.0) || !(dt_s > 0.0)) return 0;
+  return std::max(2, static_cast<int>(std::ceil(ft_stale_s / dt_s * (1.0 - 1e-9))));
+}
+
 void SupervisorConfig::validate() const {
   require(std::isfinite(contact_force_factor) && contact_force_factor >= 1.0, "contact_force_factor", "finite and >= 1",
           contact_force_factor);
@@ -88,7 +93,7 @@ void SupervisorConfig::validate() const {
     require(std::isfinite(workspace_max_ws_m[i]) && workspace_max_ws_m[i] > workspace_min_ws_m[i], kMaxNames[i],
             std::string("finite and > ") + kMinNames[i], workspace_max_ws_m[i]);
   }
-  require(ft_stale_cycles >= 0 && ft_stale_cycles != 1, "ft_stale_cycles", "0 (off) or >= 2", ft_stale_cycles);
+  require(std::isfinite(ft_stale_s) && ft_stale_s >= 0.0, "ft_stale_s", "finite and >= 0 s (0: off)", ft_stale_s);
   require(std::isfinite(watchdog_factor) && watchdog_factor > 1.0, "watchdog_factor", "finite and > 1",
           watchdog_factor);
   require(std::isfinite(ft_spike_force_N) && ft_spike_force_N > 0.0, "ft_spike_force_N", "finite and > 0 N",
@@ -205,8 +210,9 @@ SupervisorVerdict Supervisor::check_signals(double dt_s, const RobotMeasurement&
       return fault(FaultCode::watchdog, -1, static_cast<double>(raw.cycle - previous_cycle_) * dt_s, max_gap_s);
     }
   }
-  if (config_.ft_stale_cycles > 0 && ft_repeat_count_ + 1 >= config_.ft_stale_cycles) {
-    return fault(FaultCode::stale_ft, -1, ft_repeat_count_ + 1, config_.ft_stale_cycles);
+  const int stale_readings = stale_ft_readings(config_.ft_stale_s, dt_s);
+  if (stale_readings > 0 && ft_repeat_count_ + 1 >= stale_readings) {
+    return fault(FaultCode::stale_ft, -1, (ft_repeat_count_ + 1) * dt_s, stale_readings * dt_s);
   }
   return SupervisorVerdict{};
 }

@@ -39,7 +39,7 @@ enum class FaultCode {
   non_finite_joint,       ///< NaN/inf in q_msr or tau_msr
   non_finite_ft,          ///< NaN/inf in the raw F/T reading
   non_finite_command,     ///< NaN/inf in the command about to be sent
-  stale_ft,               ///< the raw F/T reading repeated bit for bit for ft_stale_cycles cycles
+  stale_ft,               ///< the raw F/T reading repeated bit for bit for ft_stale_s
   stale_joint,            ///< the measurement's cycle counter or time stamp did not advance
   watchdog,               ///< a gap of more than watchdog_factor x dt between time stamps (missed or late cycle)
   link_clearance,         ///< a link, the wrist or the sensor closer to the believed table than link_clearance_min_m
@@ -79,9 +79,10 @@ struct SupervisorConfig {
   Vector3 workspace_max_ws_m = Vector3(0.75, 0.6, 1.0);
   /// Check the box only once the hybrid phases begin (the approach starts wherever the robot is).
   bool workspace_after_approach_only = true;
-  /// Stale F/T: the raw reading bit-identical for this many consecutive cycles. A noisy sensor never repeats
-  /// exactly; set 0 (off) for a noise-free or quantised sensor.
-  int ft_stale_cycles = 5;
+  /// Stale F/T: the raw reading bit-identical for this long, i.e. in ceil(ft_stale_s / dt) consecutive cycles
+  /// (stale_ft_readings(), at least 2; 5 at 3 ms). A noisy sensor never repeats exactly; set 0 (off) for a
+  /// noise-free or quantised sensor.
+  double ft_stale_s = 0.015;
   /// Watchdog: a time stamp gap above watchdog_factor x dt is a missed or late cycle.
   double watchdog_factor = 1.5;
   /// filter_ft: a sample whose force (torque) differs from the last accepted one by more than this is an
@@ -103,6 +104,10 @@ struct SupervisorConfig {
   /// Throws std::invalid_argument naming the field and its range.
   void validate() const;
 };
+
+/// The bit-identical readings in a row that are stale at control period dt_s: ceil(ft_stale_s / dt_s) (a relative
+/// 1e-9 below an integer counts as it), at least 2; 0 when the check is off.
+int stale_ft_readings(double ft_stale_s, double dt_s);
 
 class Supervisor {
  public:

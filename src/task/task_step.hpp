@@ -31,7 +31,7 @@ struct TaskStep {
   double duration_s = 1.0;  ///< move, drag (the motion), retreat, hand
   double settle_s = 0.0;    ///< move: after the motion; contact: after the touch; drag: before the motion
   /// contact: z force-controlled, a cubic ramp to force_N over ramp_s until the compensated force is at least
-  /// detect_N for ContactTaskConfig::contact_detect_cycles cycles, then settle_s; no touch by timeout_s: safe stop.
+  /// detect_N for ContactTaskConfig::contact_detect_s, then settle_s; no touch by timeout_s: safe stop.
   /// press: a cubic ramp to force_N over ramp_s, then hold_s. drag: a ramp to force_N over ramp_s, settle_s, the x/y
   /// quintic of displacement_ws_m over duration_s, hold_s. release: a ramp to force_N over ramp_s.
   double force_N = 1.0;

@@ -79,7 +79,8 @@ TEST(ConfigReference, IntegerKeysComeFromTheDeclaration) {
   EXPECT_TRUE(scenario_param_is_integer("world.seed"));
   EXPECT_TRUE(scenario_param_is_integer("world.plant.command_delay_cycles"));
   EXPECT_TRUE(scenario_param_is_integer("controller.disturbance_observer.joints[2]"));
-  EXPECT_TRUE(scenario_param_is_integer("supervisor.ft_stale_cycles"));
+  EXPECT_TRUE(scenario_param_is_integer("calibration.poses"));
+  EXPECT_FALSE(scenario_param_is_integer("supervisor.ft_stale_s"));
   EXPECT_FALSE(scenario_param_is_integer("world.plant.joint_friction_scale"));
   EXPECT_FALSE(scenario_param_is_integer("world.plant.joint_coulomb_Nm[3]"));
   EXPECT_FALSE(scenario_param_is_integer("task.setpoints[1].force_N"));
@@ -97,6 +98,31 @@ TEST(ConfigReference, GraspNeedsADragAndTheSoftHand) {
   const std::string closure = load_error(kRuler, {"task.steps[4].grasp.closure=0"});
   EXPECT_NE(closure.find("--set task.steps[4].grasp.closure: 0 is out of range"), std::string::npos) << closure;
   EXPECT_EQ(load_error(kRuler, {"world.hand.model=block", "task.steps[4].grasp.enabled=false"}), "no error");
+}
+
+// Issue 16: the keys in seconds and the null-space choice are checked like every other.
+TEST(ConfigReference, RateAndNullSpaceKeysAreChecked) {
+  const std::string stale = load_error(kRuler, {"supervisor.ft_stale_s=0.004"});
+  EXPECT_NE(stale.find("supervisor.ft_stale_s"), std::string::npos) << stale;
+  EXPECT_NE(stale.find("2 x world.control_period_s"), std::string::npos) << stale;
+  EXPECT_EQ(load_error(kRuler, {"supervisor.ft_stale_s=0.004", "world.control_period_s=0.001"}), "no error");
+  const std::string tau = load_error(kRuler, {"controller.velocity_smoothing_time_constant_s=-0.01"});
+  EXPECT_NE(tau.find("controller.velocity_smoothing_time_constant_s"), std::string::npos) << tau;
+  const std::string detect = load_error(kRuler, {"task.contact_detect_s=2"});
+  EXPECT_NE(detect.find("task.contact_detect_s"), std::string::npos) << detect;
+  const std::string kind = load_error(kRuler, {"controller.null_space.kind=elbow"});
+  EXPECT_NE(kind.find("controller.null_space.kind"), std::string::npos) << kind;
+  EXPECT_NE(kind.find("joint_posture"), std::string::npos) << kind;
+  EXPECT_EQ(load_error(kRuler, {"controller.null_space.kind=joint_posture"}), "no error");
+  const Scenario posture = load_scenario(
+      kRuler, {"controller.null_space.kind=joint_posture", "controller.null_space.joint_posture.K_q=35"}, robot());
+  EXPECT_EQ(posture.task.hybrid.null_space, control::NullSpaceTask::joint_posture);
+  EXPECT_EQ(posture.task.hybrid.gains.joint_posture.K_q_Nm_per_rad, 35.0);
+  // One time constant for every rate estimator: the hybrid and approach controllers' and the compensation's.
+  const Scenario tau_set = load_scenario(kRuler, {"controller.velocity_smoothing_time_constant_s=0.02"}, robot());
+  EXPECT_EQ(tau_set.task.hybrid.velocity_smoothing_time_constant_s, 0.02);
+  EXPECT_EQ(tau_set.task.approach.velocity_smoothing_time_constant_s, 0.02);
+  EXPECT_EQ(tau_set.task.velocity_smoothing_time_constant_s, 0.02);
 }
 
 // Issue 14's three disagreements: one bound each, one message naming the --set argument, the bound and the unit.

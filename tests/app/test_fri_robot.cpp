@@ -221,7 +221,7 @@ TEST(FriRobot, AStalledFtStreamRepeatsTheLastRecordUntilTheSupervisorStops) {
   side.attach(robot);
   const model::RobotModel model = model::RobotModel::from_urdf_file(hfpc::test::lwr_urdf_path());
   task::SupervisorConfig config;
-  config.ft_stale_cycles = 5;
+  config.ft_stale_s = 0.015;  // 5 cycles at 3 ms
   task::Supervisor supervisor;
   supervisor.configure(model, config);
   fri::CmdData cmd;

@@ -120,6 +120,61 @@ TEST(HybridClosedLoop, ElbowDisturbanceStaysInTheNullSpace) {
   EXPECT_LT(std::abs(phi_final), 0.1 * kDeg);
 }
 
+/// 15 N sideways on link 4 for 0.5 s, then 4 s free, position-only, with each null-space task.
+struct ElbowPush {
+  double max_hand_m = 0.0;         ///< the palm's largest distance from its start
+  double max_elbow_m = 0.0;        ///< link 4's largest distance from its start
+  double final_elbow_m = 0.0;      ///< ... at the end
+  double final_posture_rad = 0.0;  ///< max |q - q at activation| at the end
+};
+
+ElbowPush push_the_elbow(NullSpaceTask kind) {
+  test::Plant plant(lwr_model(), test::nominal_q());
+  HybridController controller;
+  HybridControllerConfig config = position_only_config();
+  config.null_space = kind;
+  controller.configure(lwr_model(), config);
+  EXPECT_TRUE(controller.activate(plant.measurement()).ok);
+  const JointVector q_ref = plant.q();
+  model::RobotData data(lwr_model());
+  const model::FrameId link4 = lwr_model().frame_id("link_4");
+  model::forward_kinematics(lwr_model(), data, plant.q());
+  const Vector3 p_ee0 = plant.T_b_ee().translation(), p_l40 = model::frame_pose(lwr_model(), data, link4).translation();
+  Jacobian J_l4;
+  model::frame_jacobian(lwr_model(), data, link4, J_l4);
+  const JointVector push = J_l4.topRows<3>().transpose() * Vector3(0.0, 15.0, 0.0);
+  ElbowPush r;
+  auto controller_step = [&](double t, double dt) {
+    return controller.update(t, dt, plant.measurement(), Wrench::Zero()).tau_add_Nm;
+  };
+  auto watch = [&](int) {
+    r.max_hand_m = std::max(r.max_hand_m, (plant.T_b_ee().translation() - p_ee0).norm());
+    model::forward_kinematics(lwr_model(), data, plant.q());
+    r.final_elbow_m = (model::frame_pose(lwr_model(), data, link4).translation() - p_l40).norm();
+    r.max_elbow_m = std::max(r.max_elbow_m, r.final_elbow_m);
+  };
+  test::run_closed_loop(plant, 0.5, controller_step, watch, push);
+  test::run_closed_loop(plant, 4.0, controller_step, watch);
+  r.final_posture_rad = (plant.q() - q_ref).cwiseAbs().maxCoeff();
+  std::printf("elbow push, %s: max hand %.3f mm, elbow max %.2f mm, final %.4f mm, posture error %.2e rad\n",
+              to_string(kind), 1e3 * r.max_hand_m, 1e3 * r.max_elbow_m, 1e3 * r.final_elbow_m, r.final_posture_rad);
+  return r;
+}
+
+TEST(HybridClosedLoop, ElbowPushLeavesTheHandWithEitherNullSpaceTask) {
+  for (const NullSpaceTask kind : {NullSpaceTask::elbow_height_roll, NullSpaceTask::joint_posture}) {
+    const ElbowPush r = push_the_elbow(kind);
+    EXPECT_LT(r.max_hand_m, 1e-3) << to_string(kind);
+    EXPECT_GT(r.max_elbow_m, 3.0 * r.max_hand_m) << to_string(kind);  // the elbow did move
+    EXPECT_LT(r.final_elbow_m, 0.1 * r.max_elbow_m) << to_string(kind);
+  }
+}
+
+TEST(HybridClosedLoop, JointPostureReturnsToThePostureAtActivation) {
+  const ElbowPush r = push_the_elbow(NullSpaceTask::joint_posture);
+  EXPECT_LT(r.final_posture_rad, 1e-3);
+}
+
 struct ForceRun {
   double steady_error_max_N = 0.0;
   double steady_error_rms_N = 0.0;

@@ -4,6 +4,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
+
+#include <Eigen/SVD>
 #include <numbers>
 
 #include "control/approach_controller.hpp"
@@ -231,7 +234,7 @@ TEST(Trajectory, CubicBoundaryConditions) {
 }
 
 TEST(Filters, ExponentialSmoothingFollowsTheReportRecursion) {
-  ExponentialRateEstimator<1> est(0.2);
+  ExponentialRateEstimator<1> est;  // the default time constant: the report's alpha = 0.2 at 3 ms
   using V = Eigen::Matrix<double, 1, 1>;
   est.reset(V(0.0));
   const double ts = 0.003, slope = 0.5;
@@ -242,10 +245,28 @@ TEST(Filters, ExponentialSmoothingFollowsTheReportRecursion) {
     qd_expected = 0.8 * qd_expected + 0.2 * slope;
     qdd_expected = 0.8 * qdd_expected + 0.2 * (qd_expected - qd_prev) / ts;
   }
+  EXPECT_EQ(est.alpha(), 0.2);  // the double 0.2 exactly: the LWR at 3 ms runs as with a fixed alpha
   EXPECT_NEAR(est.velocity()(0), qd_expected, 1e-12);
   EXPECT_NEAR(est.velocity()(0), slope, 1e-9);  // converges to the slope of a ramp
   EXPECT_NEAR(est.acceleration()(0), qdd_expected, 1e-9);
-  EXPECT_THROW(ExponentialRateEstimator<1>(1.5), std::invalid_argument);
+  EXPECT_THROW(ExponentialRateEstimator<1>(-0.01), std::invalid_argument);
+  EXPECT_THROW(ExponentialRateEstimator<1>(std::numeric_limits<double>::quiet_NaN()), std::invalid_argument);
+}
+
+TEST(Filters, ExponentialSmoothingIsAFirstOrderLagInTimeAtAnyRate) {
+  // A ramp in q from rest: the estimate follows a first-order lag of time constant tau in continuous time,
+  // qd(t) = slope (1 - exp(-t / tau)), sampled at t = k t_s, whatever t_s (1 - alpha)^k = exp(-k t_s / tau).
+  using V = Eigen::Matrix<double, 1, 1>;
+  const double tau = kVelocitySmoothingTimeConstant_s, slope = 0.5, t_end = 0.030;
+  for (const double ts : {0.001, 0.002, 0.003, 0.005}) {
+    ExponentialRateEstimator<1> est(tau);
+    est.reset(V(0.0));
+    const int cycles = static_cast<int>(std::lround(t_end / ts));
+    for (int k = 1; k <= cycles; ++k) est.update(V(slope * k * ts), ts);
+    EXPECT_NEAR(est.velocity()(0), slope * (1.0 - std::exp(-t_end / tau)), 1e-12) << "t_s = " << ts;
+  }
+  EXPECT_NEAR(smoothing_alpha(0.001, tau), 0.0717, 1e-4);  // the alpha at 1 kHz
+  EXPECT_EQ(smoothing_alpha(0.003, 0.0), 1.0);             // tau = 0: no smoothing
 }
 
 TEST(OutputLimits, SaturatesAndRateLimits) {
@@ -402,6 +423,11 @@ TEST(RealTime, NoHeapAllocationInUpdate) {
   HybridController position;
   position.configure(lwr_model(), position_config);
   ASSERT_TRUE(position.activate(m0).ok);
+  HybridControllerConfig posture_config;
+  posture_config.null_space = NullSpaceTask::joint_posture;
+  HybridController posture;
+  posture.configure(lwr_model(), posture_config);
+  ASSERT_TRUE(posture.activate(m0).ok);
   ApproachController approach;
   approach.configure(lwr_model(), ApproachControllerConfig{});
   ASSERT_TRUE(approach.activate(m0).ok);
@@ -420,6 +446,7 @@ TEST(RealTime, NoHeapAllocationInUpdate) {
     m.q_msr_rad(1) += 1e-4 * std::sin(0.01 * k);
     sum += hybrid.update(t, 0.003, m, contact).tau_add_Nm;
     sum += position.update(t, 0.003, m, contact).tau_add_Nm;
+    sum += posture.update(t, 0.003, m, contact).tau_add_Nm;
     sum += approach.update(t, 0.003, m).tau_add_Nm;
     if (k == 250) hybrid.set_force_integral(false);
     if (k == 300) hybrid.set_force_integral(true);
@@ -430,6 +457,57 @@ TEST(RealTime, NoHeapAllocationInUpdate) {
   }
   EXPECT_EQ(scope.count(), 0u);
   EXPECT_TRUE(sum.allFinite());
+}
+
+TEST(HybridController, BothNullSpaceTasksLeaveTheEndEffectorAccelerationAtZero) {
+  // Two controllers with the same inputs, one with the null-space gains and one with them zero: the difference of
+  // their torques is the projected gamma_0 alone. The model's own B (model::compute_mass_matrix) and the palm's and
+  // the sensor's geometric Jacobians (not the controller's matrices) give it no acceleration of the hand.
+  // The arm moved 0.02 rad along its self-motion (the kernel of the palm's Jacobian): the hand barely moves, so the
+  // task's own torque stays far from the torque limits and both controllers' outputs are their laws'.
+  const RobotMeasurement m0 = measurement_at(test::nominal_q());
+  model::RobotData data(lwr_model());
+  Jacobian J_E0;
+  model::forward_kinematics(lwr_model(), data, m0.q_msr_rad);
+  model::frame_jacobian(lwr_model(), data, lwr_model().frame_id("palm"), J_E0);
+  const JointVector dq = 0.02 * Eigen::JacobiSVD<Jacobian>(J_E0, Eigen::ComputeFullV).matrixV().col(6);
+  RobotMeasurement m1 = measurement_at(test::nominal_q(), 0.003);
+  m1.q_msr_rad += dq;
+  model::forward_kinematics(lwr_model(), data, m1.q_msr_rad);
+  const JointMatrix B = model::compute_mass_matrix(lwr_model(), data);
+  Jacobian J_E, J_S;
+  model::frame_jacobian(lwr_model(), data, lwr_model().frame_id("palm"), J_E);
+  model::frame_jacobian(lwr_model(), data, lwr_model().frame_id("ft_sensor"), J_S);
+  for (const NullSpaceTask kind : {NullSpaceTask::elbow_height_roll, NullSpaceTask::joint_posture}) {
+    HybridControllerConfig with;
+    with.force_controlled = {};
+    with.null_space = kind;
+    with.max_torque_rate_Nm_per_s = 1e9;  // no rate limit: the first cycle's torque is the law's
+    HybridControllerConfig without = with;
+    without.gains.internal_motion = InternalMotionGains{0.0, 0.0, 0.0};
+    without.gains.joint_posture = JointPostureGains{0.0, 0.0};
+    HybridController a, b;
+    a.configure(lwr_model(), with);
+    b.configure(lwr_model(), without);
+    ASSERT_TRUE(a.activate(m0).ok);
+    ASSERT_TRUE(b.activate(m0).ok);
+    const JointVector tau_null =
+        a.update(0.003, 0.003, m1, Wrench::Zero()).tau_add_Nm - b.update(0.003, 0.003, m1, Wrench::Zero()).tau_add_Nm;
+    ASSERT_FALSE(a.status().torque_saturated || b.status().torque_saturated) << to_string(kind);
+    ASSERT_GT(tau_null.norm(), 0.05) << to_string(kind);  // the task does act
+    const JointVector qdd = B.ldlt().solve(tau_null);
+    EXPECT_LT((J_E * qdd).norm(), 1e-9 * tau_null.norm()) << to_string(kind);
+    EXPECT_LT((J_S * qdd).norm(), 1e-9 * tau_null.norm()) << to_string(kind);
+    if (kind == NullSpaceTask::joint_posture) {
+      // gamma_0 = K_q (q_ref - q) - D_q qd with q_ref = q at activation and qd = alpha dq / dt (the first estimate),
+      // through the controller's projector.
+      const JointPostureGains g;
+      const JointVector gamma_0 = g.K_q_Nm_per_rad * (-dq) - g.D_q_Nms_per_rad * (0.2 * dq / 0.003);
+      EXPECT_LT((tau_null - a.inner_loop().null_projector * gamma_0).norm(), 1e-9 * gamma_0.norm());
+    }
+  }
+  EXPECT_STREQ(to_string(null_space_task_from_string("joint_posture")), "joint_posture");
+  EXPECT_THROW(null_space_task_from_string("elbow"), std::invalid_argument);
 }
 
 TEST(HybridController, ForceIntegralIsClampedAndOnlyRunsUnderForceControl) {

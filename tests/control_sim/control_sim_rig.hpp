@@ -80,8 +80,8 @@ inline double rotation_angle_rad(const Matrix3& R_a, const Matrix3& R_b) {
 /// The sensing chain of one cycle: joint rates from q by the report's smoothing (6.1.2), then eqs. 20-24.
 class SensingChain {
  public:
-  SensingChain(const model::RobotModel& model, double alpha)
-      : compensator_(model, urdf_payload(model)), rates_(alpha) {}
+  SensingChain(const model::RobotModel& model, double smoothing_time_constant_s)
+      : compensator_(model, urdf_payload(model)), rates_(smoothing_time_constant_s) {}
   void reset(const JointVector& q) { rates_.reset(q); }
   /// Contact wrench (environment on hand) at S in {s}.
   const Wrench& update(const RobotMeasurement& measurement, double dt_s) {

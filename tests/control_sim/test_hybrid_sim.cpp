@@ -19,7 +19,7 @@ class HybridRig {
   HybridRig(const sim::WorldConfig& world, const Vector3& p_start_ws, const control::HybridControllerConfig& config)
       : robot_(world),
         data_(robot_.believed_model()),
-        sensing_(robot_.believed_model(), config.velocity_smoothing_alpha) {
+        sensing_(robot_.believed_model(), config.velocity_smoothing_time_constant_s) {
     const JointVector q0 = palm_down_q(robot_, p_start_ws);
     robot_.reset(q0);
     sensing_.reset(q0);

@@ -175,13 +175,13 @@ ElbowPushRun push_elbow_down(bool react) {
   controller.configure(model, config);
   control::ApproachController hold;
   hold.configure(model, control::ApproachControllerConfig{});
-  SensingChain sensing(model, config.velocity_smoothing_alpha);
+  SensingChain sensing(model, config.velocity_smoothing_time_constant_s);
   sensing.reset(q0);
   const double dt = robot.config().control_period_s;
   RobotMeasurement m = robot.measure();
   EXPECT_TRUE(controller.activate(m, sensing.update(m, dt)).ok);
   task::SupervisorConfig sup_config;
-  sup_config.ft_stale_cycles = 0;  // noise-free sensor
+  sup_config.ft_stale_s = 0.0;  // noise-free sensor
   task::Supervisor supervisor;
   supervisor.configure(model, sup_config);
   task::TaskStatus status;

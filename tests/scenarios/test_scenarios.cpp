@@ -125,6 +125,15 @@ TEST(RealisticPlant, DragRulerSticksOutSafelyWhereTheReportGainsGoUnstable) {
   EXPECT_FALSE(report.success);
 }
 
+// Issue 16: every filter, detector and counter is in seconds, so the LWR at a 1 ms control period runs the same
+// scenario within the same bands (before, the joint-rate smoothing's alpha = 0.2 per cycle was 2.7x faster there).
+TEST(RealisticPlant, DragRulerAtOneMillisecondStaysInTheDragBands) {
+  const RunSummary s = run("drag_ruler", {"world.control_period_s=0.001"});
+  expect_safe_completion(s, 0.4);
+  expect_drag_tracking(s);
+  EXPECT_GE(s.object.overhang_m.value_or(0.0), 0.05);
+}
+
 TEST(RealisticPlant, DragBananaMovesSafely) {
   const RunSummary s = run("drag_banana");
   expect_safe_completion(s, 0.4);

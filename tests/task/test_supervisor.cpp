@@ -271,7 +271,7 @@ TEST(Supervisor, NonFiniteSignalsTrip) {
 TEST(Supervisor, StaleFtAfterTheConfiguredRepeatsAndOffForANoiseFreeSensor) {
   for (const int cycles : {5, 3, 12}) {
     SupervisorConfig config;
-    config.ft_stale_cycles = cycles;
+    config.ft_stale_s = cycles * 0.003;
     Bench b(config);
     ASSERT_TRUE(b.run(10));
     b.noisy_ft = false;  // the last reading now repeats bit for bit
@@ -281,10 +281,29 @@ TEST(Supervisor, StaleFtAfterTheConfiguredRepeatsAndOffForANoiseFreeSensor) {
     EXPECT_TRUE(b.step().ok());
   }
   SupervisorConfig off;
-  off.ft_stale_cycles = 0;
+  off.ft_stale_s = 0.0;
   Bench b(off);
   b.noisy_ft = false;
   EXPECT_TRUE(b.run(100));
+}
+
+TEST(Supervisor, StaleFtIsATimeWhateverTheControlPeriod) {
+  // The default 15 ms is 5 readings at 3 ms and 15 at 1 ms: the same time, three times the cycles.
+  EXPECT_EQ(stale_ft_readings(0.015, 0.003), 5);
+  EXPECT_EQ(stale_ft_readings(0.015, 0.001), 15);
+  EXPECT_EQ(stale_ft_readings(0.016, 0.003), 6);  // at least the time asked for
+  EXPECT_EQ(stale_ft_readings(0.001, 0.003), 2);  // never a single reading
+  EXPECT_EQ(stale_ft_readings(0.0, 0.003), 0);    // off
+  for (const double dt : {0.003, 0.001}) {
+    Bench b;
+    b.dt_s = dt;
+    ASSERT_TRUE(b.run(10));
+    b.noisy_ft = false;
+    int ok_cycles = 0;
+    while (b.step().ok() && ok_cycles < 100) ++ok_cycles;
+    // The first repeated reading is the last good one's second copy: stale after 15 ms of identical readings.
+    EXPECT_NEAR((ok_cycles + 2) * dt, 0.015, 1e-12) << "dt = " << dt;
+  }
 }
 
 TEST(Supervisor, StaleJointDataWhenCycleOrTimeStampDoesNotAdvance) {
@@ -468,8 +487,8 @@ TEST(Supervisor, BadConfigNamesTheField) {
   c.workspace_max_ws_m[1] = c.workspace_min_ws_m[1];
   EXPECT_NE(message(c).find("workspace_max_ws_m[1]"), std::string::npos) << message(c);
   c = {};
-  c.ft_stale_cycles = 1;
-  EXPECT_NE(message(c).find("ft_stale_cycles"), std::string::npos) << message(c);
+  c.ft_stale_s = -0.003;
+  EXPECT_NE(message(c).find("ft_stale_s"), std::string::npos) << message(c);
   c = {};
   c.watchdog_factor = kNaN;
   EXPECT_NE(message(c).find("watchdog_factor"), std::string::npos) << message(c);

@@ -83,7 +83,9 @@ TEST(SupervisorOnSim, StaleDropoutIsDetectedWithinTheConfiguredCycles) {
   }
   ASSERT_GE(first_dropout_cycle, 0);
   // The dropout repeats the last reading: 5 identical readings are the last good one plus 4 stale ones.
-  EXPECT_EQ(fault_cycle, first_dropout_cycle + loop.supervisor.config().ft_stale_cycles - 2);
+  EXPECT_EQ(fault_cycle,
+            first_dropout_cycle +
+                stale_ft_readings(loop.supervisor.config().ft_stale_s, loop.robot.config().control_period_s) - 2);
 }
 
 TEST(SupervisorOnSim, NanDropoutIsDetectedAtOnceAndNeverReachesTheTask) {

@@ -92,6 +92,7 @@ world:
 
 task:
   kind: sequence                  # the steps below in order (docs/tasks.md); press | drag: the shorthands
+  contact_detect_s: 0.015         # a touch: the force above detect_N for this long (s; 5 cycles at 3 ms)
   steps:
     - move:                       # the approach: joint-space quintic to the pre-contact pose, 3 cm above the ruler, 6 cm from its centre
         position_ws_m: [0.03, 0.0, 0.033]
@@ -150,12 +151,18 @@ controller:
     K_f: 2.5                      # (1/kg)
     B_f: 45.0                     # (1/s)
   force_feedback_xy: false        # -F term of eq. 8 in the x/y laws (README: off, as in the authors' final code)
-  internal_motion:                # null-space command of section 3.2.1
-    k_p_z: 500.0                  # link-4 height stiffness (N/m)
-    k_p_att: 100.0                # link-5 phi stiffness (Nm/rad)
-    k_d: 10.0                     # damping on every internal-motion rate
+  null_space:                     # gamma_0 of eq. 18 through Khatib's projector (report 3.2.1)
+    kind: elbow_height_roll       # elbow_height_roll (the report's link-4 height, link-5 phi) | joint_posture
+    elbow_height_roll:
+      k_p_z: 500.0                # link-4 height stiffness (N/m)
+      k_p_att: 100.0              # link-5 phi stiffness (Nm/rad)
+      k_d: 10.0                   # damping on every internal-motion rate (N s/m, Nm s/rad)
+    joint_posture:                # K_q (q_ref - q) - D_q qd, q_ref the posture at activation
+      K_q: 20.0                   # (Nm/rad)
+      D_q: 5.0                    # (Nm s/rad)
   torque_rate_limit_Nm_per_s: 1000.0  # 1 Nm per ms
   min_abs_sin_theta: 0.1          # ZYZ singularity threshold on |sin theta|
+  velocity_smoothing_time_constant_s: 0.01344426035317365  # joint rates, report 6.1.2: alpha = 1 - exp(-period / this) = 0.2 at 3 ms (s)
   ft_filter_cutoff_Hz: 8.0        # the report's F/T low-pass (6.1.1), here in software; the observer gets the unfiltered wrench (Hz; 0: off)
   disturbance_observer:           # momentum observer cancelling residual friction (docs/control.md)
     K_o: 100.0                    # observer bandwidth (1/s); 0: off
@@ -178,7 +185,7 @@ supervisor:                       # safety limits checked every cycle (issue 7);
   velocity_limit_fraction: 0.9    # of each joint's velocity limit
   workspace_min_ws_m: [-0.45, -0.6, -0.05]  # palm box in {ws} (m), checked after the approach
   workspace_max_ws_m: [0.75, 0.6, 1.0]      # (m)
-  ft_stale_cycles: 5              # bit-identical F/T readings in a row that count as stale; 0: off
+  ft_stale_s: 0.015               # the raw F/T reading bit-identical this long is stale (s; 5 cycles at 3 ms); 0: off
   watchdog_factor: 1.5            # a time-stamp gap above this x the period is a missed cycle
   ft_spike_force_N: 5.0           # single-sample F/T outliers above this jump are rejected (N)
   q_glitch_rad: 0.0005            # single-cycle encoder glitches above this are rejected (rad)
