@@ -35,6 +35,10 @@ fs::path with_task(const std::string& name, const std::string& task_yaml, const 
   const std::size_t begin = text.find("\ntask:\n") + 1;
   const std::size_t end = text.find("\ncontroller:\n") + 1;
   text.replace(begin, end - begin, task_yaml);
+  // The task sections written before task.contact_detect_s (the shorthands as shipped then) get its default, as the
+  // section's last key (the steps' line numbers stay).
+  if (task_yaml.find("contact_detect_s") == std::string::npos)
+    text.insert(begin + task_yaml.size(), "  contact_detect_s: 0.015\n");
   const fs::path file = fs::temp_directory_path() / ("hfpc_test_sequence_" + tag + "_" + name + ".yaml");
   std::ofstream(file) << text;
   return file;
