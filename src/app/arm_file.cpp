@@ -92,7 +92,6 @@ model::ArmDescription read_arm(const io::ConfigReader& root, const std::filesyst
     if (frames.get_string(key).empty()) frames.at(key).fail("a frame name must be given");
   arm.control_period_s = number(root, "control_period_s");
   arm.torque_rate_limit_Nm_per_s = number(root, "torque_rate_limit_Nm_per_s");
-  arm.velocity_smoothing_alpha = number(root, "velocity_smoothing_alpha");
   arm.home_q_rad = vec<kNumJoints>(root, "home_q_rad");
   arm.start_q_rad = vec<kNumJoints>(root, "start_q_rad");
   arm.ik_seed_q_rad = vec<kNumJoints>(root, "ik_seed_q_rad");
@@ -163,7 +162,6 @@ void apply_arm(const model::ArmDescription& arm, task::CalibrationTaskConfig& c)
   c.pose_grid = arm.calibration;
   c.approach.palm_frame = arm.frames.contact;
   c.approach.max_torque_rate_Nm_per_s = arm.torque_rate_limit_Nm_per_s;
-  c.approach.velocity_smoothing_alpha = arm.velocity_smoothing_alpha;
 }
 
 LoadedArm load_arm_file(const std::filesystem::path& file) {

@@ -143,7 +143,7 @@ CLI::App* add_fri_check_command(CLI::App& app, FriCheckCommandLine& c) {
       "K = D = 0 and tau = 0: the drift), hold (CMD, a joint-space PD holding the pose at activation: the worst "
       "deviation)");
   cmd->add_option("scenario", o.scenario_file,
-                  "Scenario file: its world.control_period_s, supervisor.* limits and task.approach gains")
+                  "Scenario file: its arm's control_period_s, supervisor.* limits and task.approach gains")
       ->required();
   cmd->add_option("--set", o.overrides, "Override a scenario key (repeatable), as for `hfpc run`");
   add_link_options(cmd, c.robot_url, o.link, "fri://HOST:PORT: where this PC receives the KRC's measurements");

@@ -22,7 +22,7 @@ namespace hfpc::app {
 enum class FriCheckStep { monitor, zero_torque, hold };
 
 struct FriCheckOptions {
-  std::filesystem::path scenario_file;  ///< its world.control_period_s, supervisor.* and task.approach gains
+  std::filesystem::path scenario_file;  ///< its arm's control_period_s, supervisor.* and task.approach gains
   std::vector<std::string> overrides;   ///< --set KEY=VALUE
   RemoteLinkOptions link;
   FriCheckStep step = FriCheckStep::monitor;

@@ -64,7 +64,7 @@ CLI::App* add_krc_sim_command(CLI::App& app, KrcSimOptions& o) {
       ->check(CLI::Range(1, 65535));
   cmd->add_option("--cycle-ms", o.cycle_ms,
                   "FRI cycle time, ms (friOpen): a whole multiple of world.physics_timestep_s; replaces "
-                  "world.control_period_s")
+                  "the arm file's control_period_s")
       ->capture_default_str()
       ->check(CLI::Range(1.0, 100.0));
   cmd->add_option("--duration-s", o.duration_s, "Stop after this many seconds of wall time (0: until Ctrl-C)")

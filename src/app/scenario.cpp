@@ -170,10 +170,18 @@ void read_controller(const Section& c, task::ContactTaskConfig& task) {
   task.report_force_damping = report.number("B_f");
   const bool feedback_xy = c.boolean("force_feedback_xy");
   h.position_force_feedback = {feedback_xy, feedback_xy, false, false, false, false};
-  const Section im = c.section("internal_motion");
+  const Section null_space = c.section("null_space");
+  h.null_space = control::null_space_task_from_string(null_space.choice("kind"));
+  const Section im = null_space.section("elbow_height_roll");
   h.gains.internal_motion.k_p_z = im.number("k_p_z");
   h.gains.internal_motion.k_p_att = im.number("k_p_att");
   h.gains.internal_motion.k_d = im.number("k_d");
+  const Section posture = null_space.section("joint_posture");
+  h.gains.joint_posture.K_q_Nm_per_rad = posture.number("K_q");
+  h.gains.joint_posture.D_q_Nms_per_rad = posture.number("D_q");
+  h.velocity_smoothing_time_constant_s = c.number("velocity_smoothing_time_constant_s");
+  task.velocity_smoothing_time_constant_s = h.velocity_smoothing_time_constant_s;
+  task.approach.velocity_smoothing_time_constant_s = h.velocity_smoothing_time_constant_s;
   h.min_abs_sin_theta = c.number("min_abs_sin_theta");
   task.ft_filter_cutoff_Hz = c.number("ft_filter_cutoff_Hz");
   const Section observer = c.section("disturbance_observer");
@@ -198,7 +206,7 @@ void read_supervisor(const Section& r, task::SupervisorConfig& sup) {
   sup.velocity_limit_fraction = r.number("velocity_limit_fraction");
   sup.workspace_min_ws_m = vec<3>(r, "workspace_min_ws_m");
   sup.workspace_max_ws_m = vec<3>(r, "workspace_max_ws_m");
-  sup.ft_stale_cycles = r.integer("ft_stale_cycles");
+  sup.ft_stale_s = r.number("ft_stale_s");
   sup.watchdog_factor = r.number("watchdog_factor");
   sup.ft_spike_force_N = r.number("ft_spike_force_N");
   sup.q_glitch_rad = r.number("q_glitch_rad");
@@ -233,9 +241,6 @@ void apply_arm_to_scenario(Scenario& s) {
   h.max_torque_rate_Nm_per_s = arm.torque_rate_limit_Nm_per_s;
   s.task.approach.palm_frame = arm.frames.contact;
   s.task.approach.max_torque_rate_Nm_per_s = arm.torque_rate_limit_Nm_per_s;
-  s.task.approach.velocity_smoothing_alpha = arm.velocity_smoothing_alpha;
-  h.velocity_smoothing_alpha = arm.velocity_smoothing_alpha;
-  s.task.velocity_smoothing_alpha = arm.velocity_smoothing_alpha;
   app::apply_arm(arm, s.calibration);
   s.supervisor.link_capsules = arm.link_capsules;
 }

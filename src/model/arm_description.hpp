@@ -49,9 +49,6 @@ struct ArmDescription {
   ArmFrames frames;
   double control_period_s = 0.0;            ///< the robot's fixed torque-interface cycle
   double torque_rate_limit_Nm_per_s = 0.0;  ///< the controllers' command rate limit
-  /// Joint-rate smoothing per cycle at control_period_s (report 6.1.2), until issue 16's item 2 gives it as a time
-  /// constant: 0.2 at 3 ms, 0.072 at 1 ms hold the same 13.4 ms.
-  double velocity_smoothing_alpha = 0.2;
   JointVector home_q_rad = JointVector::Zero();     ///< the simulator's reset
   JointVector start_q_rad = JointVector::Zero();    ///< every scenario's start: the hand above the table
   JointVector ik_seed_q_rad = JointVector::Zero();  ///< the approach's IK seed (report section 5)

@@ -17,10 +17,13 @@
 
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
+#include <stdexcept>
 #include <string>
 
 #include "app/run_scenario.hpp"
 #include "app/run_summary.hpp"
+#include "support/text_file.hpp"
 
 namespace hfpc::app {
 namespace {
@@ -153,6 +156,31 @@ TEST(Panda, ButtonSegmentsNearAFifthOfANewton) {
     EXPECT_GE(s.force.segments[k].error_min_N, -0.2) << "segment " << k;
     EXPECT_LE(s.force.segments[k].error_max_N, 0.2) << "segment " << k;
   }
+}
+
+// Issue 16: every filter, detector and counter is in seconds, so the LWR at a 1 ms control period runs the same
+// scenario within the same bands (before, the joint-rate smoothing's alpha = 0.2 per cycle was 2.7x faster there).
+// The 1 ms arm is arms/lwr4plus.yaml with its control period changed and its paths made absolute.
+std::filesystem::path lwr_arm_at_one_millisecond() {
+  std::string text = hfpc::test::read_text_file(std::string(HFPC_SOURCE_DIR) + "/arms/lwr4plus.yaml");
+  const auto replace = [&text](const std::string& from, const std::string& to) {
+    const std::size_t at = text.find(from);
+    if (at == std::string::npos) throw std::runtime_error("arms/lwr4plus.yaml: no '" + from + "'");
+    text.replace(at, from.size(), to);
+  };
+  replace("control_period_s: 0.003", "control_period_s: 0.001");
+  replace("../models/", std::string(HFPC_SOURCE_DIR) + "/models/");
+  replace("../models/", std::string(HFPC_SOURCE_DIR) + "/models/");
+  const std::filesystem::path file = std::filesystem::temp_directory_path() / "hfpc_test_lwr4plus_1ms.yaml";
+  std::ofstream(file) << text;
+  return file;
+}
+
+TEST(RealisticPlant, DragRulerAtOneMillisecondStaysInTheDragBands) {
+  const RunSummary s = run("drag_ruler", {"robot=" + lwr_arm_at_one_millisecond().string()});
+  expect_safe_completion(s, 0.4);
+  expect_drag_tracking(s);
+  EXPECT_GE(s.object.overhang_m.value_or(0.0), 0.05);
 }
 
 TEST(RealisticPlant, DragBananaMovesSafely) {
