@@ -131,6 +131,8 @@ controller:
     integral_limit_m_s2: 2.0      # anti-windup clamp on |a_I| (m/s^2): about 2.4 N at Lambda_z = 1.2 kg
     stiffness_scheduling: true    # scale K_f, K_i by design / estimated contact stiffness (stiffer only)
     design_stiffness_N_m: 600.0   # gains scaled by this / estimated stiffness above it (N/m, docs/control.md)
+    oscillation_B_f: 60.0         # B_f along z while the force error oscillates (1/s, docs/control.md)
+    oscillation_threshold_N: 0.3  # RMS of the force error's fast part that raises B_f (N; 0: off)
   report:                         # --controller report: eq. 8 exactly with the report's banana gains (6.2-6.4)
     K_f: 2.5                      # (1/kg)
     B_f: 85.0                     # (1/s)

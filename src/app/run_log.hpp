@@ -68,6 +68,8 @@ constexpr std::size_t column_width(ColumnShape shape) {
   X(sup_link_clearance, "sup_link_clearance", "m", one)         /* the supervisor's, to the believed table */          \
   X(contact_stiffness_est, "contact_stiffness_est", "N/m", one) /* the stiffness scheduling's estimate */              \
   X(force_gain_scale, "force_gain_scale", "", one)              /* applied to K_f, K_i along z */                      \
+  X(force_oscillation_rms, "force_oscillation_rms", "N", one)   /* the oscillation monitor's RMS */                    \
+  X(force_damping_z, "force_damping_z", "1/s", one)             /* B_f along z as applied */                           \
   X(tau_dob, "tau_dob", "Nm", joints)                           /* the disturbance observer's compensation */
 
 enum class RunLogColumn : std::size_t {

@@ -165,6 +165,8 @@ void read_controller(const Section& c, task::ContactTaskConfig& task) {
   h.force_integral_limit_m_s2 = force.number("integral_limit_m_s2");
   h.stiffness_scheduling = force.boolean("stiffness_scheduling");
   h.design_stiffness_N_m = force.number("design_stiffness_N_m");
+  h.oscillation_force_damping_per_s = force.number("oscillation_B_f");
+  h.oscillation_monitor.threshold_N = force.number("oscillation_threshold_N");
   const Section report = c.section("report");
   task.report_force_gain = report.number("K_f");
   task.report_force_damping = report.number("B_f");

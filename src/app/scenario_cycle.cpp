@@ -179,6 +179,8 @@ void ScenarioCycle::write_row(double t_s, const RobotCommand& sent, double step_
   const control::HybridStatus& hybrid = task_.hybrid().status();
   log_->set<C::contact_stiffness_est>(hybrid.contact_stiffness_N_m);
   log_->set<C::force_gain_scale>(hybrid.force_gain_scale);
+  log_->set<C::force_oscillation_rms>(hybrid.force_oscillation_rms_N);
+  log_->set<C::force_damping_z>(hybrid.force_damping_z_per_s);
   log_->set<C::tau_dob>(hybrid.compensation_Nm);
   log_->end_row();
 }

@@ -49,6 +49,7 @@ void HybridController::configure(const model::RobotModel& model, const HybridCon
   limiter_.configure(model.limits().torque_max_Nm, config.max_torque_rate_Nm_per_s);
   observer_.set_gain(config.observer_gain_per_s);
   stiffness_.configure(config.stiffness_estimator);
+  oscillation_.configure(config.oscillation_monitor);
   active_ = false;
   status_ = {};
   status_.reason = ControlReason::not_active;
@@ -112,6 +113,7 @@ Outcome HybridController::activate(const RobotMeasurement& measurement, const Wr
   recent_commands_Nm_.fill(tau_previous_Nm);
   recent_head_ = 0;
   stiffness_.reset();
+  oscillation_.reset();
   command_.tau_add_Nm = tau_previous_Nm;
   last_t_s_ = measurement.time_s;
   active_ = true;
@@ -168,10 +170,17 @@ Vector6 HybridController::commanded_acceleration(const Vector6& force_ws, const 
   }
   // Stiffness scheduling: K_f and K_i along z scaled by design / estimated stiffness (stiffer contacts only).
   force_gain_scale = 1.0;
+  Vector6 force_damping = gains_.force_damping;
   if (config_.stiffness_scheduling && force_weight_(2) >= 1.0) {
     const double k_N_m = stiffness_.update(op_.x_ws(2), -force_ws(2));
     force_gain_scale = std::clamp(config_.design_stiffness_N_m / k_N_m, config_.min_force_gain_scale, 1.0);
+    // Damping against a limit cycle: B_f raised with the oscillation monitor's level (docs/control.md).
+    const double level = oscillation_.update(force_error(2), dt_s);
+    force_damping(2) += level * std::max(config_.oscillation_force_damping_per_s - force_damping(2), 0.0);
+  } else {
+    oscillation_.reset();
   }
+  status_.force_damping_z_per_s = force_damping(2);
   Vector6 force_gain = gains_.force_gain, force_integral_gain = gains_.force_integral_gain;
   force_gain(2) *= force_gain_scale;
   force_integral_gain(2) *= force_gain_scale;
@@ -189,7 +198,7 @@ Vector6 HybridController::commanded_acceleration(const Vector6& force_ws, const 
   }
   // Eq. 8's force law plus the integral: a = -B_f xd + K_f (F_des - F) + a_I.
   const Vector6 a_force =
-      -gains_.force_damping.cwiseProduct(op_.xdot_ws) + force_gain.cwiseProduct(force_error) + force_integral_m_s2_;
+      -force_damping.cwiseProduct(op_.xdot_ws) + force_gain.cwiseProduct(force_error) + force_integral_m_s2_;
   return force_weight_.cwiseProduct(a_force) + (Vector6::Ones() - force_weight_).cwiseProduct(a_position);
 }
 
@@ -244,6 +253,7 @@ void HybridController::publish_status(const Vector6& a_cmd, const Vector6& force
   status_.compensation_Nm = compensation_Nm;
   status_.contact_stiffness_N_m = stiffness_.stiffness_N_m();
   status_.force_gain_scale = force_gain_scale;
+  status_.force_oscillation_rms_N = oscillation_.rms_N();
 }
 
 const RobotCommand& HybridController::update(double t_s, double dt_s, const RobotMeasurement& measurement,

@@ -17,6 +17,7 @@
 #include "control/disturbance_observer.hpp"
 #include "control/filters.hpp"
 #include "control/operational_space.hpp"
+#include "control/oscillation_monitor.hpp"
 #include "control/output_limits.hpp"
 #include "control/status.hpp"
 #include "control/trajectory.hpp"
@@ -77,6 +78,11 @@ struct HybridControllerConfig {
   double design_stiffness_N_m = 600.0;
   double min_force_gain_scale = 0.05;
   ContactStiffnessConfig stiffness_estimator{};
+  /// Damping against a limit cycle (docs/control.md): B_f along z moves towards oscillation_force_damping_per_s
+  /// with the monitor's level while the fast part of the z force error oscillates (runs with stiffness_scheduling;
+  /// monitor threshold 0 or oscillation_force_damping_per_s <= B_f: no change).
+  double oscillation_force_damping_per_s = 0.0;
+  OscillationMonitorConfig oscillation_monitor{};
   void validate() const;
 };
 
@@ -103,6 +109,8 @@ struct HybridStatus {
   JointVector compensation_Nm = JointVector::Zero();  ///< what was added to the command
   double contact_stiffness_N_m = 0.0;                 ///< the estimate along z (stiffness scheduling)
   double force_gain_scale = 1.0;                      ///< applied to K_f and K_i along z
+  double force_oscillation_rms_N = 0.0;               ///< the monitor's RMS of the fast z force error
+  double force_damping_z_per_s = 0.0;                 ///< B_f along z as applied
 };
 
 class HybridController {
@@ -197,6 +205,7 @@ class HybridController {
   std::array<JointVector, 4> recent_commands_Nm_{};  ///< ring of the last commands, newest at recent_head_
   std::size_t recent_head_ = 0;
   ContactStiffnessEstimator stiffness_;
+  OscillationMonitor oscillation_;
   HybridStatus status_;
   RobotCommand command_;
   double last_t_s_ = 0.0;

@@ -53,6 +53,9 @@ void HybridControllerConfig::validate() const {
   require(std::isfinite(design_stiffness_N_m) && design_stiffness_N_m > 0.0, "design_stiffness_N_m", "> 0 N/m");
   require(min_force_gain_scale > 0.0 && min_force_gain_scale <= 1.0, "min_force_gain_scale", "in (0, 1]");
   stiffness_estimator.validate();
+  require(std::isfinite(oscillation_force_damping_per_s) && oscillation_force_damping_per_s >= 0.0,
+          "oscillation_force_damping_per_s", ">= 0 (1/s)");
+  oscillation_monitor.validate();
 }
 
 }  // namespace hfpc::control
