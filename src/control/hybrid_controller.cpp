@@ -174,8 +174,9 @@ Vector6 HybridController::commanded_acceleration(const Vector6& force_ws, const 
   if (config_.stiffness_scheduling && force_weight_(2) >= 1.0) {
     const double k_N_m = stiffness_.update(op_.x_ws(2), -force_ws(2));
     force_gain_scale = std::clamp(config_.design_stiffness_N_m / k_N_m, config_.min_force_gain_scale, 1.0);
-    // Damping against a limit cycle: B_f raised with the oscillation monitor's level (docs/control.md).
-    const double level = oscillation_.update(force_error(2), dt_s);
+    // Damping against a limit cycle: B_f raised with the oscillation monitor's level, in proportion to the gain
+    // scale: where the scheduling has already lowered K_f, extra B_f costs the margin (docs/control.md).
+    const double level = oscillation_.update(force_error(2), dt_s) * force_gain_scale;
     force_damping(2) += level * std::max(config_.oscillation_force_damping_per_s - force_damping(2), 0.0);
   } else {
     oscillation_.reset();

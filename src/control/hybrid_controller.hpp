@@ -79,8 +79,8 @@ struct HybridControllerConfig {
   double min_force_gain_scale = 0.05;
   ContactStiffnessConfig stiffness_estimator{};
   /// Damping against a limit cycle (docs/control.md): B_f along z moves towards oscillation_force_damping_per_s
-  /// with the monitor's level while the fast part of the z force error oscillates (runs with stiffness_scheduling;
-  /// monitor threshold 0 or oscillation_force_damping_per_s <= B_f: no change).
+  /// with the monitor's level times the gain scale while the fast part of the z force error oscillates (runs with
+  /// stiffness_scheduling; monitor threshold 0 or oscillation_force_damping_per_s <= B_f: no change).
   double oscillation_force_damping_per_s = 0.0;
   OscillationMonitorConfig oscillation_monitor{};
   void validate() const;
