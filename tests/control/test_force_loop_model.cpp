@@ -5,6 +5,7 @@
 // same loop simulated in the time domain (the critical gain, the oscillation frequency at it, stable/unstable).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <string>
 
@@ -54,6 +55,21 @@ TEST(ForceLoopModel, HybridGainsKeepTheirMarginsFrom300To10000NPerM) {
         EXPECT_GE(m.gain_margin, 2.0) << timing.name << " " << k_e;
         EXPECT_GE(m.phase_margin_deg, 20.0) << timing.name << " " << k_e;
       }
+    }
+  }
+}
+
+TEST(ForceLoopModel, OscillationDampingKeepsTheLoopStable) {
+  // The oscillation monitor raises B_f to 60 times the gain scale (docs/control.md, "Damping against a limit
+  // cycle"); with the scheduling's scale 600 / k above 600 N/m. Stable over the sweep's range at every timing.
+  for (const Timing& timing : {kNominal, kBest, kWorst}) {
+    for (double k_e : {300.0, 700.0, 1500.0, 3000.0}) {
+      const double scale = std::min(1.0, 600.0 / k_e);
+      const double B_f = 30.0 + scale * 30.0;
+      const LoopMargins m = print_margins("oscillation B_f", params(k_e, scale, B_f, 3.0 * scale, timing), timing.name);
+      EXPECT_EQ(m.unstable_poles, 0) << timing.name << " " << k_e;
+      EXPECT_GE(m.gain_margin, 1.25) << timing.name << " " << k_e;
+      EXPECT_GE(m.phase_margin_deg, 10.0) << timing.name << " " << k_e;
     }
   }
 }
