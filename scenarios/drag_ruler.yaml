@@ -148,7 +148,7 @@ controller:
     stiffness_scheduling: true    # scale K_f, K_i by design / estimated contact stiffness (stiffer only)
     design_stiffness_N_m: 600.0   # gains scaled by this / estimated stiffness above it (N/m, docs/control.md)
     oscillation_B_f: 60.0         # B_f along z while the force error oscillates (1/s, docs/control.md)
-    oscillation_threshold_N: 0.3  # RMS of the force error's fast part that raises B_f (N; 0: off)
+    oscillation_threshold_N: 0.0  # off here: in the grasp after the drag it raised the peak to 7.6 N (docs/control.md)
   report:                         # --controller report: eq. 8 exactly with the report's ruler gains (6.2-6.4)
     K_f: 2.5                      # (1/kg)
     B_f: 45.0                     # (1/s)
