@@ -47,8 +47,8 @@ struct ArmDescription {
   std::filesystem::path urdf_path;        ///< the controller's model and the simulated arm
   std::filesystem::path plant_urdf_path;  ///< the simulated arm's own inertials (world.plant.inertials: identified)
   ArmFrames frames;
-  double control_period_s = 0.0;            ///< the robot's fixed torque-interface cycle
-  double torque_rate_limit_Nm_per_s = 0.0;  ///< the controllers' command rate limit
+  double control_period_s = 0.0;                    ///< the robot's fixed torque-interface cycle
+  double torque_rate_limit_Nm_per_s = 0.0;          ///< the controllers' command rate limit
   JointVector home_q_rad = JointVector::Zero();     ///< the simulator's reset
   JointVector start_q_rad = JointVector::Zero();    ///< every scenario's start: the hand above the table
   JointVector ik_seed_q_rad = JointVector::Zero();  ///< the approach's IK seed (report section 5)

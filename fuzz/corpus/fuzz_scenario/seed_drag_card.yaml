@@ -9,7 +9,7 @@
 # Frames: {b} robot base, {ws} table frame (origin on the believed table top at p_ws = (-0.7, 0, 0.075) m in {b}).
 # Forces are magnitudes pressed onto the surface: positive pushes down.
 name: drag_card
-robot: arms/lwr4plus.yaml
+robot: arms/lwr4plus.yaml        # the arm file: URDF, frames, control period, start pose (docs/config.md)
 max_duration_s: 60.0              # safety stop after this long in the task (s)
 
 calibration:

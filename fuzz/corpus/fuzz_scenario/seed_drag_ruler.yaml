@@ -3,7 +3,7 @@
 # Frames: {b} robot base, {ws} table frame (origin on the believed table top at p_ws = (-0.7, 0, 0.075) m in {b}).
 # Forces are magnitudes pressed onto the surface: positive pushes down.
 name: drag_ruler
-robot: arms/lwr4plus.yaml
+robot: arms/lwr4plus.yaml        # the arm file: URDF, frames, control period, start pose (docs/config.md)
 max_duration_s: 60.0              # safety stop after this long in the task (s)
 
 calibration:
@@ -147,7 +147,7 @@ controller:
     stiffness_scheduling: true    # scale K_f, K_i by design / estimated contact stiffness (stiffer only)
     design_stiffness_N_m: 600.0   # gains scaled by this / estimated stiffness above it (N/m, docs/control.md)
     oscillation_B_f: 60.0         # B_f along z while the force error oscillates (1/s, docs/control.md)
-    oscillation_threshold_N: 0.3  # RMS of the force error's fast part that raises B_f (N; 0: off)
+    oscillation_threshold_N: 0.0  # off here: in the grasp after the drag it raised the peak to 7.6 N (docs/control.md)
   report:                         # --controller report: eq. 8 exactly with the report's ruler gains (6.2-6.4)
     K_f: 2.5                      # (1/kg)
     B_f: 45.0                     # (1/s)
