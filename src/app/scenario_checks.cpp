@@ -122,7 +122,7 @@ void check_task_across(const io::ConfigReader& root, const Scenario& s) {
         "< half the control rate = " + num(0.5 / period) + " Hz");
   const task::SupervisorConfig& sup = s.supervisor;
   check(sup.ft_stale_s == 0.0 || sup.ft_stale_s >= 2.0 * period, "supervisor.ft_stale_s", sup.ft_stale_s,
-        "0 (off) or >= 2 x world.control_period_s = " + num(2.0 * period) + " s");
+        "0 (off) or >= 2 control periods (the arm file's control_period_s) = " + num(2.0 * period) + " s");
   for (int i = 0; i < 3; ++i)
     check(sup.workspace_max_ws_m[i] > sup.workspace_min_ws_m[i], "supervisor.workspace_max_ws_m",
           sup.workspace_max_ws_m[i], "> supervisor.workspace_min_ws_m on every axis (axis " + std::to_string(i) + ")");

@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "app/arm_file.hpp"
 #include "app/config_command.hpp"
 #include "app/scenario.hpp"
 #include "app/scenario_params.hpp"
@@ -105,8 +106,11 @@ TEST(ConfigReference, RateAndNullSpaceKeysAreChecked) {
   const std::string stale = load_error(kRuler, {"supervisor.ft_stale_s=0.004"});
   EXPECT_NE(stale.find("supervisor.ft_stale_s"), std::string::npos) << stale;
   EXPECT_NE(stale.find("2 control periods"), std::string::npos) << stale;
-  const std::string panda_arm = std::string("robot=") + HFPC_SOURCE_DIR + "/arms/panda.yaml";  // 1 ms
-  EXPECT_EQ(load_error(kRuler, {"supervisor.ft_stale_s=0.004", panda_arm}), "no error");
+  // At the Panda's 1 ms the same 4 ms is two periods and more.
+  const std::vector<std::string> on_panda{"supervisor.ft_stale_s=0.004",
+                                          std::string("robot=") + HFPC_SOURCE_DIR + "/arms/panda.yaml"};
+  const LoadedArm panda = load_scenario_arm(kRuler, on_panda);
+  EXPECT_EQ(load_scenario(kRuler, on_panda, panda.model).supervisor.ft_stale_s, 0.004);
   const std::string tau = load_error(kRuler, {"controller.velocity_smoothing_time_constant_s=-0.01"});
   EXPECT_NE(tau.find("controller.velocity_smoothing_time_constant_s"), std::string::npos) << tau;
   const std::string detect = load_error(kRuler, {"task.contact_detect_s=2"});
