@@ -8,6 +8,8 @@
 #include "app/run_parts.hpp"
 #include "io/config.hpp"
 #include "io/version.hpp"
+#include "model/kinematics.hpp"
+#include "sim/softhand.hpp"
 
 namespace hfpc::app {
 
@@ -25,6 +27,32 @@ std::string resolved_run_yaml(const RunOptions& options, const PreparedRun& run)
   return "# " + io::hfpc_version_line() + ": " + std::filesystem::absolute(options.scenario_file).string() +
          " resolved (--controller " + task::to_string(options.controller) + ")\n" +
          scenario_yaml_with_overrides(options.scenario_file, overrides);
+}
+
+/// The hand's points the approach's path check watches (task/approach_path.hpp), in E: the ends of every open
+/// finger segment of the SoftHand and of the arm file's hand capsule, each with its radius.
+std::vector<task::HandPoint> approach_hand_points_ee(const Scenario& scenario, const model::RobotModel& model) {
+  std::vector<task::HandPoint> points;
+  if (!scenario.world.softhand_path.empty()) {
+    const sim::SoftHandModel hand = sim::SoftHandModel::from_file(scenario.world.resolved_softhand_path());
+    const std::vector<Pose> segments =
+        hand.segment_poses_ee(std::vector<double>(static_cast<std::size_t>(hand.num_joints()), 0.0));
+    for (int i = 0; i < hand.num_joints(); ++i) {
+      const Pose& T_ee_segment = segments[static_cast<std::size_t>(i)];
+      points.push_back({T_ee_segment.translation(), hand.radius_m});
+      points.push_back({T_ee_segment * Vector3(hand.joint(i).length_m, 0.0, 0.0), hand.radius_m});
+    }
+  }
+  model::RobotData data(model);
+  model::forward_kinematics(model, data, JointVector::Zero());
+  const Pose T_ee_b = model::frame_pose(model, data, model.frame_id(scenario.task.approach.palm_frame)).inverse();
+  for (const model::LinkCapsule& capsule : scenario.world.link_capsules) {
+    if (capsule.role != model::CapsuleRole::hand || !capsule.present()) continue;
+    const Pose T_ee_link = T_ee_b * model::frame_pose(model, data, model.frame_id(capsule.link));
+    points.push_back({T_ee_link * capsule.a_link_m, capsule.radius_m});
+    points.push_back({T_ee_link * capsule.b_link_m, capsule.radius_m});
+  }
+  return points;
 }
 
 }  // namespace
@@ -61,6 +89,7 @@ PreparedRun prepare_run(const RunOptions& options, const model::RobotModel& mode
       throw io::ConfigError(e.what());
     }
   }
+  scenario.task.approach_hand_points_ee = approach_hand_points_ee(scenario, model);
   // The pre-contact pose must be reachable from the start.
   const control::IkSolution ik =
       control::solve_ik(model, task::pre_contact_pose_b(scenario.task), scenario.ik_seed_q_rad, scenario.task.approach);

@@ -19,6 +19,7 @@
 #include "model/kinematics.hpp"
 #include "model/table_frame.hpp"
 #include "sensing/compensation.hpp"
+#include "task/approach_path.hpp"
 #include "task/phase.hpp"
 #include "task/task_step.hpp"
 
@@ -99,6 +100,9 @@ struct ContactTaskConfig {
   double control_period_s = 0.003;  ///< the sample rate of that filter
   control::HybridControllerConfig hybrid{};
   control::ApproachControllerConfig approach{};
+  /// Points of the hand in E besides E itself (the open fingers, the hand body) whose height the approach's path
+  /// check watches (approach_path.hpp); the app fills them from the hand model. Empty: E alone.
+  std::vector<HandPoint> approach_hand_points_ee;
 
   /// ceil(contact_detect_s / control_period_s) (a relative 1e-9 below an integer counts as it), at least 1: 5 at 3 ms.
   int contact_detect_cycles() const;
@@ -166,6 +170,8 @@ class ContactTask {
   double step_start_s() const { return step_start_s_; }
   const control::HybridController& hybrid() const { return hybrid_; }
   const control::ApproachController& approach() const { return approach_; }
+  /// The approach as start() planned it: straight, or through a waypoint above the pre-contact pose.
+  const ApproachPlan& approach_plan() const { return approach_plan_; }
   const sensing::WrenchCompensator& compensator() const { return *compensator_; }
 
  private:
@@ -222,6 +228,9 @@ class ContactTask {
   std::size_t step_index_ = 0;
   double step_start_s_ = 0.0;
   double approach_end_s_ = 0.0;
+  ApproachPlan approach_plan_;
+  bool approach_descent_pending_ = false;  ///< at the waypoint: the descent to the pre-contact pose is still to plan
+  double approach_via_end_s_ = 0.0;
   double surface_z_ws_m_ = 0.0;               ///< the last contact step's believed surface height
   double hand_closure_ref_ = 0.0;             ///< the last hand step's closure (0 before any)
   double safe_stop_retreat_height_m_ = 0.08;  ///< the last step's, the retreat's

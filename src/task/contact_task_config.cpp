@@ -75,6 +75,9 @@ void ContactTaskConfig::validate() const {
   baseline_gains.validate();
   hybrid.validate();
   approach.validate();
+  for (const HandPoint& point : approach_hand_points_ee)
+    require(point.p_ee_m.allFinite() && non_negative(point.radius_m), "approach_hand_points_ee",
+            "finite points, radii >= 0 m");
 }
 
 void ContactTask::configure(const model::RobotModel& model, const ContactTaskConfig& config,
@@ -137,7 +140,15 @@ control::Outcome ContactTask::start(double t_s, const RobotMeasurement& measurem
   control::Outcome outcome = approach_.activate(measurement, tau_previous_Nm);
   if (!outcome.ok) return outcome;
   const double duration_s = config_.steps.front().duration_s;
-  outcome = approach_.plan_to(t_s, pre_contact_pose_b(config_), duration_s);
+  // The IK seeded at the measured q, as ApproachController::plan_to does; a waypoint where the path dips.
+  approach_plan_ = plan_approach(*model_, config_.approach, config_.approach_hand_points_ee, measurement.q_msr_rad,
+                                 pre_contact_pose_b(config_), duration_s);
+  if (!approach_plan_.outcome.ok) return approach_plan_.outcome;
+  approach_descent_pending_ = approach_plan_.via_waypoint;
+  approach_via_end_s_ = t_s + approach_plan_.via_duration_s;
+  outcome = approach_plan_.via_waypoint
+                ? approach_.plan_to_joints(t_s, approach_plan_.q_via_rad, approach_plan_.via_duration_s)
+                : approach_.plan_to_joints(t_s, approach_plan_.q_goal_rad, duration_s);
   if (!outcome.ok) return outcome;
   approach_end_s_ = t_s + duration_s;
   last_measurement_ = measurement;

@@ -74,6 +74,10 @@ void ContactTask::update_step(double t_s, double pressing_N, const RobotMeasurem
     case StepKind::move:
       if (step_index_ > 0) {
         if (in_step >= s.duration_s + s.settle_s) next_step(t_s, "move done");
+      } else if (approach_descent_pending_ && t_s >= approach_via_end_s_) {
+        // At the waypoint: straight down to the pre-contact pose (checked in start(), so it is not refused).
+        approach_descent_pending_ = false;
+        approach_.plan_to_joints(t_s, approach_plan_.q_goal_rad, approach_end_s_ - t_s);
       } else if (approach_.status().trajectory_done && t_s >= approach_end_s_ + s.settle_s) {
         next_step(t_s, "approach trajectory done and settled");
       }

@@ -148,6 +148,19 @@ TEST(Panda, DragsStayWithinTheRealisticBandsAndTheRulerSticksOut) {
   EXPECT_LE(banana.tracking.position_rms_mm, 1.0);
 }
 
+// Issue 16: the Panda's start pose holds the fingers pointing down, and the straight joint-space approach swept
+// them 27 mm below the pre-contact pose (task/approach_path.hpp): a table 2 cm higher than believed was struck at
+// 270-400 N 1.3 s into the approach. Through the waypoint above the pre-contact pose the hand comes down level.
+TEST(Panda, ApproachClearsATableTwentyMillimetresHigherThanBelieved) {
+  const RunSummary s = run("drag_ruler", on_panda({"world.table.height_offset_m=0.02"}));
+  EXPECT_FALSE(s.aborted) << s.abort_reason.value_or("");
+  EXPECT_FALSE(s.safety.unsafe);
+  ASSERT_FALSE(s.phases.empty());
+  EXPECT_EQ(s.phases.front().from, "approach");
+  EXPECT_EQ(s.phases.front().to, "contact");
+  EXPECT_LE(s.safety.max_true_force_N, s.safety.safety_limit_N);
+}
+
 // The target is +-0.2 N per segment; measured on seed 1 the 1 N segment reaches 0.23 N (README), so this holds
 // the first three segments to the target and the whole run to 0.25 N.
 TEST(Panda, ButtonSegmentsNearAFifthOfANewton) {
