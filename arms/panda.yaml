@@ -16,7 +16,7 @@ frames:
 control_period_s: 0.001                    # libfranka's fixed 1 kHz cycle (s)
 torque_rate_limit_Nm_per_s: 1000.0         # libfranka's torque-rate limit (1000 Nm/s)
 home_q_rad: [0.0, -0.785, 0.0, -2.356, 0.0, 1.571, 0.785]  # the simulator's reset: libfranka's ready pose (rad)
-start_q_rad: [0.019, -0.064, 0.021, -1.987, 0.062, 2.035, 0.892]   # scenario start, the palm 25 cm over {ws} (rad)
+start_q_rad: [0.019, -0.064, 0.021, -1.987, 0.062, 2.035, 0.892]   # scenario start: the palm 25 cm over the table, 0.2 m to +y of {ws}, the fingers down (rad)
 ik_seed_q_rad: [0.019, -0.064, 0.021, -1.987, 0.062, 2.035, 0.892]  # the approach's IK seed: elbow up (rad)
 calibration:                               # the D-optimal design's candidates (report 4.3, docs/sensing.md)
   home_q_rad: [0.0, 0.0, 0.0, -1.2, 0.0, 1.2, 0.0]  # upper arm vertical, the hand 0.5 m over the table (rad)
@@ -24,7 +24,11 @@ calibration:                               # the D-optimal design's candidates (
   step_rad: [0, 0, 0, 0.3, 0.6, 0.3, 0.6]  # grid step: joints 4-7 (rad)
   steps: [0, 0, 0, 3, 4, 4, 4]             # grid points on each side: j4 -2.4..-0.6, j5 +-2.4, j6 0.4..2.8, j7 +-2.4 rad
 table:
-  p_ws_b_m: [-0.6, 0.0, 0.075]             # {ws} origin in {b}: the LWR's layout scaled to the Panda's shorter reach
+  # {ws} origin in {b}: the LWR's layout scaled to the Panda's shorter reach and 0.2 m to the base's -y. With this
+  # hand (its axis near horizontal when the palm is down) the Panda turns the palm's heading mostly with joint 5,
+  # about -1.3 rad per rad: straight ahead of the base the grasps' heading of 3.0 rad (the fingers pointing away
+  # from it) needs joint 5 at -2.85 rad or below for every elbow branch, 0.05 rad from its limit; here -2.2 rad.
+  p_ws_b_m: [-0.6, -0.2, 0.075]
   robot_side_x_b_m: -0.2                   # the top's robot-side end (m)
 # Collision capsules (issue 17): franka_description's self-collision capsules (robots/common/franka_arm.xacro, commit
 # c11f000c; NOTICE), each a capsule of its radius from xyz - length/2 to xyz + length/2 along the link's z; link 5

@@ -149,7 +149,7 @@ TEST(Panda, DragsStayWithinTheRealisticBandsAndTheRulerSticksOut) {
 }
 
 // Issue 16: the Panda's start pose holds the fingers pointing down, and the straight joint-space approach swept
-// them 27 mm below the pre-contact pose (task/approach_path.hpp): a table 2 cm higher than believed was struck at
+// them 33 mm below the pre-contact pose (task/approach_path.hpp): a table 2 cm higher than believed was struck at
 // 270-400 N 1.3 s into the approach. Through the waypoint above the pre-contact pose the hand comes down level.
 TEST(Panda, ApproachClearsATableTwentyMillimetresHigherThanBelieved) {
   const RunSummary s = run("drag_ruler", on_panda({"world.table.height_offset_m=0.02"}));
@@ -161,13 +161,22 @@ TEST(Panda, ApproachClearsATableTwentyMillimetresHigherThanBelieved) {
   EXPECT_LE(s.safety.max_true_force_N, s.safety.safety_limit_N);
 }
 
-// The target is +-0.2 N per segment; measured on seed 1 the 1 N segment reaches 0.23 N (README), so this holds
-// the first three segments to the target and the whole run to 0.25 N.
-TEST(Panda, ButtonSegmentsNearAFifthOfANewton) {
+// Issue 16: straight ahead of the base the grasp's heading needed joint 5 within 0.05 rad of its limit, and the
+// supervisor stopped the grasp there; arms/panda.yaml puts the table 0.2 m to the side (its comment).
+TEST(Panda, RulerGraspLiftsTheRulerAndPutsItBack) {
+  const RunSummary s = run("drag_ruler", on_panda({std::string(kRulerGrasp) + "enabled=true"}));
+  EXPECT_FALSE(s.aborted) << s.abort_reason.value_or("");
+  EXPECT_FALSE(s.safety.unsafe);
+  ASSERT_TRUE(s.grasp.has_value());
+  EXPECT_TRUE(s.grasp->success) << s.grasp->reason.value_or("");
+}
+
+// The target is +-0.2 N per segment (measured on seed 1: -0.11 .. 0.16 N, README).
+TEST(Panda, ButtonSegmentsWithinAFifthOfANewton) {
   const RunSummary s = run("press_button", on_panda());
-  expect_safe_completion(s, 0.25);
+  expect_safe_completion(s, 0.2);
   ASSERT_EQ(s.force.segments.size(), 4u);
-  for (std::size_t k = 0; k < 3; ++k) {
+  for (std::size_t k = 0; k < 4; ++k) {
     EXPECT_GE(s.force.segments[k].error_min_N, -0.2) << "segment " << k;
     EXPECT_LE(s.force.segments[k].error_max_N, 0.2) << "segment " << k;
   }

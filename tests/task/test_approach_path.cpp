@@ -18,7 +18,7 @@ namespace {
 
 /// arms/panda.yaml's start pose and table, and drag_ruler's pre-contact pose (scenarios/drag_ruler.yaml).
 const JointVector kPandaStartQ = (JointVector() << 0.019, -0.064, 0.021, -1.987, 0.062, 2.035, 0.892).finished();
-const Vector3 kPandaTableInBase_m(-0.6, 0.0, 0.075);
+const Vector3 kPandaTableInBase_m(-0.6, -0.2, 0.075);
 /// arms/lwr4plus.yaml's.
 const JointVector kLwrStartQ = (JointVector() << 0.525, 0.800, -0.272, -1.391, -1.549, 1.266, -0.949).finished();
 const Vector3 kLwrTableInBase_m(-0.7, 0.0, 0.075);
