@@ -207,8 +207,15 @@ std::string scenario_params_json_schema() {
   json root = object_schema();
   root["$schema"] = "https://json-schema.org/draft/2020-12/schema";
   root["title"] = "hfpc scenario file";
-  root["description"] = "Generated from src/app/scenario_params.cpp; see docs/config.md.";
+  root["description"] =
+      "Generated from src/app/scenario_params.cpp; see docs/config.md. The arm file `robot` names: $defs/arm_file.";
   for (const io::ParamSpec& spec : scenario_params()) add_to_schema(root, spec);
+  // The arm file a scenario names with `robot` (arm_params.cpp): its own document, described here alongside.
+  json arm = object_schema();
+  arm["title"] = "hfpc arm file";
+  arm["description"] = "arms/*.yaml, the robot a scenario names with `robot`: generated from src/app/arm_params.cpp.";
+  for (const io::ParamSpec& spec : arm_params()) add_to_schema(arm, spec);
+  root["$defs"]["arm_file"] = arm;
   return root.dump(2) + "\n";
 }
 

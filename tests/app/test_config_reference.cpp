@@ -76,6 +76,24 @@ TEST(ConfigReference, SchemaHasEveryDeclaredSection) {
     EXPECT_TRUE(schema["properties"].contains(section)) << section;
 }
 
+// Issue 16: the arm file's keys (arm_params.cpp) are in the schema too, as $defs/arm_file, and in docs/config.md.
+TEST(ConfigReference, SchemaAndMarkdownHoldTheArmFileKeys) {
+  const nlohmann::json arm = nlohmann::json::parse(scenario_params_json_schema())["$defs"]["arm_file"];
+  EXPECT_EQ(arm["type"], "object");
+  EXPECT_EQ(arm["additionalProperties"], false);
+  EXPECT_EQ(arm["properties"]["control_period_s"]["minimum"], 0.0005);
+  EXPECT_EQ(arm["properties"]["frames"]["properties"]["elbow_attitude"]["type"], "string");
+  EXPECT_EQ(arm["properties"]["start_q_rad"]["type"], "array");
+  EXPECT_EQ(arm["properties"]["calibration"]["properties"]["steps"]["type"], "array");
+  const std::string markdown = scenario_params_markdown();
+  std::size_t declared = 0;
+  for (const io::ParamSpec& spec : arm_params()) {
+    ++declared;
+    EXPECT_NE(markdown.find("| `" + std::string(spec.path) + "` |"), std::string::npos) << spec.path;
+  }
+  EXPECT_GE(declared, 20u);
+}
+
 TEST(ConfigReference, IntegerKeysComeFromTheDeclaration) {
   EXPECT_TRUE(scenario_param_is_integer("world.seed"));
   EXPECT_TRUE(scenario_param_is_integer("world.plant.command_delay_cycles"));
