@@ -35,6 +35,7 @@ struct PressingScene {
       : robot([object, profile, link_geometry, softhand] {
           sim::WorldConfig config;
           config.urdf_path = hfpc::test::lwr_urdf_path();
+          config.plant.inertials_urdf_path = hfpc::test::lwr_plant_urdf_path();
           if (softhand) config.softhand_path = hfpc::test::softhand_path();
           config.object = object;
           config.plant.profile = profile;

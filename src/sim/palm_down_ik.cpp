@@ -15,12 +15,6 @@ Matrix3 palm_down_rotation_ws(double yaw_rad) {
   return R;
 }
 
-JointVector palm_down_seed() {
-  JointVector q;
-  q << 0.6, 1.3, -0.75, -1.8, 0.3, -1.2, -2.5;
-  return q;
-}
-
 std::optional<JointVector> palm_down_configuration(const model::RobotModel& model, const model::TableFrame& table,
                                                    const Vector3& p_ee_ws, double yaw_rad, const JointVector& q_seed,
                                                    const std::string& contact_frame) {

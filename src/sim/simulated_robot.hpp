@@ -48,9 +48,9 @@ struct GroundTruth {
   /// Smallest distance from a link (model::LinkCapsule::measured()) to the table top, the object or
   /// the button housing, from MuJoCo's collision detection; kLinkClearanceRange_m when nothing is that close.
   double min_link_clearance_m = 0.0;
-  /// The same per capsule of model::lwr4plus_link_capsules() (the hand, unmeasured, stays at the range).
+  /// The same per capsule of WorldConfig::link_capsules (the hand, unmeasured, stays at the range).
   std::array<double, model::kNumLinkCapsules> link_clearance_m{};
-  /// Index into model::lwr4plus_link_capsules() of the link at min_link_clearance_m, -1 when none in range.
+  /// Index into WorldConfig::link_capsules of the link at min_link_clearance_m, -1 when none in range.
   int closest_link = -1;
   /// Touching contacts (in the constraint solver) between a link and the table, the object or the housing.
   int link_contact_count = 0;

@@ -119,8 +119,8 @@ const char* to_string(PlantProfile profile);
 struct PlantConfig {
   PlantProfile profile = PlantProfile::realistic;
   /// URDF of the plant's inertials and of the KRC's own dynamic model (a relative path is taken from the folder
-  /// of the controller's URDF); empty: the controller's URDF.
-  std::string inertials_urdf_path = "lwr4plus_identified.urdf";
+  /// of the controller's URDF; model::ArmDescription::plant_urdf_path); empty: the controller's URDF.
+  std::string inertials_urdf_path;
   /// Residual joint friction after the KRC's own friction compensation: Coulomb (Nm) and viscous (Nm s/rad),
   /// acting against the joint motion on the torque the robot applies.
   JointVector joint_coulomb_Nm = (JointVector() << 0.5, 0.5, 0.4, 0.4, 0.3, 0.2, 0.2).finished();
@@ -159,7 +159,9 @@ struct MismatchConfig {
 };
 
 struct WorldConfig {
-  std::string urdf_path = "models/lwr4plus.urdf";  ///< relative paths are resolved by the caller's cwd
+  /// The arm's URDF (model::ArmDescription::urdf_path; no default: every arm has its own); a relative path is
+  /// resolved by the caller's cwd.
+  std::string urdf_path;
   /// The SoftHand's fingers (models/softhand.xml, sim/softhand.hpp) at the palm, a relative path taken from the
   /// URDF's folder; "": the rigid hand without fingers (the hand body and its pad only, as before issue 12).
   std::string softhand_path;

@@ -41,6 +41,7 @@ inline JointVector working_seed() {
 inline sim::WorldConfig world_config(bool sensor_noise, bool link_geometry = false) {
   sim::WorldConfig config;
   config.urdf_path = hfpc::test::lwr_urdf_path();
+  config.plant.inertials_urdf_path = hfpc::test::lwr_plant_urdf_path();
   config.link_geometry = link_geometry;
   config.link_capsules = hfpc::test::lwr_link_capsules();
   config.self_collision_exclude = hfpc::test::lwr_self_collision_exclude();

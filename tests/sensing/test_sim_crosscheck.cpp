@@ -18,6 +18,7 @@ namespace {
 sim::WorldConfig free_space_world() {
   sim::WorldConfig config;
   config.urdf_path = hfpc::test::lwr_urdf_path();
+  config.plant.inertials_urdf_path = hfpc::test::lwr_plant_urdf_path();
   config.pad.compliant = false;                     // hand + pad one rigid payload, as the URDF hand
   config.plant.profile = sim::PlantProfile::ideal;  // the sensing formulas against MuJoCo's exact hand
   config.control_period_s = config.physics_timestep_s;

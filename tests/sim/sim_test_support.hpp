@@ -13,6 +13,7 @@ namespace hfpc::sim::test {
 inline WorldConfig test_config() {
   WorldConfig config;
   config.urdf_path = hfpc::test::lwr_urdf_path();
+  config.plant.inertials_urdf_path = hfpc::test::lwr_plant_urdf_path();
   // These tests check the world against the model library: the perfect twin. The realistic plant's effects
   // have their own tests (test_plant.cpp).
   config.plant.profile = PlantProfile::ideal;
@@ -26,7 +27,8 @@ inline WorldConfig test_config() {
 
 /// q with the palm centre E at p_ee_ws, palm down.
 inline JointVector palm_down_q(const SimulatedRobot& robot, const Vector3& p_ee_ws) {
-  const auto q = palm_down_configuration(robot.believed_model(), robot.table_frame(), p_ee_ws, 0.0, palm_down_seed());
+  const auto q = palm_down_configuration(robot.believed_model(), robot.table_frame(), p_ee_ws, 0.0,
+                                         hfpc::test::lwr_palm_down_seed());
   if (!q) throw std::runtime_error("palm_down_q: IK did not converge");
   return *q;
 }

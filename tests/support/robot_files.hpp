@@ -12,6 +12,12 @@ namespace hfpc::test {
 
 /// The LWR4+ URDF of the source tree.
 inline std::string lwr_urdf_path() { return std::string(HFPC_SOURCE_DIR) + "/models/lwr4plus.urdf"; }
+/// Its identified inertials, the simulated arm's (arms/lwr4plus.yaml: plant_urdf).
+inline std::string lwr_plant_urdf_path() { return std::string(HFPC_SOURCE_DIR) + "/models/lwr4plus_identified.urdf"; }
+/// A seed of sim::palm_down_configuration that converges for palm-down poses over the table near {ws} (x_ws, y_ws
+/// within about +-0.15 m, z_ws up to 0.2 m) on the LWR4+: elbow up, wrist bent down. With yaw 0 the pose needs a6
+/// near -2.5 rad (a6 = pi is out of range).
+inline JointVector lwr_palm_down_seed() { return (JointVector() << 0.6, 1.3, -0.75, -1.8, 0.3, -1.2, -2.5).finished(); }
 /// Its arm file.
 inline std::string lwr_arm_path() { return std::string(HFPC_SOURCE_DIR) + "/arms/lwr4plus.yaml"; }
 

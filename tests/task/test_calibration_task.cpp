@@ -94,6 +94,7 @@ TEST(CalibrationTour, SlowerMovesTakeLonger) {
 void expect_sampling_only_when_settled(sim::PlantProfile profile, int max_late_poses) {
   sim::WorldConfig world;
   world.urdf_path = hfpc::test::lwr_urdf_path();
+  world.plant.inertials_urdf_path = hfpc::test::lwr_plant_urdf_path();
   world.plant.profile = profile;
   sim::SimulatedRobot robot(world);
   const model::RobotModel& model = robot.believed_model();

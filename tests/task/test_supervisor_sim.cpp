@@ -17,6 +17,7 @@ namespace {
 sim::WorldConfig world() {
   sim::WorldConfig config;
   config.urdf_path = hfpc::test::lwr_urdf_path();
+  config.plant.inertials_urdf_path = hfpc::test::lwr_plant_urdf_path();
   return config;
 }
 
