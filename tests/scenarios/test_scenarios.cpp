@@ -135,8 +135,8 @@ std::vector<std::string> on_panda(std::vector<std::string> overrides = {}) {
   return overrides;
 }
 
-// The drags within the LWR's realistic-plant +-0.4 N (issue 16 asks +-0.25 N: the ruler holds it, the banana reaches
-// 0.37 N on seed 1; README "The two arms side by side").
+// The drags within the LWR's realistic-plant +-0.4 N (issue 16 asks +-0.25 N; seed 1: ruler -0.25 .. 0.23 N, banana
+// -0.24 .. 0.21 N, README "The two arms side by side").
 TEST(Panda, DragsStayWithinTheRealisticBandsAndTheRulerSticksOut) {
   const RunSummary ruler = run("drag_ruler", on_panda());
   EXPECT_EQ(ruler.seed, 1u);
