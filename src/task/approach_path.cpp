@@ -56,7 +56,8 @@ ApproachPlan plan_approach(const model::RobotModel& model, const control::Approa
   auto lowest = [&](const JointVector& a, const JointVector& b) {
     return lowest_hand_z_ws_m(model, data, table, contact, hand_points_ee, a, b);
   };
-  plan.floor_z_ws_m = lowest_at_q(model, data, table, contact, hand_points_ee, goal.q_rad);
+  plan.floor_z_ws_m = std::min(lowest_at_q(model, data, table, contact, hand_points_ee, goal.q_rad),
+                               lowest_at_q(model, data, table, contact, hand_points_ee, q_start_rad));
   plan.direct_lowest_z_ws_m = lowest(q_start_rad, goal.q_rad);
   plan.lowest_z_ws_m = plan.direct_lowest_z_ws_m;
   const double allowed_z_ws_m = plan.floor_z_ws_m - options.tolerance_m;

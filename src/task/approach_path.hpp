@@ -38,9 +38,10 @@ struct ApproachPlan {
   JointVector q_via_rad = JointVector::Zero();  ///< above the pre-contact pose, at its attitude
   double via_rise_m = 0.0;                      ///< the waypoint's height above the pre-contact pose
   double via_duration_s = 0.0;                  ///< to the waypoint; the descent takes the rest of the duration
-  double floor_z_ws_m = 0.0;                    ///< the lowest the hand may go: its lowest at the pre-contact pose
-  double direct_lowest_z_ws_m = 0.0;            ///< the lowest along the straight path
-  double lowest_z_ws_m = 0.0;                   ///< the lowest along the path chosen
+  /// The lowest the hand may go: its lowest point at the pre-contact pose, or at the start where that is lower.
+  double floor_z_ws_m = 0.0;
+  double direct_lowest_z_ws_m = 0.0;  ///< the lowest along the straight path
+  double lowest_z_ws_m = 0.0;         ///< the lowest along the path chosen
 };
 
 struct ApproachPathOptions {

@@ -122,6 +122,20 @@ TEST(ApproachPath, PalmAloneDoesNotDipOnThePanda) {
   EXPECT_GE(plan.direct_lowest_z_ws_m, plan.floor_z_ws_m - 1e-9);
 }
 
+TEST(ApproachPath, AStartBelowThePreContactPoseSetsTheFloor) {
+  // From the pre-contact pose's own q up 10 cm: the line between them stays above the lower end, the start.
+  const model::RobotModel& model = test::lwr_model();
+  const control::ApproachControllerConfig config = approach_config(kLwrTableInBase_m);
+  const control::IkSolution low = control::solve_ik(model, pre_contact_b(kLwrTableInBase_m), kLwrStartQ, config);
+  ASSERT_TRUE(low.outcome.ok) << low.outcome.message;
+  Pose T_b_high = pre_contact_b(kLwrTableInBase_m);
+  T_b_high.translation().z() += 0.10;
+  const ApproachPlan plan = plan_approach(model, config, softhand_points_ee(), low.q_rad, T_b_high, 3.0);
+  ASSERT_TRUE(plan.outcome.ok) << plan.outcome.message;
+  EXPECT_FALSE(plan.via_waypoint);
+  EXPECT_NEAR(plan.floor_z_ws_m, 0.033, 0.005);  // the start's lowest point, not the goal's 10 cm higher
+}
+
 TEST(ApproachPath, LwrStartPathStaysAboveThePreContactPose) {
   const ApproachPlan plan = plan_approach(test::lwr_model(), approach_config(kLwrTableInBase_m), softhand_points_ee(),
                                           kLwrStartQ, pre_contact_b(kLwrTableInBase_m), 3.0);
