@@ -12,6 +12,7 @@
 #include <fstream>
 #include <string>
 
+#include "app/arm_file.hpp"
 #include "app/control_loop.hpp"
 #include "app/run_log.hpp"
 #include "app/scenario.hpp"
@@ -20,6 +21,7 @@
 #include "app/tare.hpp"
 #include "sensing/payload.hpp"
 #include "sim/simulated_robot.hpp"
+#include "sim/softhand.hpp"
 #include "support/alloc_counter.hpp"
 #include "support/robot_files.hpp"
 #include "task/contact_task.hpp"
@@ -29,12 +31,33 @@
 namespace hfpc::app {
 namespace {
 
+/// The open SoftHand's segment ends in E, the hand points `hfpc run` gives the approach's path check.
+std::vector<task::HandPoint> softhand_points_ee() {
+  const sim::SoftHandModel hand = sim::SoftHandModel::from_file(hfpc::test::softhand_path());
+  const std::vector<Pose> segments =
+      hand.segment_poses_ee(std::vector<double>(static_cast<std::size_t>(hand.num_joints()), 0.0));
+  std::vector<task::HandPoint> points;
+  for (int i = 0; i < hand.num_joints(); ++i) {
+    const Pose& T = segments[static_cast<std::size_t>(i)];
+    points.push_back({T.translation(), hand.radius_m});
+    points.push_back({T * Vector3(hand.joint(i).length_m, 0.0, 0.0), hand.radius_m});
+  }
+  return points;
+}
+
 /// A whole drag through run_control_loop; ground_truth false records and logs as `hfpc run --robot` does (no
-/// simulator handed to ScenarioCycle, no ground-truth columns), the remote loop's handler.
-void expect_heap_free_drag(bool ground_truth) {
-  const model::RobotModel model = model::RobotModel::from_urdf_file(hfpc::test::lwr_urdf_path());
-  Scenario scenario = load_scenario(std::string(HFPC_SOURCE_DIR) + "/scenarios/drag_ruler.yaml", {}, model);
-  scenario.world.urdf_path = hfpc::test::lwr_urdf_path();
+/// simulator handed to ScenarioCycle, no ground-truth columns), the remote loop's handler. On the Panda the
+/// approach goes through its waypoint (task/approach_path.hpp): the descent is re-planned inside the loop.
+void expect_heap_free_drag(bool ground_truth, bool panda = false) {
+  const std::string file = std::string(HFPC_SOURCE_DIR) + "/scenarios/drag_ruler.yaml";
+  std::vector<std::string> overrides;
+  if (panda)
+    overrides = {std::string("robot=") + HFPC_SOURCE_DIR + "/arms/panda.yaml", "task.steps[4].grasp.enabled=false"};
+  const LoadedArm arm = load_scenario_arm(file, overrides);
+  const model::RobotModel& model = arm.model;
+  Scenario scenario = load_scenario(file, overrides, model);
+  if (!panda) scenario.world.urdf_path = hfpc::test::lwr_urdf_path();
+  scenario.task.approach_hand_points_ee = softhand_points_ee();
   ASSERT_GT(scenario.task.ft_filter_cutoff_Hz, 0.0) << "the scenario's software F/T filter is what this covers";
   ASSERT_GT(scenario.task.hybrid.observer_gain_per_s, 0.0);
   ASSERT_TRUE(scenario.task.hybrid.stiffness_scheduling);
@@ -51,6 +74,7 @@ void expect_heap_free_drag(bool ground_truth) {
   supervisor.configure(model, scenario.supervisor);
   const RobotMeasurement start = robot.measure();
   ASSERT_TRUE(task.start(start.time_s, start, robot.applied_command_Nm()).ok);
+  EXPECT_EQ(task.approach_plan().via_waypoint, panda);
 
   const std::filesystem::path dir =
       std::filesystem::temp_directory_path() / (ground_truth ? "hfpc_test_task_loop" : "hfpc_test_task_loop_remote");
@@ -96,6 +120,8 @@ void expect_heap_free_drag(bool ground_truth) {
 TEST(TaskLoop, EveryCycleOfADragIsHeapFree) { expect_heap_free_drag(true); }
 
 TEST(TaskLoop, EveryCycleWithoutGroundTruthIsHeapFree) { expect_heap_free_drag(false); }
+
+TEST(TaskLoop, EveryCycleOfAPandaDragThroughTheApproachWaypointIsHeapFree) { expect_heap_free_drag(true, true); }
 
 TEST(TaskLoop, TheTareLoopIsHeapFree) {
   const model::RobotModel model = model::RobotModel::from_urdf_file(hfpc::test::lwr_urdf_path());
