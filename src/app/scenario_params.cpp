@@ -10,9 +10,10 @@ namespace {
 
 using T = io::ParamType;
 
-// The declarations, in file order (a table: exempt from the function length rule). Bounds here are the ones a
-// scenario file gets; the library structs' own validate() checks are looser invariants these lie within, or share
-// their constants (WorldConfig::kMaxPhysicsTimestep_s, PadConfig::kMaxMass_kg, the stiffness estimator's range).
+// The declarations, in file order (a table: exempt from the function length rule). A key whose field a library
+// struct's validate() bounds takes that struct's Bound constant (io::with_bound: sim::WorldConfig, sim::FaultConfig,
+// task::SupervisorConfig, ...), so the two cannot disagree; the other bounds are the scenario's own, and every
+// value within them passes the structs' validate() (tests/app/test_config_reference.cpp probes both).
 std::vector<io::ParamSpec> make_params() {
   std::vector<io::ParamSpec> params = {
       // Top level.

@@ -4,7 +4,9 @@
 #include <limits>
 
 #include "app/scenario_params.hpp"
+#include "control/approach_controller.hpp"
 #include "control/contact_stiffness.hpp"
+#include "control/hybrid_controller.hpp"
 
 namespace hfpc::app::detail {
 
@@ -299,12 +301,8 @@ std::vector<io::ParamSpec> task_params() {
        .unit = "s (0: none)",
        .doc = "joint rates by exponential smoothing of q (report 6.1.2), alpha = 1 - exp(-period / this); "
               "0.01344426035317365 is the report's alpha = 0.2 at 3 ms"},
-      {.path = "controller.min_abs_sin_theta",
-       .lo = 0.0,
-       .hi = 1.0,
-       .lo_open = true,
-       .hi_open = true,
-       .doc = "ZYZ singularity threshold on |sin theta|"},
+      io::with_bound(control::HybridControllerConfig::kMinAbsSinTheta,
+                     {.path = "controller.min_abs_sin_theta", .doc = "ZYZ singularity threshold on |sin theta|"}),
       {.path = "controller.ft_filter_cutoff_Hz",
        .lo = 0.0,
        .hi = 160.0,
@@ -332,18 +330,10 @@ std::vector<io::ParamSpec> task_params() {
        .lo = 0,
        .hi = 3,
        .doc = "a command acts this many cycles after the next"},
-      {.path = "controller.approach.k_p",
-       .lo = 0.0,
-       .hi = 1e5,
-       .lo_open = true,
-       .unit = "1/s^2",
-       .doc = "joint-space computed torque stiffness"},
-      {.path = "controller.approach.k_d",
-       .lo = 0.0,
-       .hi = 1e4,
-       .lo_open = true,
-       .unit = "1/s",
-       .doc = "joint-space computed torque damping"},
+      io::with_bound(control::ApproachControllerConfig::kKp,
+                     {.path = "controller.approach.k_p", .doc = "joint-space computed torque stiffness"}),
+      io::with_bound(control::ApproachControllerConfig::kKd,
+                     {.path = "controller.approach.k_d", .doc = "joint-space computed torque damping"}),
       {.path = "controller.position_baseline.stiffness",
        .type = T::vector,
        .lo = 0.0,

@@ -49,8 +49,8 @@ JointVector damped_least_squares_ik(const model::RobotModel& model, model::Robot
 }  // namespace
 
 void ApproachControllerConfig::validate() const {
-  require(std::isfinite(k_p) && k_p > 0.0, "k_p", "> 0 (1/s^2)");
-  require(std::isfinite(k_d) && k_d > 0.0, "k_d", "> 0 (1/s)");
+  require(kKp, "k_p", k_p);
+  require(kKd, "k_d", k_d);
   require(p_ws_b_m.allFinite(), "p_ws_b_m", "finite");
   require(std::isfinite(velocity_smoothing_time_constant_s) && velocity_smoothing_time_constant_s >= 0.0,
           "velocity_smoothing_time_constant_s", "finite and >= 0 s");

@@ -10,6 +10,7 @@
 #include "control/output_limits.hpp"
 #include "control/status.hpp"
 #include "control/trajectory.hpp"
+#include "model/bound.hpp"
 #include "model/hand_frames.hpp"
 #include "model/kinematics.hpp"
 #include "model/robot_io.hpp"
@@ -22,6 +23,9 @@ struct ApproachControllerConfig {
   Vector3 p_ws_b_m = Vector3(-0.7, 0.0, 0.075);
   double k_p = 700.0;  ///< 1/s^2 (the authors' public ROS package (2017))
   double k_d = 30.0;   ///< 1/s
+  /// The ranges validate() accepts (and the keys controller.approach.* take).
+  static constexpr Bound kKp{.lo = 0.0, .hi = 1e5, .lo_open = true, .unit = "1/s^2"};
+  static constexpr Bound kKd{.lo = 0.0, .hi = 1e4, .lo_open = true, .unit = "1/s"};
   double velocity_smoothing_time_constant_s = kVelocitySmoothingTimeConstant_s;  ///< report 6.1.2 (filters.hpp)
   double max_torque_rate_Nm_per_s = 1000.0;
   double joint_limit_margin_rad = 0.05;  ///< IK solutions closer than this to a limit are rejected

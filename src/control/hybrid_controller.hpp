@@ -21,6 +21,7 @@
 #include "control/output_limits.hpp"
 #include "control/status.hpp"
 #include "control/trajectory.hpp"
+#include "model/bound.hpp"
 #include "model/hand_frames.hpp"
 #include "model/robot_io.hpp"
 
@@ -71,7 +72,9 @@ struct HybridControllerConfig {
   double force_integral_limit_m_s2 = 2.0;
   double selection_switch_time_s = 0.3;  ///< blend time of a force <-> position switch
   double velocity_smoothing_time_constant_s = kVelocitySmoothingTimeConstant_s;  ///< report 6.1.2 (filters.hpp)
-  double min_abs_sin_theta = 0.1;            ///< ZYZ singularity threshold on R_ws_ee
+  double min_abs_sin_theta = 0.1;  ///< ZYZ singularity threshold on R_ws_ee
+  /// The range configure() accepts (and the key controller.min_abs_sin_theta takes).
+  static constexpr Bound kMinAbsSinTheta{.lo = 0.0, .hi = 1.0, .lo_open = true, .hi_open = true};
   double min_lambda_eigenvalue = 1e-3;       ///< on the eigenvalues of J_S B^-1 J_S'
   double max_torque_rate_Nm_per_s = 1000.0;  ///< 1 Nm per ms
   double hold_damping_Nms_per_rad = 5.0;     ///< joint damping while holding after a fault

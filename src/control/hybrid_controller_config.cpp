@@ -58,7 +58,7 @@ void HybridControllerConfig::validate() const {
   require(selection_switch_time_s >= 0.0 && selection_switch_time_s < 10.0, "selection_switch_time_s", "in [0, 10) s");
   require(std::isfinite(velocity_smoothing_time_constant_s) && velocity_smoothing_time_constant_s >= 0.0,
           "velocity_smoothing_time_constant_s", "finite and >= 0 s");
-  require(min_abs_sin_theta > 0.0 && min_abs_sin_theta < 1.0, "min_abs_sin_theta", "in (0, 1)");
+  require(kMinAbsSinTheta, "min_abs_sin_theta", min_abs_sin_theta);
   require(min_lambda_eigenvalue > 0.0, "min_lambda_eigenvalue", "> 0");
   require(max_torque_rate_Nm_per_s > 0.0, "max_torque_rate_Nm_per_s", "> 0 (Nm/s)");
   require(hold_damping_Nms_per_rad >= 0.0, "hold_damping_Nms_per_rad", ">= 0");

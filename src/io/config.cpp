@@ -52,18 +52,9 @@ std::size_t edit_distance(std::string_view a, std::string_view b) {
 // One step of a dotted override path: a map key or a sequence index.
 }  // namespace
 
-std::string bound_text(const ParamSpec& spec) {
-  std::string text = std::string(spec.lo_open ? "(" : "[") + format_number(spec.lo) + ", " + format_number(spec.hi) +
-                     (spec.hi_open ? ")" : "]");
-  if (!spec.unit.empty()) text += " " + std::string(spec.unit);
-  return text;
-}
+std::string bound_text(const ParamSpec& spec) { return bound_of(spec).text(); }
 
-bool within_bounds(const ParamSpec& spec, double value) {
-  const bool above_lo = spec.lo_open ? value > spec.lo : value >= spec.lo;
-  const bool below_hi = spec.hi_open ? value < spec.hi : value <= spec.hi;
-  return std::isfinite(value) && above_lo && below_hi;
-}
+bool within_bounds(const ParamSpec& spec, double value) { return bound_of(spec).contains(value); }
 
 std::vector<std::string> choice_list(const ParamSpec& spec) {
   std::vector<std::string> out;

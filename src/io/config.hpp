@@ -15,6 +15,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include "model/bound.hpp"
 #include "model/types.hpp"
 
 namespace hfpc::io {
@@ -45,7 +46,24 @@ struct ParamSpec {
   int min_size = 0;               ///< list and integer_list: the fewest entries
   std::string_view when = {};     ///< present only under this condition (empty: always)
   bool optional = false;          ///< may be absent
+  /// lo, hi, the open ends and the unit are a library struct's Bound, the one its validate() checks.
+  bool library_bound = false;
 };
+
+/// spec with its range and unit taken from a library struct's Bound (declared once, next to the field).
+constexpr ParamSpec with_bound(const Bound& bound, ParamSpec spec) {
+  spec.lo = bound.lo;
+  spec.hi = bound.hi;
+  spec.lo_open = bound.lo_open;
+  spec.hi_open = bound.hi_open;
+  spec.unit = bound.unit;
+  spec.library_bound = true;
+  return spec;
+}
+/// The range of spec as a Bound.
+constexpr Bound bound_of(const ParamSpec& spec) {
+  return {.lo = spec.lo, .hi = spec.hi, .lo_open = spec.lo_open, .hi_open = spec.hi_open, .unit = spec.unit};
+}
 
 /// "[lo, hi] unit" with "(" or ")" at an open end.
 std::string bound_text(const ParamSpec& spec);

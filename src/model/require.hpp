@@ -8,6 +8,8 @@
 #include <stdexcept>
 #include <string_view>
 
+#include "model/bound.hpp"
+
 namespace hfpc {
 
 class Require {
@@ -20,6 +22,10 @@ class Require {
   }
   void operator()(bool ok, std::string_view field, std::string_view allowed, double value) const {
     if (!ok) fail(field, allowed, &value);
+  }
+  /// The value within a declared Bound; the message's allowed range is the bound's own text.
+  void operator()(const Bound& bound, std::string_view field, double value) const {
+    if (!bound.contains(value)) fail(field, bound.text(), &value);
   }
 
  private:

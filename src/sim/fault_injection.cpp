@@ -34,30 +34,23 @@ FtDropoutMode ft_dropout_mode_from_string(const std::string& name) {
 const char* to_string(FtDropoutMode mode) { return enum_name(kFtDropoutModeNames, mode, "nan"); }
 
 void FaultConfig::validate(double control_period_s) const {
-  require(std::isfinite(ft_dropout_start_s), "ft_dropout_start_s", "finite (< 0: off)", ft_dropout_start_s);
-  require(std::isfinite(ft_dropout_duration_s) && ft_dropout_duration_s > 0.0, "ft_dropout_duration_s",
-          "finite and > 0 s", ft_dropout_duration_s);
+  // The ranges are the Bound constants of fault_injection.hpp (the scenario keys world.faults.* take them too).
+  require(kFtDropoutStart, "ft_dropout_start_s", ft_dropout_start_s);
+  require(kFtDropoutDuration, "ft_dropout_duration_s", ft_dropout_duration_s);
   require(std::isfinite(ft_spike_rate_Hz) && ft_spike_rate_Hz >= 0.0 && ft_spike_rate_Hz * control_period_s <= 1.0,
           "ft_spike_rate_Hz", "[0, 1 / control_period_s]", ft_spike_rate_Hz);
-  require(std::isfinite(ft_spike_force_N) && ft_spike_force_N >= 0.0, "ft_spike_force_N", "finite and >= 0 N",
-          ft_spike_force_N);
-  for (int i = 0; i < 3; ++i) {
-    require(std::isfinite(ft_drift_ramp_N[i]), "ft_drift_ramp_N[" + std::to_string(i) + "]", "finite",
-            ft_drift_ramp_N[i]);
-  }
-  require(std::isfinite(ft_drift_ramp_duration_s) && ft_drift_ramp_duration_s > 0.0, "ft_drift_ramp_duration_s",
-          "finite and > 0 s", ft_drift_ramp_duration_s);
+  require(kFtSpikeForce, "ft_spike_force_N", ft_spike_force_N);
+  for (int i = 0; i < 3; ++i) require(kFtDriftRamp, "ft_drift_ramp_N[" + std::to_string(i) + "]", ft_drift_ramp_N[i]);
+  require(kFtDriftRampDuration, "ft_drift_ramp_duration_s", ft_drift_ramp_duration_s);
   require(std::isfinite(encoder_glitch_rate_Hz) && encoder_glitch_rate_Hz >= 0.0 &&
               encoder_glitch_rate_Hz * control_period_s <= 1.0,
           "encoder_glitch_rate_Hz", "[0, 1 / control_period_s]", encoder_glitch_rate_Hz);
-  require(std::isfinite(encoder_glitch_rad) && encoder_glitch_rad >= 0.0 && encoder_glitch_rad <= 1.0,
-          "encoder_glitch_rad", "[0, 1] rad", encoder_glitch_rad);
-  require(std::isfinite(skip_cycle_probability) && skip_cycle_probability >= 0.0 && skip_cycle_probability < 1.0,
-          "skip_cycle_probability", "[0, 1)", skip_cycle_probability);
-  require(std::isfinite(timestamp_jitter_s) && timestamp_jitter_s >= 0.0 && timestamp_jitter_s < control_period_s,
-          "timestamp_jitter_s", "[0, control_period_s)", timestamp_jitter_s);
-  require(std::isfinite(slip_time_s), "slip_time_s", "finite (< 0: off)", slip_time_s);
-  require(std::isfinite(slip_friction) && slip_friction >= 0.0, "slip_friction", "finite and >= 0", slip_friction);
+  require(kEncoderGlitch, "encoder_glitch_rad", encoder_glitch_rad);
+  require(kSkipCycleProbability, "skip_cycle_probability", skip_cycle_probability);
+  require(kTimestampJitter, "timestamp_jitter_s", timestamp_jitter_s);
+  require(timestamp_jitter_s < control_period_s, "timestamp_jitter_s", "below control_period_s", timestamp_jitter_s);
+  require(kSlipTime, "slip_time_s", slip_time_s);
+  require(kSlipFriction, "slip_friction", slip_friction);
 }
 
 FaultInjector::FaultInjector(const FaultConfig& config, double control_period_s)

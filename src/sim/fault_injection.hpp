@@ -11,6 +11,7 @@
 #include <random>
 #include <string>
 
+#include "model/bound.hpp"
 #include "model/robot_io.hpp"
 #include "model/types.hpp"
 
@@ -57,6 +58,19 @@ struct FaultConfig {
   /// The object slips: from this time on (< 0: off) the object-table sliding friction is slip_friction.
   double slip_time_s = -1.0;
   double slip_friction = 0.1;
+
+  // The ranges validate() checks (and the scenario keys world.faults.* take). The two rates are bounded by the
+  // control period only (a scenario caps them lower: app/scenario_params_world.cpp).
+  static constexpr Bound kFtDropoutStart{.lo = -1.0, .hi = 3600.0, .unit = "s (< 0: off)"};
+  static constexpr Bound kFtDropoutDuration{.lo = 0.0, .hi = 10.0, .lo_open = true, .unit = "s"};
+  static constexpr Bound kFtSpikeForce{.lo = 0.0, .hi = 500.0, .unit = "N"};
+  static constexpr Bound kFtDriftRamp{.lo = -10.0, .hi = 10.0, .unit = "N"};  ///< each axis
+  static constexpr Bound kFtDriftRampDuration{.lo = 0.001, .hi = 3600.0, .unit = "s"};
+  static constexpr Bound kEncoderGlitch{.lo = 0.0, .hi = 0.5, .unit = "rad"};
+  static constexpr Bound kSkipCycleProbability{.lo = 0.0, .hi = 0.9};
+  static constexpr Bound kTimestampJitter{.lo = 0.0, .hi = 0.01, .unit = "s"};  ///< also < control period
+  static constexpr Bound kSlipTime{.lo = -1.0, .hi = 3600.0, .unit = "s (< 0: off)"};
+  static constexpr Bound kSlipFriction{.lo = 0.0, .hi = 2.0};
 
   /// Throws std::invalid_argument naming the parameter ("sim::WorldConfig: faults.<name>") and its range.
   void validate(double control_period_s) const;

@@ -19,11 +19,6 @@ constexpr std::array<EnumName<ObjectKind>, 4> kObjectKindNames{{{ObjectKind::non
                                                                 {ObjectKind::ruler, "ruler"}}};
 constexpr std::array<EnumName<PlantProfile>, 2> kPlantProfileNames{
     {{PlantProfile::realistic, "realistic"}, {PlantProfile::ideal, "ideal"}}};
-std::string num(double value) {
-  std::ostringstream out;
-  out << value;
-  return out.str();
-}
 void positive(const std::string& name, double value) {
   require(std::isfinite(value) && value > 0.0, name, "finite and > 0", value);
 }
@@ -34,17 +29,14 @@ void finite(const std::string& name, double value) { require(std::isfinite(value
 void finite3(const std::string& name, const Vector3& v) {
   for (int i = 0; i < 3; ++i) finite(name + "[" + std::to_string(i) + "]", v[i]);
 }
-void non_negative3(const std::string& name, const Vector3& v) {
-  for (int i = 0; i < 3; ++i) non_negative(name + "[" + std::to_string(i) + "]", v[i]);
-}
-void in_range7(const std::string& name, const JointVector& v, double lo, double hi, const std::string& allowed) {
-  for (int i = 0; i < kNumJoints; ++i)
-    require(std::isfinite(v[i]) && v[i] >= lo && v[i] <= hi, name + "[" + std::to_string(i) + "]", allowed, v[i]);
+template <int N>
+void each_within(const Bound& bound, const std::string& name, const Eigen::Matrix<double, N, 1>& v) {
+  for (int i = 0; i < N; ++i) require(bound, name + "[" + std::to_string(i) + "]", v[i]);
 }
 void pose(const std::string& name, const TablePose& p) {
-  finite(name + ".x_ws_m", p.x_ws_m);
-  finite(name + ".y_ws_m", p.y_ws_m);
-  finite(name + ".yaw_rad", p.yaw_rad);
+  require(TablePose::kPosition, name + ".x_ws_m", p.x_ws_m);
+  require(TablePose::kPosition, name + ".y_ws_m", p.y_ws_m);
+  require(TablePose::kYaw, name + ".yaw_rad", p.yaw_rad);
 }
 
 }  // namespace
@@ -98,59 +90,44 @@ int WorldConfig::substeps() const { return static_cast<int>(std::lround(control_
 namespace {
 
 void validate_plant(const PlantConfig& plant, double control_period_s) {
-  in_range7("plant.joint_coulomb_Nm", plant.joint_coulomb_Nm, 0.0, 20.0, "[0, 20] Nm");
-  if (!(plant.joint_friction_scale >= 0.0 && plant.joint_friction_scale <= 10.0))
-    throw std::invalid_argument("sim::WorldConfig: plant.joint_friction_scale = " +
-                                std::to_string(plant.joint_friction_scale) + " must be in [0, 10]");
-  in_range7("plant.joint_viscous_Nms_per_rad", plant.joint_viscous_Nms_per_rad, 0.0, 20.0, "[0, 20] Nm s/rad");
-  require(std::isfinite(plant.stiction_factor) && plant.stiction_factor >= 1.0 && plant.stiction_factor <= 3.0,
-          "plant.stiction_factor", "[1, 3]", plant.stiction_factor);
-  require(std::isfinite(plant.stiction_velocity_rad_s) && plant.stiction_velocity_rad_s >= 1e-4 &&
-              plant.stiction_velocity_rad_s <= 1.0,
-          "plant.stiction_velocity_rad_s", "[1e-4, 1] rad/s", plant.stiction_velocity_rad_s);
-  require(std::isfinite(plant.krc_payload_error_kg) && std::abs(plant.krc_payload_error_kg) <= 1.0,
-          "plant.krc_payload_error_kg", "[-1, 1] kg", plant.krc_payload_error_kg);
-  require(plant.command_delay_cycles >= 0 && plant.command_delay_cycles <= PlantConfig::kMaxCommandDelayCycles,
-          "plant.command_delay_cycles", "[0, 5]", plant.command_delay_cycles);
-  require(std::isfinite(plant.torque_time_constant_s) && plant.torque_time_constant_s >= 0.0 &&
-              plant.torque_time_constant_s <= 0.05,
-          "plant.torque_time_constant_s", "[0, 0.05] s", plant.torque_time_constant_s);
-  require(std::isfinite(plant.timestamp_jitter_s) && plant.timestamp_jitter_s >= 0.0 &&
-              plant.timestamp_jitter_s <= 0.25 * control_period_s,
-          "plant.timestamp_jitter_s", "[0, control_period_s / 4] s", plant.timestamp_jitter_s);
-  require(std::isfinite(plant.lost_datagram_probability) && plant.lost_datagram_probability >= 0.0 &&
-              plant.lost_datagram_probability <= 0.5,
-          "plant.lost_datagram_probability", "[0, 0.5]", plant.lost_datagram_probability);
-  require(std::isfinite(plant.joint_position_resolution_rad) && plant.joint_position_resolution_rad >= 0.0 &&
-              plant.joint_position_resolution_rad <= 1e-2,
-          "plant.joint_position_resolution_rad", "[0, 0.01] rad", plant.joint_position_resolution_rad);
-  require(std::isfinite(plant.joint_torque_noise_sigma_Nm) && plant.joint_torque_noise_sigma_Nm >= 0.0 &&
-              plant.joint_torque_noise_sigma_Nm <= 10.0,
-          "plant.joint_torque_noise_sigma_Nm", "[0, 10] Nm", plant.joint_torque_noise_sigma_Nm);
-  require(std::isfinite(plant.joint_torque_offset_Nm) && std::abs(plant.joint_torque_offset_Nm) <= 10.0,
-          "plant.joint_torque_offset_Nm", "[-10, 10] Nm", plant.joint_torque_offset_Nm);
+  using P = PlantConfig;
+  each_within(P::kJointCoulomb, "plant.joint_coulomb_Nm", plant.joint_coulomb_Nm);
+  require(P::kJointFrictionScale, "plant.joint_friction_scale", plant.joint_friction_scale);
+  each_within(P::kJointViscous, "plant.joint_viscous_Nms_per_rad", plant.joint_viscous_Nms_per_rad);
+  require(P::kStictionFactor, "plant.stiction_factor", plant.stiction_factor);
+  require(P::kStictionVelocity, "plant.stiction_velocity_rad_s", plant.stiction_velocity_rad_s);
+  require(P::kKrcPayloadError, "plant.krc_payload_error_kg", plant.krc_payload_error_kg);
+  require(P::kCommandDelayCycles, "plant.command_delay_cycles", plant.command_delay_cycles);
+  require(P::kTorqueTimeConstant, "plant.torque_time_constant_s", plant.torque_time_constant_s);
+  require(P::kTimestampJitter, "plant.timestamp_jitter_s", plant.timestamp_jitter_s);
+  require(plant.timestamp_jitter_s <= 0.25 * control_period_s, "plant.timestamp_jitter_s",
+          "at most control_period_s / 4", plant.timestamp_jitter_s);
+  require(P::kLostDatagramProbability, "plant.lost_datagram_probability", plant.lost_datagram_probability);
+  require(P::kJointPositionResolution, "plant.joint_position_resolution_rad", plant.joint_position_resolution_rad);
+  require(P::kJointTorqueNoiseSigma, "plant.joint_torque_noise_sigma_Nm", plant.joint_torque_noise_sigma_Nm);
+  require(P::kJointTorqueOffset, "plant.joint_torque_offset_Nm", plant.joint_torque_offset_Nm);
 }
 
 void validate_table_and_pad(const TableConfig& table, const PadConfig& pad) {
   finite3("table.p_ws_b_m", table.p_ws_b_m);
-  finite("table.height_offset_m", table.height_offset_m);
-  require(std::isfinite(table.edge_x_ws_m) && table.p_ws_b_m.x() + table.edge_x_ws_m < table.robot_side_x_b_m,
-          "table.edge_x_ws_m", "finite, and the edge (in {b}) below table.robot_side_x_b_m", table.edge_x_ws_m);
+  require(TableConfig::kHeightOffset, "table.height_offset_m", table.height_offset_m);
+  require(TableConfig::kEdgeX, "table.edge_x_ws_m", table.edge_x_ws_m);
+  require(table.p_ws_b_m.x() + table.edge_x_ws_m < table.robot_side_x_b_m, "table.edge_x_ws_m",
+          "the edge (in {b}) below table.robot_side_x_b_m", table.edge_x_ws_m);
   require(std::isfinite(table.robot_side_x_b_m) && table.robot_side_x_b_m <= -0.12, "table.robot_side_x_b_m",
           "<= -0.12 m (clear of the robot base)", table.robot_side_x_b_m);
   positive("table.width_y_m", table.width_y_m);
   positive("table.thickness_m", table.thickness_m);
-  non_negative("table.friction", table.friction);
+  require(TableConfig::kFriction, "table.friction", table.friction);
 
-  positive("pad.stiffness_N_m", pad.stiffness_N_m);
-  non_negative("pad.damping_N_s_m", pad.damping_N_s_m);
-  require(std::isfinite(pad.mass_kg) && pad.mass_kg > 0.0 && pad.mass_kg < PadConfig::kMaxMass_kg, "pad.mass_kg",
-          "(0, " + num(PadConfig::kMaxMass_kg) + ") kg", pad.mass_kg);
+  require(PadConfig::kStiffness, "pad.stiffness_N_m", pad.stiffness_N_m);
+  require(PadConfig::kDamping, "pad.damping_N_s_m", pad.damping_N_s_m);
+  require(PadConfig::kMass, "pad.mass_kg", pad.mass_kg);
   positive("pad.half_thickness_m", pad.half_thickness_m);
   positive("pad.half_width_m", pad.half_width_m);
   positive("pad.half_length_m", pad.half_length_m);
   positive("pad.travel_m", pad.travel_m);
-  non_negative("pad.friction", pad.friction);
+  require(PadConfig::kFriction, "pad.friction", pad.friction);
 }
 
 void validate_objects(const ButtonConfig& button, const BananaConfig& banana, const RulerConfig& ruler) {
@@ -160,53 +137,52 @@ void validate_objects(const ButtonConfig& button, const BananaConfig& banana, co
   positive("button.head_radius_m", button.head_radius_m);
   positive("button.head_height_m", button.head_height_m);
   positive("button.head_mass_kg", button.head_mass_kg);
-  positive("button.spring_stiffness_N_m", button.spring_stiffness_N_m);
-  non_negative("button.spring_preload_N", button.spring_preload_N);
+  require(ButtonConfig::kSpringStiffness, "button.spring_stiffness_N_m", button.spring_stiffness_N_m);
+  require(ButtonConfig::kSpringPreload, "button.spring_preload_N", button.spring_preload_N);
   non_negative("button.damping_N_s_m", button.damping_N_s_m);
-  positive("button.travel_m", button.travel_m);
-  non_negative("button.friction", button.friction);
+  require(ButtonConfig::kTravel, "button.travel_m", button.travel_m);
+  require(ButtonConfig::kFriction, "button.friction", button.friction);
 
   pose("banana.pose", banana.pose);
-  positive("banana.mass_kg", banana.mass_kg);
-  positive("banana.length_m", banana.length_m);
-  positive("banana.radius_m", banana.radius_m);
+  require(BananaConfig::kMass, "banana.mass_kg", banana.mass_kg);
+  require(BananaConfig::kLength, "banana.length_m", banana.length_m);
+  require(BananaConfig::kRadius, "banana.radius_m", banana.radius_m);
   non_negative("banana.curvature_sag_m", banana.curvature_sag_m);
-  non_negative("banana.friction", banana.friction);
+  require(BananaConfig::kFriction, "banana.friction", banana.friction);
 
   pose("ruler.pose", ruler.pose);
-  positive("ruler.mass_kg", ruler.mass_kg);
-  positive("ruler.length_m", ruler.length_m);
-  positive("ruler.width_m", ruler.width_m);
-  positive("ruler.thickness_m", ruler.thickness_m);
-  non_negative("ruler.friction", ruler.friction);
+  require(RulerConfig::kMass, "ruler.mass_kg", ruler.mass_kg);
+  require(RulerConfig::kLength, "ruler.length_m", ruler.length_m);
+  require(RulerConfig::kWidth, "ruler.width_m", ruler.width_m);
+  require(RulerConfig::kThickness, "ruler.thickness_m", ruler.thickness_m);
+  require(RulerConfig::kFriction, "ruler.friction", ruler.friction);
 }
 
 void validate_ft(const FtSensorConfig& ft, double physics_timestep_s) {
-  non_negative3("ft.force_noise_sigma_N", ft.force_noise_sigma_N);
-  non_negative3("ft.torque_noise_sigma_Nm", ft.torque_noise_sigma_Nm);
-  require(std::isfinite(ft.filter_cutoff_Hz) && ft.filter_cutoff_Hz < 0.25 / physics_timestep_s, "ft.filter_cutoff_Hz",
-          "finite and below a quarter of the physics rate (<= 0 disables)", ft.filter_cutoff_Hz);
+  each_within(FtSensorConfig::kForceNoiseSigma, "ft.force_noise_sigma_N", ft.force_noise_sigma_N);
+  each_within(FtSensorConfig::kTorqueNoiseSigma, "ft.torque_noise_sigma_Nm", ft.torque_noise_sigma_Nm);
+  require(FtSensorConfig::kFilterCutoff, "ft.filter_cutoff_Hz", ft.filter_cutoff_Hz);
+  require(ft.filter_cutoff_Hz < 0.25 / physics_timestep_s, "ft.filter_cutoff_Hz", "below a quarter of the physics rate",
+          ft.filter_cutoff_Hz);
   for (int i = 0; i < 3; ++i) {
     positive("ft.force_resolution_N[" + std::to_string(i) + "]", ft.force_resolution_N[i]);
     positive("ft.torque_resolution_Nm[" + std::to_string(i) + "]", ft.torque_resolution_Nm[i]);
   }
-  non_negative("ft.force_drift_N_per_sqrt_s", ft.force_drift_N_per_sqrt_s);
+  require(FtSensorConfig::kForceDrift, "ft.force_drift_N_per_sqrt_s", ft.force_drift_N_per_sqrt_s);
   non_negative("ft.torque_drift_Nm_per_sqrt_s", ft.torque_drift_Nm_per_sqrt_s);
   require(std::isfinite(ft.sample_rate_Hz) && ft.sample_rate_Hz <= 1.0 / physics_timestep_s, "ft.sample_rate_Hz",
           "finite and at most the physics rate (<= 0: every physics step)", ft.sample_rate_Hz);
-  require(std::isfinite(ft.latency_s) && ft.latency_s >= 0.0 && ft.latency_s <= 0.01 &&
-              ft.latency_s <= FtSensorConfig::kMaxLatencySteps * physics_timestep_s,
-          "ft.latency_s", "[0, 0.01] s and at most 127 physics steps", ft.latency_s);
+  require(FtSensorConfig::kLatency, "ft.latency_s", ft.latency_s);
+  require(ft.latency_s <= FtSensorConfig::kMaxLatencySteps * physics_timestep_s, "ft.latency_s",
+          "at most 127 physics steps", ft.latency_s);
 }
 
 }  // namespace
 
 void WorldConfig::validate() const {
-  // Invariants for a C++ user filling this struct. A scenario file's bounds are declared in
-  // app/scenario_params.cpp, within these (shared upper ends: kMaxPhysicsTimestep_s, PadConfig::kMaxMass_kg).
-  require(
-      std::isfinite(physics_timestep_s) && physics_timestep_s >= 1e-5 && physics_timestep_s <= kMaxPhysicsTimestep_s,
-      "physics_timestep_s", "[1e-5, " + num(kMaxPhysicsTimestep_s) + "] s", physics_timestep_s);
+  // The ranges are the Bound constants of world_config.hpp, which the scenario declarations take too; the
+  // rules between fields follow each.
+  require(kPhysicsTimestep, "physics_timestep_s", physics_timestep_s);
   require(std::isfinite(control_period_s) && control_period_s >= physics_timestep_s && control_period_s <= 0.1,
           "control_period_s", "[physics_timestep_s, 0.1] s", control_period_s);
   const double ratio = control_period_s / physics_timestep_s;
@@ -218,23 +194,22 @@ void WorldConfig::validate() const {
   validate_objects(button, banana, ruler);
   validate_ft(ft, physics_timestep_s);
 
-  require(std::isfinite(mismatch.link_mass_scale) && mismatch.link_mass_scale > 0.0 && mismatch.link_mass_scale <= 10.0,
-          "mismatch.link_mass_scale", "(0, 10]", mismatch.link_mass_scale);
-  require(
-      std::isfinite(mismatch.payload_mass_kg) &&
-          (mismatch.payload_mass_kg < 0.0 ? mismatch.payload_mass_kg == -1.0 : mismatch.payload_mass_kg > pad.mass_kg),
-      "mismatch.payload_mass_kg", "-1 (as the URDF) or > pad.mass_kg", mismatch.payload_mass_kg);
-  finite3("mismatch.payload_com_s_m", mismatch.payload_com_s_m);
+  require(MismatchConfig::kLinkMassScale, "mismatch.link_mass_scale", mismatch.link_mass_scale);
+  require(MismatchConfig::kPayloadMass, "mismatch.payload_mass_kg", mismatch.payload_mass_kg);
+  require(mismatch.payload_mass_kg < 0.0 ? mismatch.payload_mass_kg == -1.0 : mismatch.payload_mass_kg > pad.mass_kg,
+          "mismatch.payload_mass_kg", "-1 (as the URDF) or > pad.mass_kg", mismatch.payload_mass_kg);
+  each_within(MismatchConfig::kPayloadCom, "mismatch.payload_com_s_m", mismatch.payload_com_s_m);
 
   faults.validate(control_period_s);
 
-  require(std::isfinite(contact_timeconst_s) && contact_timeconst_s >= 2.0 * physics_timestep_s, "contact_timeconst_s",
-          ">= 2 physics steps", contact_timeconst_s);
-  positive("contact_dampratio", contact_dampratio);
-  require(std::isfinite(contact_solimp_dmin) && contact_solimp_dmin > 0.0 && contact_solimp_dmin < 1.0,
-          "contact_solimp_dmin", "(0, 1)", contact_solimp_dmin);
-  require(std::isfinite(contact_solimp_dmax) && contact_solimp_dmax >= contact_solimp_dmin && contact_solimp_dmax < 1.0,
-          "contact_solimp_dmax", "[contact_solimp_dmin, 1)", contact_solimp_dmax);
+  require(kContactTimeconst, "contact_timeconst_s", contact_timeconst_s);
+  require(contact_timeconst_s >= 2.0 * physics_timestep_s, "contact_timeconst_s", ">= 2 physics steps",
+          contact_timeconst_s);
+  require(kContactDampratio, "contact_dampratio", contact_dampratio);
+  require(kContactSolimp, "contact_solimp_dmin", contact_solimp_dmin);
+  require(kContactSolimp, "contact_solimp_dmax", contact_solimp_dmax);
+  require(contact_solimp_dmax >= contact_solimp_dmin, "contact_solimp_dmax", ">= contact_solimp_dmin",
+          contact_solimp_dmax);
 }
 
 }  // namespace hfpc::sim

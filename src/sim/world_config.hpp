@@ -1,13 +1,16 @@
 // SPDX-License-Identifier: Apache-2.0
 #pragma once
 // Every parameter of the simulated world (issue 3), with units in the names and documented defaults.
-// Plain data: a scenario fills it, validate() checks it, SimulatedRobot builds the world from it.
+// Plain data: a scenario fills it, validate() checks it, SimulatedRobot builds the world from it. The ranges
+// validate() checks are the Bound constants next to each field; the scenario keys' declarations take the same ones
+// (app/scenario_params_world.cpp), so a file and a C++ caller are refused alike.
 #include <cstdint>
 #include <string>
 #include <utility>
 #include <vector>
 
 #include "model/arm_description.hpp"
+#include "model/bound.hpp"
 #include "model/types.hpp"
 #include "sim/fault_injection.hpp"
 
@@ -24,6 +27,8 @@ struct TablePose {
   double x_ws_m = 0.0;
   double y_ws_m = 0.0;
   double yaw_rad = 0.0;
+  static constexpr Bound kPosition{.lo = -1.0, .hi = 1.0, .unit = "m"};  ///< x_ws_m and y_ws_m
+  static constexpr Bound kYaw{.lo = -3.1416, .hi = 3.1416, .unit = "rad"};
 };
 
 struct TableConfig {
@@ -38,6 +43,9 @@ struct TableConfig {
   double width_y_m = 1.2;
   double thickness_m = 0.04;
   double friction = 0.6;
+  static constexpr Bound kHeightOffset{.lo = -0.05, .hi = 0.05, .unit = "m"};
+  static constexpr Bound kEdgeX{.lo = -1.0, .hi = 0.0, .unit = "m"};
+  static constexpr Bound kFriction{.lo = 0.0, .hi = 2.0};
 };
 
 /// The soft palm: a light pad on a passive slide joint along the palm normal +x_ee (report §4.3.1).
@@ -47,13 +55,15 @@ struct PadConfig {
   double stiffness_N_m = 1500.0;
   double damping_N_s_m = 6.0;
   double mass_kg = 0.01;  ///< taken out of the hand's mass, so hand + pad = the URDF hand
-  /// mass_kg must stay below this (the scenario declaration's bound too: app/scenario_params.cpp).
-  static constexpr double kMaxMass_kg = 0.1;
   double half_thickness_m = 0.005;
   double half_width_m = 0.03;    ///< along y_ee
   double half_length_m = 0.045;  ///< along z_ee (the hand's long axis)
   double travel_m = 0.02;        ///< compression stop
   double friction = 1.0;
+  static constexpr Bound kStiffness{.lo = 50.0, .hi = 1e5, .unit = "N/m"};
+  static constexpr Bound kDamping{.lo = 0.0, .hi = 1000.0, .unit = "N s/m"};
+  static constexpr Bound kMass{.lo = 0.001, .hi = 0.1, .hi_open = true, .unit = "kg"};
+  static constexpr Bound kFriction{.lo = 0.0, .hi = 3.0};
 };
 
 struct ButtonConfig {
@@ -68,6 +78,10 @@ struct ButtonConfig {
   double damping_N_s_m = 2.0;
   double travel_m = 0.006;
   double friction = 1.0;
+  static constexpr Bound kSpringStiffness{.lo = 1.0, .hi = 1e5, .unit = "N/m"};
+  static constexpr Bound kSpringPreload{.lo = 0.0, .hi = 50.0, .unit = "N"};
+  static constexpr Bound kTravel{.lo = 0.0005, .hi = 0.05, .unit = "m"};
+  static constexpr Bound kFriction{.lo = 0.0, .hi = 3.0};
 };
 
 struct BananaConfig {
@@ -77,6 +91,10 @@ struct BananaConfig {
   double radius_m = 0.018;
   double curvature_sag_m = 0.03;  ///< height of the arc above its chord (in the table plane)
   double friction = 0.8;
+  static constexpr Bound kMass{.lo = 0.001, .hi = 5.0, .unit = "kg"};
+  static constexpr Bound kLength{.lo = 0.02, .hi = 0.5, .unit = "m"};
+  static constexpr Bound kRadius{.lo = 0.003, .hi = 0.1, .unit = "m"};
+  static constexpr Bound kFriction{.lo = 0.0, .hi = 3.0};
 };
 
 struct RulerConfig {
@@ -86,6 +104,11 @@ struct RulerConfig {
   double width_m = 0.03;
   double thickness_m = 0.003;
   double friction = 0.5;
+  static constexpr Bound kMass{.lo = 0.001, .hi = 5.0, .unit = "kg"};
+  static constexpr Bound kLength{.lo = 0.02, .hi = 1.0, .unit = "m"};
+  static constexpr Bound kWidth{.lo = 0.005, .hi = 0.2, .unit = "m"};
+  static constexpr Bound kThickness{.lo = 0.0005, .hi = 0.05, .unit = "m"};
+  static constexpr Bound kFriction{.lo = 0.0, .hi = 3.0};
 };
 
 /// ATI Mini45 SI-145-5 (datasheet). Noise on raw samples at the physics rate, then the built-in filter.
@@ -108,6 +131,11 @@ struct FtSensorConfig {
   /// Transport latency of each sample, s (a whole number of physics steps, rounded).
   double latency_s = 0.0;
   static constexpr int kMaxLatencySteps = 127;
+  static constexpr Bound kForceNoiseSigma{.lo = 0.0, .hi = 10.0, .unit = "N"};   ///< each axis
+  static constexpr Bound kTorqueNoiseSigma{.lo = 0.0, .hi = 1.0, .unit = "Nm"};  ///< each axis
+  static constexpr Bound kFilterCutoff{.lo = 0.0, .hi = 500.0, .unit = "Hz"};    ///< 0: off
+  static constexpr Bound kForceDrift{.lo = 0.0, .hi = 1.0, .unit = "N/sqrt(s)"};
+  static constexpr Bound kLatency{.lo = 0.0, .hi = 0.01, .unit = "s"};
 };
 
 /// How the simulated arm differs from a perfect twin of the controller's model (docs/sim.md lists every effect
@@ -146,6 +174,19 @@ struct PlantConfig {
   double joint_torque_noise_sigma_Nm = 0.05;
   double joint_torque_offset_Nm = 0.1;
   static constexpr int kMaxCommandDelayCycles = 5;
+  static constexpr Bound kJointCoulomb{.lo = 0.0, .hi = 20.0, .unit = "Nm"};        ///< each joint
+  static constexpr Bound kJointViscous{.lo = 0.0, .hi = 20.0, .unit = "Nm s/rad"};  ///< each joint
+  static constexpr Bound kJointFrictionScale{.lo = 0.0, .hi = 10.0, .unit = "x both friction vectors"};
+  static constexpr Bound kStictionFactor{.lo = 1.0, .hi = 3.0, .unit = "x Coulomb"};
+  static constexpr Bound kStictionVelocity{.lo = 1e-4, .hi = 1.0, .unit = "rad/s"};
+  static constexpr Bound kKrcPayloadError{.lo = -0.5, .hi = 0.5, .unit = "kg"};
+  static constexpr Bound kCommandDelayCycles{.lo = 0.0, .hi = kMaxCommandDelayCycles};
+  static constexpr Bound kTorqueTimeConstant{.lo = 0.0, .hi = 0.05, .unit = "s"};
+  static constexpr Bound kTimestampJitter{.lo = 0.0, .hi = 0.001, .unit = "s"};  ///< also <= control period / 4
+  static constexpr Bound kLostDatagramProbability{.lo = 0.0, .hi = 0.5};
+  static constexpr Bound kJointPositionResolution{.lo = 0.0, .hi = 1e-3, .unit = "rad"};
+  static constexpr Bound kJointTorqueNoiseSigma{.lo = 0.0, .hi = 5.0, .unit = "Nm"};
+  static constexpr Bound kJointTorqueOffset{.lo = -5.0, .hi = 5.0, .unit = "Nm"};
 };
 
 /// The world may differ from what the controller (and the KRC) believe.
@@ -156,6 +197,10 @@ struct MismatchConfig {
   double payload_mass_kg = -1.0;
   /// True hand CoM in {s}, used only when payload_mass_kg >= 0.
   Vector3 payload_com_s_m = Vector3(0.0032, 0.0028, 0.112);
+  static constexpr Bound kLinkMassScale{.lo = 0.5, .hi = 2.0};
+  /// Also -1 exactly, or above the pad's mass.
+  static constexpr Bound kPayloadMass{.lo = -1.0, .hi = 5.0, .unit = "kg (-1: as in the URDF)"};
+  static constexpr Bound kPayloadCom{.lo = -0.5, .hi = 0.5, .unit = "m"};  ///< each axis
 };
 
 struct WorldConfig {
@@ -166,8 +211,7 @@ struct WorldConfig {
   /// softhand_path as a file name ("" when there are no fingers).
   std::string resolved_softhand_path() const;
   double physics_timestep_s = 0.001;
-  /// The longest physics step validate() accepts (the scenario declaration's bound too: app/scenario_params.cpp).
-  static constexpr double kMaxPhysicsTimestep_s = 0.002;
+  static constexpr Bound kPhysicsTimestep{.lo = 1e-4, .hi = 0.002, .unit = "s"};
   double control_period_s = 0.003;  ///< must be a whole multiple of the physics step
   std::uint64_t seed = 1;
   /// The arm behind FRI (friction, the KRC's own model and load data, timing, joint sensing).
@@ -187,6 +231,9 @@ struct WorldConfig {
   double contact_dampratio = 1.0;
   double contact_solimp_dmin = 0.95;
   double contact_solimp_dmax = 0.99;
+  static constexpr Bound kContactTimeconst{.lo = 1e-4, .hi = 0.1, .unit = "s"};  ///< also >= 2 physics steps
+  static constexpr Bound kContactDampratio{.lo = 0.1, .hi = 10.0};
+  static constexpr Bound kContactSolimp{.lo = 0.0, .hi = 0.9999, .lo_open = true};  ///< dmin, and dmax >= dmin
   /// Collisions between non-adjacent arm bodies (links, wrist, sensor, hand); the arm always collides with the
   /// table and the objects. Off here (the unit tests' worlds); the scenarios switch it on (docs/sim.md: about 1 %
   /// of a run).

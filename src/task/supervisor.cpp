@@ -75,34 +75,27 @@ int stale_ft_readings(double ft_stale_s, double dt_s) {
 }
 
 void SupervisorConfig::validate() const {
-  require(std::isfinite(contact_force_factor) && contact_force_factor >= 1.0, "contact_force_factor", "finite and >= 1",
-          contact_force_factor);
-  require(std::isfinite(contact_force_floor_N) && contact_force_floor_N > 0.0, "contact_force_floor_N",
-          "finite and > 0 N", contact_force_floor_N);
-  require(std::isfinite(torque_limit_fraction) && torque_limit_fraction > 0.0 && torque_limit_fraction <= 1.0,
-          "torque_limit_fraction", "(0, 1]", torque_limit_fraction);
+  // The ranges are the Bound constants of supervisor.hpp; the rules between fields follow them.
+  require(kContactForceFactor, "contact_force_factor", contact_force_factor);
+  require(kContactForceFloor, "contact_force_floor_N", contact_force_floor_N);
+  require(kTorqueLimitFraction, "torque_limit_fraction", torque_limit_fraction);
   require(std::isfinite(torque_rate_limit_Nm_per_s), "torque_rate_limit_Nm_per_s", "finite (<= 0: off)",
           torque_rate_limit_Nm_per_s);
-  require(
-      std::isfinite(joint_position_margin_rad) && joint_position_margin_rad >= 0.0 && joint_position_margin_rad < 0.5,
-      "joint_position_margin_rad", "[0, 0.5) rad", joint_position_margin_rad);
-  require(std::isfinite(velocity_limit_fraction) && velocity_limit_fraction > 0.0 && velocity_limit_fraction <= 1.0,
-          "velocity_limit_fraction", "(0, 1]", velocity_limit_fraction);
+  require(kJointPositionMargin, "joint_position_margin_rad", joint_position_margin_rad);
+  require(kVelocityLimitFraction, "velocity_limit_fraction", velocity_limit_fraction);
   constexpr const char* kMinNames[3] = {"workspace_min_ws_m[0]", "workspace_min_ws_m[1]", "workspace_min_ws_m[2]"};
   constexpr const char* kMaxNames[3] = {"workspace_max_ws_m[0]", "workspace_max_ws_m[1]", "workspace_max_ws_m[2]"};
   for (int i = 0; i < 3; ++i) {
-    require(std::isfinite(workspace_min_ws_m[i]), kMinNames[i], "finite", workspace_min_ws_m[i]);
-    require(std::isfinite(workspace_max_ws_m[i]) && workspace_max_ws_m[i] > workspace_min_ws_m[i], kMaxNames[i],
-            std::string("finite and > ") + kMinNames[i], workspace_max_ws_m[i]);
+    require(kWorkspace, kMinNames[i], workspace_min_ws_m[i]);
+    require(kWorkspace, kMaxNames[i], workspace_max_ws_m[i]);
+    require(workspace_max_ws_m[i] > workspace_min_ws_m[i], kMaxNames[i], std::string("> ") + kMinNames[i],
+            workspace_max_ws_m[i]);
   }
-  require(std::isfinite(ft_stale_s) && ft_stale_s >= 0.0, "ft_stale_s", "finite and >= 0 s (0: off)", ft_stale_s);
-  require(std::isfinite(watchdog_factor) && watchdog_factor > 1.0, "watchdog_factor", "finite and > 1",
-          watchdog_factor);
-  require(std::isfinite(ft_spike_force_N) && ft_spike_force_N > 0.0, "ft_spike_force_N", "finite and > 0 N",
-          ft_spike_force_N);
-  require(std::isfinite(q_glitch_rad) && q_glitch_rad > 0.0, "q_glitch_rad", "finite and > 0 rad", q_glitch_rad);
-  require(std::isfinite(link_clearance_min_m) && link_clearance_min_m >= 0.0 && link_clearance_min_m <= 0.5,
-          "link_clearance_min_m", "[0, 0.5] m (0: off)", link_clearance_min_m);
+  require(kFtStale, "ft_stale_s", ft_stale_s);
+  require(kWatchdogFactor, "watchdog_factor", watchdog_factor);
+  require(kFtSpikeForce, "ft_spike_force_N", ft_spike_force_N);
+  require(kQGlitch, "q_glitch_rad", q_glitch_rad);
+  require(kLinkClearanceMin, "link_clearance_min_m", link_clearance_min_m);
   for (int i = 0; i < 3; ++i) {
     require(std::isfinite(table_b_m.min_m[i]) && std::isfinite(table_b_m.max_m[i]) &&
                 table_b_m.max_m[i] > table_b_m.min_m[i],

@@ -16,6 +16,7 @@
 #include <memory>
 
 #include "control/status.hpp"
+#include "model/bound.hpp"
 #include "model/collision_geometry.hpp"
 #include "model/kinematics.hpp"
 #include "model/robot_io.hpp"
@@ -102,6 +103,19 @@ struct SupervisorConfig {
   /// The table as the controller believes it, a box in {b} (its top at the believed height p_ws.z); the caller
   /// sets it from the world's table layout. Default: sim::TableConfig's defaults.
   model::AlignedBox table_b_m{Vector3(-0.95, -0.6, 0.035), Vector3(-0.2, 0.6, 0.075)};
+
+  // The ranges validate() checks (and the scenario keys supervisor.* take: app/scenario_params_supervisor.cpp).
+  static constexpr Bound kContactForceFactor{.lo = 1.0, .hi = 100.0, .unit = "x set point"};
+  static constexpr Bound kContactForceFloor{.lo = 0.1, .hi = 200.0, .unit = "N"};
+  static constexpr Bound kTorqueLimitFraction{.lo = 0.1, .hi = 1.0};
+  static constexpr Bound kJointPositionMargin{.lo = 0.0, .hi = 0.5, .hi_open = true, .unit = "rad"};
+  static constexpr Bound kVelocityLimitFraction{.lo = 0.05, .hi = 1.0};
+  static constexpr Bound kWorkspace{.lo = -2.0, .hi = 2.0, .unit = "m"};  ///< each axis; max above min
+  static constexpr Bound kFtStale{.lo = 0.0, .hi = 10.0, .unit = "s (0: off)"};
+  static constexpr Bound kWatchdogFactor{.lo = 1.05, .hi = 100.0, .unit = "x control period"};
+  static constexpr Bound kFtSpikeForce{.lo = 0.1, .hi = 1000.0, .unit = "N"};
+  static constexpr Bound kQGlitch{.lo = 1e-6, .hi = 0.5, .unit = "rad"};
+  static constexpr Bound kLinkClearanceMin{.lo = 0.0, .hi = 0.5, .unit = "m (0: off)"};
 
   /// Throws std::invalid_argument naming the field and its range.
   void validate() const;

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <yaml-cpp/yaml.h>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -131,6 +132,49 @@ TEST(ConfigReference, RateAndNullSpaceKeysAreChecked) {
 }
 
 // Issue 14's three disagreements: one bound each, one message naming the --set argument, the bound and the unit.
+// The scenario file of a declaration's variant, or "" for the keys probed elsewhere (the sequence's steps).
+std::string scenario_for(const io::ParamSpec& spec) {
+  if (spec.when == detail::kButton || spec.when == detail::kPress) return kSource + "/scenarios/press_button.yaml";
+  if (spec.when == detail::kBanana) return kSource + "/scenarios/drag_banana.yaml";
+  if (spec.when == detail::kSequence || std::string_view(spec.path).find("[]") != std::string_view::npos) return "";
+  return kRuler;
+}
+
+// "[v, v, v]" for a vector, "v" otherwise, with every digit kept.
+std::string set_value(const io::ParamSpec& spec, double v) {
+  std::ostringstream out;
+  out.precision(17);
+  if (spec.type == io::ParamType::vector) {
+    out << "[";
+    for (int i = 0; i < spec.size; ++i) out << (i > 0 ? ", " : "") << v;
+    out << "]";
+  } else {
+    out << v;
+  }
+  return out.str();
+}
+
+// What a declaration accepts, the library structs accept: every numeric key set to each end of its declared range
+// (just inside an open end) loads, or fails only on a rule between keys, never on a struct's own validate() (the
+// "internal check" backstop of load_scenario). A library bound tighter than its declaration fails here.
+TEST(ConfigReference, DeclarationsAndLibraryBoundsAgree) {
+  int loaded = 0;
+  for (const io::ParamSpec& spec : scenario_params()) {
+    const bool numeric =
+        spec.type == io::ParamType::number || spec.type == io::ParamType::integer || spec.type == io::ParamType::vector;
+    const std::string file = scenario_for(spec);
+    if (!numeric || file.empty() || !std::isfinite(spec.lo) || !std::isfinite(spec.hi)) continue;
+    const double inset = 1e-9 * std::max(1.0, std::abs(spec.hi - spec.lo));
+    for (const double v : {spec.lo_open ? spec.lo + inset : spec.lo, spec.hi_open ? spec.hi - inset : spec.hi}) {
+      const std::string set = std::string(spec.path) + "=" + set_value(spec, v);
+      const std::string error = load_error(file, {set});
+      EXPECT_EQ(error.find("internal check"), std::string::npos) << set << ": " << error;
+      if (error == "no error") ++loaded;
+    }
+  }
+  EXPECT_GT(loaded, 200) << "too few probes loaded: the probe is not testing the structs";
+}
+
 TEST(ConfigReference, OneBoundAndOneMessagePerKey) {
   for (const char* mass : {"0.5", "0.2", "0.1"}) {
     const std::string e = load_error(kRuler, {std::string("world.hand.pad_mass_kg=") + mass});

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <array>
+#include <limits>
 #include <stdexcept>
 #include <string>
 
@@ -32,6 +33,28 @@ TEST(Require, PassesSilentlyAndNamesScopeFieldValueAndRangeOtherwise) {
   constexpr Require faults{"sim::WorldConfig", "faults."};
   EXPECT_EQ(message_of([&] { faults(false, "skip_cycle_probability", "in [0, 1]", 1.5); }),
             "sim::WorldConfig: faults.skip_cycle_probability = 1.5 is invalid; allowed: in [0, 1]");
+}
+
+TEST(Bound, ClosedAndOpenEndsAndNonFiniteValues) {
+  constexpr Bound closed{.lo = 1e-4, .hi = 0.002, .unit = "s"};
+  static_assert(closed.contains(1e-4) && closed.contains(0.002) && !closed.contains(0.00201));
+  constexpr Bound open{.lo = 0.0, .hi = 1.0, .lo_open = true, .hi_open = true};
+  static_assert(!open.contains(0.0) && !open.contains(1.0) && open.contains(0.5));
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  constexpr Bound everything{.lo = -kInf, .hi = kInf};
+  EXPECT_FALSE(everything.contains(kInf));
+  EXPECT_FALSE(everything.contains(std::numeric_limits<double>::quiet_NaN()));
+  EXPECT_TRUE(everything.contains(-1e300));
+  EXPECT_EQ(closed.text(), "[0.0001, 0.002] s");
+  EXPECT_EQ(open.text(), "(0, 1)");
+}
+
+TEST(Require, ABoundNamesItsOwnRangeAndUnit) {
+  constexpr Require require{"sim::WorldConfig", "pad."};
+  constexpr Bound mass{.lo = 0.001, .hi = 0.1, .hi_open = true, .unit = "kg"};
+  EXPECT_NO_THROW(require(mass, "mass_kg", 0.001));
+  EXPECT_EQ(message_of([&] { require(mass, "mass_kg", 0.1); }),
+            "sim::WorldConfig: pad.mass_kg = 0.1 is invalid; allowed: [0.001, 0.1) kg");
 }
 
 enum class Colour { red, green, blue };
