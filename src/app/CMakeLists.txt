@@ -3,7 +3,7 @@ add_library(hfpc_app_lib scenario.cpp scenario_task.cpp run_scenario.cpp run_pre
             krc_sim.cpp krc_sim_server.cpp)
 target_sources(hfpc_app_lib PRIVATE cli_commands.cpp data_dir.cpp control_loop.cpp run_log.cpp run_outputs.cpp run_success.cpp run_summary.cpp scenario_cycle.cpp tare.cpp fri_link.cpp fri_check.cpp)
 # The scenario keys declared once (docs/config.md) and `hfpc config`.
-target_sources(hfpc_app_lib PRIVATE arm_file.cpp arm_params.cpp scenario_params.cpp scenario_params_world.cpp scenario_params_task.cpp scenario_params_steps.cpp scenario_params_supervisor.cpp scenario_params_docs.cpp scenario_checks.cpp config_command.cpp)
+target_sources(hfpc_app_lib PRIVATE arm_file.cpp arm_params.cpp scenario_params.cpp scenario_params_world.cpp scenario_params_task.cpp scenario_params_steps.cpp scenario_params_supervisor.cpp scenario_params_docs.cpp scenario_keys.cpp scenario_checks.cpp config_command.cpp)
 target_include_directories(hfpc_app_lib PUBLIC $<BUILD_INTERFACE:${HFPC_SOURCE_DIR}/src> $<INSTALL_INTERFACE:include>)
 target_link_libraries(hfpc_app_lib PUBLIC hfpc_task hfpc_sim hfpc_io hfpc_sensing hfpc_control hfpc_model
                       PRIVATE hfpc_strict_warnings)

@@ -5,6 +5,8 @@
 #include <limits>
 #include <stdexcept>
 
+#include "app/scenario_keys.hpp"
+
 namespace hfpc::app {
 namespace {
 
@@ -14,62 +16,79 @@ using T = io::ParamType;
 // struct's validate() bounds takes that struct's Bound constant (io::with_bound: sim::WorldConfig, sim::FaultConfig,
 // task::SupervisorConfig, ...), so the two cannot disagree; the other bounds are the scenario's own, and every
 // value within them passes the structs' validate() (tests/app/test_config_reference.cpp probes both).
-std::vector<io::ParamSpec> make_params() {
-  std::vector<io::ParamSpec> params = {
+std::vector<ScenarioKey> make_keys() {
+  std::vector<ScenarioKey> keys = {
       // Top level.
-      {.path = "name", .type = T::string, .doc = "scenario name: the default output directory runs/<name>"},
-      {.path = "robot",
-       .type = T::string,
-       .doc = "the arm file (arms/*.yaml: its URDF, frames, control period, poses; below): a relative path from the "
-              "working directory if it is there, else from the data folder"},
-      {.path = "max_duration_s",
-       .lo = 1.0,
-       .hi = 3600.0,
-       .unit = "s",
-       .doc = "safety stop after this long in the task"},
+      {{.path = "name", .type = T::string, .doc = "scenario name: the default output directory runs/<name>"},
+       HFPC_TO(name)},
+      {{.path = "robot",
+        .type = T::string,
+        .doc = "the arm file (arms/*.yaml: its URDF, frames, control period, poses; below): a relative path from the "
+               "working directory if it is there, else from the data folder"}},
+      {{.path = "max_duration_s",
+        .lo = 1.0,
+        .hi = 3600.0,
+        .unit = "s",
+        .doc = "safety stop after this long in the task"},
+       HFPC_TO(max_duration_s)},
       // calibration
-      {.path = "calibration.file",
-       .type = T::string,
-       .doc = "calibration.yaml from `hfpc calibrate`; \"\" calibrates first (report 4.3)"},
-      {.path = "calibration.pose_set",
-       .type = T::choice,
-       .doc = "optimal: D-optimal poses; report60: the report's set",
-       .choices = "optimal|report60"},
-      {.path = "calibration.poses",
-       .type = T::integer,
-       .lo = 3,
-       .hi = 60,
-       .doc = "poses of that set (report60: its first N)"},
-      {.path = "calibration.samples_per_pose",
-       .type = T::integer,
-       .lo = 1,
-       .hi = 10000,
-       .doc = "raw readings averaged per pose"},
-      {.path = "calibration.joint_speed_fraction",
-       .lo = 0.05,
-       .hi = 0.8,
-       .doc = "peak speed of each joint move, share of the velocity limit"},
-      {.path = "calibration.settle_speed_rad_s",
-       .lo = 1e-4,
-       .hi = 10.0,
-       .unit = "rad/s",
-       .doc = "still: every joint's estimated speed below this..."},
-      {.path = "calibration.settle_hold_s", .lo = 0.0, .hi = 10.0, .unit = "s", .doc = "...for this long, then sample"},
-      {.path = "calibration.settle_max_s",
-       .lo = 0.0,
-       .hi = 30.0,
-       .unit = "s",
-       .doc = "sample anyway this long after the move; also >= calibration.settle_hold_s"},
+      {{.path = "calibration.file",
+        .type = T::string,
+        .doc = "calibration.yaml from `hfpc calibrate`; \"\" calibrates first (report 4.3)"},
+       HFPC_TO(calibration_file)},
+      {{.path = "calibration.pose_set",
+        .type = T::choice,
+        .doc = "optimal: D-optimal poses; report60: the report's set",
+        .choices = "optimal|report60"},
+       [](Scenario& s, const KeyValue& v) {
+         s.calibration_pose_set = sensing::calibration_pose_set_from_string(v.text);
+       }},
+      {{.path = "calibration.poses",
+        .type = T::integer,
+        .lo = 3,
+        .hi = 60,
+        .doc = "poses of that set (report60: its first N)"},
+       HFPC_TO(calibration_pose_count)},
+      {{.path = "calibration.samples_per_pose",
+        .type = T::integer,
+        .lo = 1,
+        .hi = 10000,
+        .doc = "raw readings averaged per pose"},
+       HFPC_TO(calibration.samples_per_pose)},
+      {{.path = "calibration.joint_speed_fraction",
+        .lo = 0.05,
+        .hi = 0.8,
+        .doc = "peak speed of each joint move, share of the velocity limit"},
+       HFPC_TO(calibration.joint_speed_fraction)},
+      {{.path = "calibration.settle_speed_rad_s",
+        .lo = 1e-4,
+        .hi = 10.0,
+        .unit = "rad/s",
+        .doc = "still: every joint's estimated speed below this..."},
+       HFPC_TO(calibration.settle_speed_rad_s)},
+      {{.path = "calibration.settle_hold_s",
+        .lo = 0.0,
+        .hi = 10.0,
+        .unit = "s",
+        .doc = "...for this long, then sample"},
+       HFPC_TO(calibration.settle_hold_s)},
+      {{.path = "calibration.settle_max_s",
+        .lo = 0.0,
+        .hi = 30.0,
+        .unit = "s",
+        .doc = "sample anyway this long after the move; also >= calibration.settle_hold_s"},
+       HFPC_TO(calibration.settle_max_s)},
   };
-  const std::vector<io::ParamSpec> task = detail::task_params();
-  for (const std::vector<io::ParamSpec>& more :
+  const std::vector<ScenarioKey> task = detail::task_params();
+  for (const std::vector<ScenarioKey>& more :
        {detail::world_params(), task, detail::step_params(task), detail::supervisor_params()})
-    params.insert(params.end(), more.begin(), more.end());
-  return params;
+    keys.insert(keys.end(), more.begin(), more.end());
+  return keys;
 }
 
-// "task.setpoints[3].force_N" -> "task.setpoints[].force_N".
-std::string normalise(std::string_view key) {
+}  // namespace
+
+std::string declared_path(std::string_view key) {
   std::string out;
   for (std::size_t i = 0; i < key.size(); ++i) {
     out += key[i];
@@ -79,6 +98,8 @@ std::string normalise(std::string_view key) {
   return out;
 }
 
+namespace {
+
 bool matches_when(const io::ParamSpec& spec, std::string_view when) {
   if (when.empty() || spec.when.empty()) return true;
   if (spec.when == detail::kShorthand) return when == detail::kPress || when == detail::kDrag;
@@ -87,13 +108,22 @@ bool matches_when(const io::ParamSpec& spec, std::string_view when) {
 
 }  // namespace
 
+const std::vector<ScenarioKey>& scenario_keys() {
+  static const std::vector<ScenarioKey> keys = make_keys();
+  return keys;
+}
+
 const std::vector<io::ParamSpec>& scenario_params() {
-  static const std::vector<io::ParamSpec> params = make_params();
+  static const std::vector<io::ParamSpec> params = [] {
+    std::vector<io::ParamSpec> specs;
+    for (const ScenarioKey& key : scenario_keys()) specs.push_back(key.spec);
+    return specs;
+  }();
   return params;
 }
 
 const io::ParamSpec* find_scenario_param(std::string_view key, std::string_view when) {
-  std::string path = normalise(key);
+  std::string path = declared_path(key);
   for (int attempt = 0; attempt < 2; ++attempt) {
     for (const io::ParamSpec& spec : scenario_params())
       if (spec.path == path && matches_when(spec, when)) {

@@ -12,6 +12,8 @@
 
 namespace hfpc::app {
 
+struct ScenarioKey;  // scenario_keys.hpp: a declaration and its setter
+
 /// Every declared scenario key, in file order. List elements are written "[]" in the path.
 const std::vector<io::ParamSpec>& scenario_params();
 
@@ -19,6 +21,9 @@ const std::vector<io::ParamSpec>& scenario_params();
 /// the variant `when` if the key has several (world.object.* by object type); nullptr if the key is not declared.
 /// An element of a vector or an integer list resolves to the vector's declaration.
 const io::ParamSpec* find_scenario_param(std::string_view key, std::string_view when = {});
+
+/// The declared path of a concrete key: "task.setpoints[3].force_N" -> "task.setpoints[].force_N".
+std::string declared_path(std::string_view key);
 
 /// Whether a concrete key takes only whole numbers (an integer, or an element of an integer list).
 bool scenario_param_is_integer(std::string_view key);
@@ -58,11 +63,11 @@ inline constexpr std::string_view kPress = "task.kind: press";
 inline constexpr std::string_view kDrag = "task.kind: drag";
 inline constexpr std::string_view kShorthand = "task.kind: press or drag";
 inline constexpr std::string_view kSequence = "task.kind: sequence";
-std::vector<io::ParamSpec> world_params();
-std::vector<io::ParamSpec> task_params();
+std::vector<ScenarioKey> world_params();
+std::vector<ScenarioKey> task_params();
 /// task.steps[]; a grasp step's keys are task_params()'s task.grasp.* (scenario_params_steps.cpp).
-std::vector<io::ParamSpec> step_params(const std::vector<io::ParamSpec>& task);
-std::vector<io::ParamSpec> supervisor_params();
+std::vector<ScenarioKey> step_params(const std::vector<ScenarioKey>& task);
+std::vector<ScenarioKey> supervisor_params();
 }  // namespace detail
 
 /// docs/config.md: one table per section, generated from the declarations.

@@ -3,6 +3,8 @@
 
 #include <array>
 
+#include "app/scenario_keys.hpp"
+
 namespace hfpc::app {
 namespace {
 
@@ -21,70 +23,16 @@ Eigen::Matrix<double, N, 1> vec(const Section& r, std::string_view key) {
 constexpr std::array<StepKind, 8> kStepKinds = {StepKind::move,    StepKind::contact, StepKind::press, StepKind::drag,
                                                 StepKind::release, StepKind::retreat, StepKind::hand,  StepKind::grasp};
 
-// The grasp's parameters, from task.grasp (drag) or a grasp step; false when it is switched off.
+// The grasp's parameters, from task.grasp (drag) or a grasp step (the keys' setters: scenario_params_task.cpp);
+// false when it is switched off.
 bool read_grasp(const Section& grasp, task::GraspConfig& g) {
-  g.enabled = grasp.boolean("enabled");
-  g.palm_point_ws_m = vec<3>(grasp, "palm_point_ws_m");
-  g.heading_rad = grasp.number("heading_rad");
-  g.clearance_m = grasp.number("clearance_m");
-  g.liftoff_duration_s = grasp.number("liftoff_duration_s");
-  g.move_duration_s = grasp.number("move_duration_s");
-  g.descend_duration_s = grasp.number("descend_duration_s");
-  g.closure = grasp.number("closure");
-  g.close_s = grasp.number("close_s");
-  g.lift_height_m = grasp.number("lift_height_m");
-  g.lift_duration_s = grasp.number("lift_duration_s");
-  g.hold_s = grasp.number("hold_s");
-  g.place_speed_m_s = grasp.number("place_speed_m_s");
-  g.open_s = grasp.number("open_s");
+  read_grasp_keys(grasp.reader(), g);
   return g.enabled;
 }
 
-// The values of one step of kind s.kind, from its section p (a sequence's step or a shorthand's section).
-void read_step_values(const Section& p, TaskStep& s) {
-  switch (s.kind) {
-    case StepKind::move:
-      s.position_ws_m = vec<3>(p, "position_ws_m");
-      s.heading_rad = p.number("heading_rad");
-      s.duration_s = p.number("duration_s");
-      s.settle_s = p.number("settle_s");
-      break;
-    case StepKind::contact:
-      s.force_N = p.number("force_N");
-      s.ramp_s = p.number("ramp_s");
-      s.detect_N = p.number("detect_N");
-      s.timeout_s = p.number("timeout_s");
-      s.integral_limit_m_s2 = p.number("integral_limit_m_s2");
-      s.settle_s = p.number("settle_s");
-      break;
-    case StepKind::press:
-      s.force_N = p.number("force_N");
-      s.ramp_s = p.number("ramp_s");
-      s.hold_s = p.number("hold_s");
-      break;
-    case StepKind::drag:
-      s.force_N = p.number("force_N");
-      s.settle_s = p.number("settle_s");
-      s.displacement_ws_m = vec<2>(p, "displacement_ws_m");
-      s.duration_s = p.number("duration_s");
-      s.hold_s = p.number("hold_s");
-      break;
-    case StepKind::release:
-      s.force_N = p.number("force_N");
-      s.ramp_s = p.number("ramp_s");
-      break;
-    case StepKind::retreat:
-      s.height_m = p.number("height_m");
-      s.duration_s = p.number("duration_s");
-      break;
-    case StepKind::hand:
-      s.closure = p.number("closure");
-      s.duration_s = p.number("duration_s");
-      break;
-    case StepKind::grasp:
-      break;
-  }
-}
+// The values of one step of kind s.kind, from its section p (a sequence's step or a shorthand's section): every key
+// declared under that section, by its setter (scenario_params_task.cpp, scenario_params_steps.cpp).
+void read_step_values(const Section& p, TaskStep& s) { read_step_keys(p.reader(), s); }
 
 void read_sequence(const Section& t, task::ContactTaskConfig& task, std::vector<std::string>& keys) {
   for (const io::ConfigReader& element : t.list("steps")) {
@@ -100,8 +48,6 @@ void read_sequence(const Section& t, task::ContactTaskConfig& task, std::vector<
     TaskStep s;
     s.kind = *kind;
     const Section p = Section(element, detail::kSequence).section(task::to_string(s.kind), detail::kSequence);
-    if (s.kind == StepKind::contact) s.surface_z_ws_m = p.number("surface_z_ws_m");
-    if (s.kind == StepKind::drag) s.ramp_s = p.number("ramp_s");
     read_step_values(p, s);
     // A grasp switched off (task.steps[i].grasp.enabled: false) is left out: the drag alone.
     if (s.kind == StepKind::grasp && !read_grasp(p, task.grasp)) continue;
@@ -137,7 +83,7 @@ void read_shorthand(const Section& t, bool press, task::ContactTaskConfig& task,
       add(StepKind::press, Section(setpoints[i], detail::kPress), "task.setpoints[" + std::to_string(i) + "]");
   } else {
     const Section drag = t.section("drag", detail::kDrag);
-    add(StepKind::drag, drag, "task.drag")->ramp_s = drag.number("force_ramp_s");
+    add(StepKind::drag, drag, "task.drag");
   }
   add(StepKind::release, t.section("release"), "task.release");
   if (!press && read_grasp(t.section("grasp", detail::kDrag), task.grasp)) {

@@ -14,6 +14,7 @@
 #include "app/arm_file.hpp"
 #include "app/config_command.hpp"
 #include "app/scenario.hpp"
+#include "app/scenario_keys.hpp"
 #include "app/scenario_params.hpp"
 #include "io/config.hpp"
 #include "model/robot_model.hpp"
@@ -173,6 +174,36 @@ TEST(ConfigReference, DeclarationsAndLibraryBoundsAgree) {
     }
   }
   EXPECT_GT(loaded, 200) << "too few probes loaded: the probe is not testing the structs";
+}
+
+// The other direction: a declaration that takes a library struct's Bound (io::with_bound) puts a value just
+// outside it, through the key's own setter, into a loaded scenario, and the struct's validate() refuses it.
+TEST(ConfigReference, LibraryBoundsRefuseJustOutside) {
+  int probed = 0;
+  for (const ScenarioKey& key : scenario_keys()) {
+    const io::ParamSpec& spec = key.spec;
+    const std::string file = scenario_for(spec);
+    if (!spec.library_bound || key.set == nullptr || file.empty()) continue;
+    const Scenario loaded = load_scenario(file, {}, robot());
+    const double step = spec.type == io::ParamType::integer ? 1.0 : 1e-9 * std::max(1.0, spec.hi - spec.lo);
+    for (const double v : {spec.lo_open ? spec.lo : spec.lo - step, spec.hi_open ? spec.hi : spec.hi + step}) {
+      Scenario s = loaded;
+      KeyValue value;
+      value.number = v;
+      value.numbers.assign(static_cast<std::size_t>(std::max(spec.size, 1)), v);
+      key.set(s, value);
+      EXPECT_THROW(
+          {
+            s.world.validate();
+            s.task.validate();
+            s.supervisor.validate();
+          },
+          std::invalid_argument)
+          << spec.path << " = " << v;
+      ++probed;
+    }
+  }
+  EXPECT_GT(probed, 100);
 }
 
 TEST(ConfigReference, OneBoundAndOneMessagePerKey) {
