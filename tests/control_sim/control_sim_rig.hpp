@@ -2,7 +2,8 @@
 #pragma once
 // Closed-loop rig of the control layer in the MuJoCo world (issue 4, "Tests, closed loop in the simulator"):
 // sim::SimulatedRobot behind its FRI-like interface, the F/T reading compensated by sensing::WrenchCompensator
-// with the URDF payload, the controllers fed q only (they estimate their own joint rates).
+// with the URDF payload, the controllers fed q only (they estimate their own joint rates). The rigs run their
+// cycles through app::run_control_loop, the loop that run, tare and calibration use.
 #include <gtest/gtest.h>
 #include <mujoco/mujoco.h>
 
@@ -13,6 +14,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "app/control_loop.hpp"
+#include "app/sim_robot_adapter.hpp"
 #include "control/filters.hpp"
 #include "model/kinematics.hpp"
 #include "model/zyz.hpp"
@@ -24,6 +27,32 @@
 namespace hfpc::control_sim {
 
 inline constexpr double kDeg = std::numbers::pi / 180.0;
+/// Runs robot under app::run_control_loop until its clock reaches t_end_s (or a test assertion has failed):
+/// every cycle command_for(measurement) gives the command, then after(measurement) sees the cycle once the
+/// command is sent, before the robot steps (a push applied there acts on this cycle's physics).
+template <class CommandFor, class After>
+app::LoopResult run_until(sim::SimulatedRobot& robot, double t_end_s, CommandFor& command_for, After& after) {
+  class Handler final : public app::CycleHandler {
+   public:
+    Handler(const sim::SimulatedRobot& robot, double t_end_s, CommandFor& command_for, After& after)
+        : robot_(robot), t_end_s_(t_end_s), command_for_(command_for), after_(after) {}
+    bool finished() const override { return robot_.measure().time_s >= t_end_s_ || ::testing::Test::HasFatalFailure(); }
+    std::optional<RobotCommand> update(const app::CycleContext& cycle) override {
+      return command_for_(cycle.measurement);
+    }
+    void record(const app::CycleContext& cycle, const RobotCommand&, double) override { after_(cycle.measurement); }
+
+   private:
+    const sim::SimulatedRobot& robot_;
+    double t_end_s_;
+    CommandFor& command_for_;
+    After& after_;
+  };
+  app::SimRobotAdapter adapter(robot);
+  Handler handler(robot, t_end_s, command_for, after);
+  return app::run_control_loop(adapter, handler);
+}
+
 /// Palm-down yaw of the working pose in sim::palm_down_rotation_ws (z_ee = -(cos yaw, sin yaw, 0), so ZYZ
 /// psi = yaw + pi = 2.1416): the orientation of the working seed below.
 inline constexpr double kWorkingYaw_rad = -1.0;

@@ -24,11 +24,14 @@ class ApproachRig {
     const control::Outcome activated = controller_.activate(robot_.measure());
     if (!activated.ok) throw std::runtime_error("ApproachRig: activation refused: " + activated.message);
   }
-  RobotMeasurement cycle() {
-    const RobotMeasurement measurement = robot_.measure();
-    robot_.command(controller_.update(measurement.time_s, robot_.config().control_period_s, measurement));
-    robot_.step_cycle();
-    return measurement;
+  /// Control cycles through app::run_control_loop until the robot's clock reaches t_end_s; after(measurement)
+  /// sees each cycle once the controller has run, before the robot steps.
+  template <class After>
+  void run_until(double t_end_s, After&& after) {
+    auto command_for = [this](const RobotMeasurement& measurement) {
+      return controller_.update(measurement.time_s, robot_.config().control_period_s, measurement);
+    };
+    control_sim::run_until(robot_, t_end_s, command_for, after);
   }
   double time_s() const { return robot_.measure().time_s; }
   sim::SimulatedRobot& robot() { return robot_; }
@@ -55,12 +58,11 @@ TEST(ApproachSim, GoalFortyCentimetresAwayReachedInThreeSeconds) {
   bool limit_hit = false, saturated = false;
   double min_clearance_rad = 10.0;
   const model::RobotModel& model = rig.robot().believed_model();
-  while (rig.time_s() < t0 + reached_s) {
-    const RobotMeasurement measurement = rig.cycle();
+  rig.run_until(t0 + reached_s, [&](const RobotMeasurement& measurement) {
     limit_hit = limit_hit || measurement.joint_limit_hit;
     saturated = saturated || measurement.torque_saturated;
     min_clearance_rad = std::min(min_clearance_rad, limit_clearance_rad(model, measurement.q_msr_rad));
-  }
+  });
   const Pose T_ws_ee = true_pose_ws(rig.robot(), rig.data(), "palm");
   const double position_error_m = (T_ws_ee.translation() - p_goal_ws).norm();
   const double attitude_error_rad = rotation_angle_rad(T_ws_ee.linear(), T_ws_goal.linear());
@@ -83,10 +85,7 @@ TEST(ApproachSim, UnreachableGoalIsRefusedBeforeMoving) {
   EXPECT_FALSE(planned.message.empty());
   std::printf("unreachable goal refused: %s (%s)\n", control::to_string(planned.reason), planned.message.c_str());
   const double t0 = rig.time_s();
-  while (rig.time_s() < t0 + 1.0) {
-    const RobotMeasurement measurement = rig.cycle();
-    EXPECT_FALSE(measurement.joint_limit_hit);
-  }
+  rig.run_until(t0 + 1.0, [](const RobotMeasurement& measurement) { EXPECT_FALSE(measurement.joint_limit_hit); });
   const double moved_rad = (rig.robot().ground_truth().q_rad - q_start).cwiseAbs().maxCoeff();
   std::printf("joint motion after the refusal: %.2e rad\n", moved_rad);
   EXPECT_LT(moved_rad, 1e-3);

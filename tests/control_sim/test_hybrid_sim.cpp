@@ -30,17 +30,23 @@ class HybridRig {
     if (!activated.ok) throw std::runtime_error("HybridRig: activation refused: " + activated.message);
   }
 
-  /// One control cycle; returns the measurement the controller saw.
-  RobotMeasurement cycle() {
-    const RobotMeasurement measurement = robot_.measure();
-    const double dt = dt_s();
-    const hfpc::test::AllocationScope allocations;
-    const Wrench& contact_wrench_s = sensing_.update(measurement, dt);
-    const RobotCommand& command = controller_.update(measurement.time_s, dt, measurement, contact_wrench_s);
-    control_allocations_ += allocations.count();
-    robot_.command(command);
-    robot_.step_cycle();
-    return measurement;
+  /// Control cycles through app::run_control_loop until the robot's clock reaches t_end_s; after(measurement)
+  /// sees each cycle once the controller has run, before the robot steps.
+  template <class After>
+  void run_until(double t_end_s, After&& after) {
+    auto command_for = [this](const RobotMeasurement& measurement) {
+      const double dt = dt_s();
+      const hfpc::test::AllocationScope allocations;
+      const Wrench& contact_wrench_s = sensing_.update(measurement, dt);
+      const RobotCommand command = controller_.update(measurement.time_s, dt, measurement, contact_wrench_s);
+      control_allocations_ += allocations.count();
+      return command;
+    };
+    control_sim::run_until(robot_, t_end_s, command_for, after);
+  }
+  /// n control cycles.
+  void run_cycles(int n) {
+    run_until(time_s() + (n - 0.5) * dt_s(), [](const RobotMeasurement&) {});
   }
 
   double dt_s() const { return robot_.config().control_period_s; }
@@ -68,7 +74,7 @@ control::HybridControllerConfig position_only_config() {
 
 TEST(HybridSim, FreeSpaceRegulationFiveCentimetresTenDegrees) {
   HybridRig rig(world_config(false), Vector3(0.0, 0.0, 0.10), position_only_config());
-  rig.cycle();
+  rig.run_cycles(1);
   const Vector6 x_start = rig.controller().status().x_ws;
   Vector6 goal = x_start;
   goal.head<3>() += Vector3(0.03, 0.0, 0.04);  // 5 cm
@@ -78,13 +84,12 @@ TEST(HybridSim, FreeSpaceRegulationFiveCentimetresTenDegrees) {
   rig.controller().set_pose_target(t0, goal, motion_s);
   double max_tracking_m = 0.0;
   bool saturated = false;
-  while (rig.time_s() < t0 + motion_s + 1.5) {
-    const RobotMeasurement measurement = rig.cycle();
+  rig.run_until(t0 + motion_s + 1.5, [&](const RobotMeasurement& measurement) {
     const control::HybridStatus& s = rig.controller().status();
     ASSERT_EQ(s.reason, control::ControlReason::ok);
     max_tracking_m = std::max(max_tracking_m, (s.x_ws - s.x_ref_ws).head<3>().norm());
     saturated = saturated || measurement.torque_saturated;
-  }
+  });
   const Pose T_ws_ee = true_pose_ws(rig.robot(), rig.data(), "palm");
   const double position_error_m = (T_ws_ee.translation() - goal.head<3>()).norm();
   const double attitude_error_rad = rotation_angle_rad(T_ws_ee.linear(), model::zyz_to_rotation(goal.tail<3>()));
@@ -102,7 +107,7 @@ TEST(HybridSim, ElbowPushLeavesTheHandAndReturnsTheInternalMotion) {
   sim::SimulatedRobot& robot = rig.robot();
   const int link4_body = mj_name2id(robot.mj_model(), mjOBJ_BODY, "link_4");
   ASSERT_GE(link4_body, 0);
-  for (int k = 0; k < 100; ++k) rig.cycle();
+  rig.run_cycles(100);
   const Pose T_ws_ee_start = true_pose_ws(robot, rig.data(), "palm");
   const double z_l4_des_m = rig.controller().status().z_l4_des_m;
   const double phi_l5_des_rad = rig.controller().status().x_im[5];
@@ -110,10 +115,9 @@ TEST(HybridSim, ElbowPushLeavesTheHandAndReturnsTheInternalMotion) {
   const double t_push = rig.time_s(), push_s = 0.3, settle_s = 3.0;
   double max_hand_m = 0.0, max_hand_rad = 0.0, max_l4_m = 0.0, max_l5_rad = 0.0;
   mjData* d = robot.mj_data();
-  while (rig.time_s() < t_push + push_s + settle_s) {
-    const bool pushing = rig.time_s() < t_push + push_s;
+  rig.run_until(t_push + push_s + settle_s, [&](const RobotMeasurement& measurement) {
+    const bool pushing = measurement.time_s < t_push + push_s;
     for (int i = 0; i < 3; ++i) d->xfrc_applied[6 * link4_body + i] = pushing ? push_b[i] : 0.0;
-    rig.cycle();
     const control::HybridStatus& s = rig.controller().status();
     ASSERT_EQ(s.reason, control::ControlReason::ok);
     const Pose T_ws_ee = true_pose_ws(robot, rig.data(), "palm");
@@ -121,7 +125,7 @@ TEST(HybridSim, ElbowPushLeavesTheHandAndReturnsTheInternalMotion) {
     max_hand_rad = std::max(max_hand_rad, rotation_angle_rad(T_ws_ee.linear(), T_ws_ee_start.linear()));
     max_l4_m = std::max(max_l4_m, std::abs(s.x_im[2] - z_l4_des_m));
     max_l5_rad = std::max(max_l5_rad, std::abs(model::wrap_angle(s.x_im[5] - phi_l5_des_rad)));
-  }
+  });
   const control::HybridStatus& s = rig.controller().status();
   const double final_l4_m = std::abs(s.x_im[2] - z_l4_des_m);
   const double final_l5_rad = std::abs(model::wrap_angle(s.x_im[5] - phi_l5_des_rad));
@@ -158,8 +162,7 @@ PressResult press_table(const sim::WorldConfig& world, bool integral = false) {
   bool touched = false;
   double sum_sq = 0.0;
   int samples = 0;
-  while (rig.time_s() < t0 + settle_s + hold_s) {
-    const RobotMeasurement measurement = rig.cycle();
+  rig.run_until(t0 + settle_s + hold_s, [&](const RobotMeasurement& measurement) {
     r.saturated = r.saturated || measurement.torque_saturated;
     const sim::GroundTruth truth = rig.robot().ground_truth();
     if (integral && !touched && truth.pad_compression_m > 0.0) rig.controller().set_force_integral(true);
@@ -168,7 +171,7 @@ PressResult press_table(const sim::WorldConfig& world, bool integral = false) {
       r.min_pad_compression_m = std::min(r.min_pad_compression_m, truth.pad_compression_m);
       if (truth.hand_contact_count == 0) ++r.cycles_without_contact;
     }
-    if (measurement.time_s < t0 + settle_s) continue;
+    if (measurement.time_s < t0 + settle_s) return;
     r.min_steady_pad_compression_m = std::min(r.min_steady_pad_compression_m, truth.pad_compression_m);
     const double true_error_N = truth.contact_wrench_ws_at_palm[2] - force_N;
     const double measured_N = rig.sensing().compensator().wrench_at_contact_ws(rig.robot().table_frame())[2];
@@ -176,7 +179,7 @@ PressResult press_table(const sim::WorldConfig& world, bool integral = false) {
     r.max_measured_error_N = std::max(r.max_measured_error_N, std::abs(measured_N - force_N));
     sum_sq += true_error_N * true_error_N;
     ++samples;
-  }
+  });
   r.rms_true_error_N = std::sqrt(sum_sq / samples);
   r.control_allocations = rig.control_allocations();
   return r;

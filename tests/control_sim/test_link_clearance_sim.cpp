@@ -178,8 +178,8 @@ ElbowPushRun push_elbow_down(bool react) {
   SensingChain sensing(model, config.velocity_smoothing_time_constant_s);
   sensing.reset(q0);
   const double dt = robot.config().control_period_s;
-  RobotMeasurement m = robot.measure();
-  EXPECT_TRUE(controller.activate(m, sensing.update(m, dt)).ok);
+  const RobotMeasurement m0 = robot.measure();
+  EXPECT_TRUE(controller.activate(m0, sensing.update(m0, dt)).ok);
   task::SupervisorConfig sup_config;
   sup_config.ft_stale_s = 0.0;  // noise-free sensor
   sup_config.link_capsules = hfpc::test::lwr_link_capsules();
@@ -193,11 +193,12 @@ ElbowPushRun push_elbow_down(bool react) {
   ElbowPushRun r;
   r.start_clearance_m = robot.ground_truth().link_clearance_m[3];
   bool holding = false;
-  while (robot.measure().time_s < 6.0 && r.t_contact < 0.0) {
+  // Each cycle through app::run_control_loop (ends at 6 s, or on the first link contact: no command then).
+  auto cycle = [&](const RobotMeasurement& m) -> std::optional<RobotCommand> {
+    if (r.t_contact >= 0.0) return std::nullopt;
     Vector3 push_b = self_motion_push_direction_b(robot, data, link4_body);
     if (push_b.z() > 0.0) push_b = -push_b;  // down
     for (int i = 0; i < 3; ++i) d->xfrc_applied[6 * link4_body + i] = holding ? 0.0 : 20.0 * push_b[i];
-    m = robot.measure();
     const Wrench& w_s = sensing.update(m, dt);
     const RobotCommand& command = holding ? hold.update(m.time_s, dt, m) : controller.update(m.time_s, dt, m, w_s);
     const test::AllocationScope allocations;
@@ -218,9 +219,10 @@ ElbowPushRun push_elbow_down(bool react) {
       }
     }
     if (truth.link_contact_count > 0 && r.t_contact < 0.0) r.t_contact = m.time_s;
-    robot.command(holding ? hold.update(m.time_s, dt, m) : command);
-    robot.step_cycle();
-  }
+    return holding ? hold.update(m.time_s, dt, m) : command;
+  };
+  auto no_record = [](const RobotMeasurement&) {};
+  run_until(robot, 6.0, cycle, no_record);
   std::printf(
       "elbow push, %s: link 4 %.1f mm clear at the start; supervisor '%s' at t = %.3f s (its %.1f mm, "
       "true %.1f mm); links 1-4 min %.1f mm; link contact at t = %.3f s\n",
