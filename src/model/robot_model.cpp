@@ -256,7 +256,10 @@ RobotModel RobotModel::from_urdf_string(const std::string& urdf_xml, const std::
   const std::vector<LinkEntry> entries = link_entries(path, path_body, path_T_body_link, source_name);
   for (const LinkEntry& e : entries) check_inertia(*e.link, source_name);
   for (const LinkEntry& e : entries) {
-    model.frames_.push_back({e.link->name, e.body, e.T_body_link});
+    const Pose T_parent_link =
+        e.parent_entry < 0 ? Pose::Identity() : to_pose(e.link->parent_joint->parent_to_joint_origin_transform);
+    model.frames_.push_back(
+        {e.link->name, e.body, e.T_body_link, e.parent_entry, T_parent_link, link_inertia(*e.link)});
     if (e.body >= 0) {
       const std::size_t k = static_cast<std::size_t>(e.body);
       model.body_inertia_[k] = combine(model.body_inertia_[k], transform(link_inertia(*e.link), e.T_body_link));

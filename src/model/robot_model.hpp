@@ -47,6 +47,9 @@ struct Frame {
   std::string name;
   int body = -1;
   Pose T_body_frame = Pose::Identity();
+  int parent = -1;                         ///< the frame of the parent link; -1 for the base link
+  Pose T_parent_frame = Pose::Identity();  ///< the URDF joint origin from the parent link (at q = 0)
+  BodyInertia link_inertia;                ///< the link's own inertial, in its frame (the simulator builds from it)
 };
 
 struct ModelOptions {

@@ -1,14 +1,14 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "sim/mjcf_builder.hpp"
 
+#include <cmath>
 #include <memory>
 #include <sstream>
 #include <stdexcept>
 #include <vector>
 
-#include <urdf_parser/urdf_parser.h>
-
 #include "model/collision_geometry.hpp"
+#include "model/robot_model.hpp"
 #include "sim/mjcf_parts.hpp"
 #include "sim/softhand.hpp"
 
@@ -53,26 +53,6 @@ struct BodySpec {
   std::vector<std::unique_ptr<BodySpec>> children;
 };
 
-Pose to_pose(const urdf::Pose& p) {
-  Pose T = Pose::Identity();
-  T.linear() = Eigen::Quaterniond(p.rotation.w, p.rotation.x, p.rotation.y, p.rotation.z).toRotationMatrix();
-  T.translation() = Vector3(p.position.x, p.position.y, p.position.z);
-  return T;
-}
-
-model::BodyInertia link_inertia(const urdf::Link& link) {
-  model::BodyInertia out;
-  if (!link.inertial) return out;
-  const urdf::Inertial& in = *link.inertial;
-  const Pose T_link_com = to_pose(in.origin);
-  Matrix3 I;
-  I << in.ixx, in.ixy, in.ixz, in.ixy, in.iyy, in.iyz, in.ixz, in.iyz, in.izz;
-  out.mass_kg = in.mass;
-  out.com_m = T_link_com.translation();
-  out.inertia_com_kgm2 = T_link_com.linear() * I * T_link_com.linear().transpose();
-  return out;
-}
-
 /// The MuJoCo name of a body or site: the URDF link's, but the sensor body and the palm site get hfpc's names.
 std::string mjcf_name(const std::string& link, const WorldConfig& config) {
   if (link == config.sensor_frame) return mjcf_names::hand_body;
@@ -80,37 +60,47 @@ std::string mjcf_name(const std::string& link, const WorldConfig& config) {
   return link;
 }
 
-void visit(const urdf::ModelInterface& urdf_model, const urdf::Link& link, BodySpec& body, const Pose& T_body_link,
-           const std::string& source, const std::string& sensor_link) {
-  body.inertia = model::combine(body.inertia, model::transform(link_inertia(link), T_body_link));
-  if (link.name != body.name) body.sites.push_back({link.name, T_body_link});
-  for (const auto& joint : link.child_joints) {
-    const auto child = urdf_model.getLink(joint->child_link_name);
-    if (!child) throw std::runtime_error(source + ": joint '" + joint->name + "' names a missing child link");
-    const Pose T_body_child = T_body_link * to_pose(joint->parent_to_joint_origin_transform);
-    const bool hinge = joint->type == urdf::Joint::REVOLUTE || joint->type == urdf::Joint::CONTINUOUS;
-    if (joint->type != urdf::Joint::FIXED && !hinge)
-      throw std::runtime_error(source + ": joint '" + joint->name + "' has a type the simulator does not support");
-    if (hinge || child->name == sensor_link) {
-      auto child_body = std::make_unique<BodySpec>();
-      child_body->name = child->name;
-      child_body->T_parent_body = T_body_child;
-      if (hinge) {
-        child_body->has_hinge = true;
-        child_body->hinge.name = joint->name;
-        child_body->hinge.axis = Vector3(joint->axis.x, joint->axis.y, joint->axis.z).normalized();
-        if (!joint->limits) throw std::runtime_error(source + ": joint '" + joint->name + "' has no <limit>");
-        // A continuous joint has no position range, as in model::RobotModel (its limits are +-inf there).
-        child_body->hinge.limited = joint->type == urdf::Joint::REVOLUTE;
-        child_body->hinge.lower_rad = joint->limits->lower;
-        child_body->hinge.upper_rad = joint->limits->upper;
-      }
-      body.child_origins.push_back(T_body_child.translation());
-      visit(urdf_model, *child, *child_body, Pose::Identity(), source, sensor_link);
-      body.children.push_back(std::move(child_body));
+/// The MuJoCo bodies from the model's frames (parent before child): the base, a body per moving joint, and the
+/// hand's from the sensor frame on; every other link is a site of its body with its inertial merged in, in frame
+/// order (the same products and sums as a walk down the URDF).
+void build_bodies(const model::RobotModel& model, const WorldConfig& config, BodySpec& root) {
+  const std::vector<model::Frame>& frames = model.frames();
+  std::vector<BodySpec*> body_of(frames.size(), nullptr);
+  std::vector<Pose> T_body_link(frames.size(), Pose::Identity());
+  for (std::size_t f = 0; f < frames.size(); ++f) {
+    const model::Frame& frame = frames[f];
+    BodySpec* body = &root;
+    if (frame.parent < 0) {
+      root.name = frame.name;
     } else {
-      visit(urdf_model, *child, body, T_body_child, source, sensor_link);
+      const std::size_t p = static_cast<std::size_t>(frame.parent);
+      const bool hinge = frame.body != frames[p].body;
+      const Pose T_body_child = T_body_link[p] * frame.T_parent_frame;
+      if (hinge || frame.name == config.sensor_frame) {
+        auto child = std::make_unique<BodySpec>();
+        child->name = frame.name;
+        child->T_parent_body = T_body_child;
+        if (hinge) {
+          const int k = frame.body;
+          child->has_hinge = true;
+          child->hinge.name = model.joint_names()[static_cast<std::size_t>(k)];
+          child->hinge.axis = model.joint_axis(k);
+          // A continuous joint has no position range (its limits are +-inf in the model).
+          child->hinge.lower_rad = model.limits().position_min_rad[k];
+          child->hinge.upper_rad = model.limits().position_max_rad[k];
+          child->hinge.limited = std::isfinite(child->hinge.lower_rad) && std::isfinite(child->hinge.upper_rad);
+        }
+        body_of[p]->child_origins.push_back(T_body_child.translation());
+        body = child.get();
+        body_of[p]->children.push_back(std::move(child));
+      } else {
+        body = body_of[p];
+        T_body_link[f] = T_body_child;
+      }
     }
+    body_of[f] = body;
+    body->inertia = model::combine(body->inertia, model::transform(frame.link_inertia, T_body_link[f]));
+    if (frame.name != body->name) body->sites.push_back({frame.name, T_body_link[f]});
   }
 }
 
@@ -227,15 +217,14 @@ model::BodyInertia subtract(const model::BodyInertia& total, const model::BodyIn
 }
 
 std::string build_world_mjcf(const WorldConfig& config) {
+  // The arm from the URDF's model (its frames, joints and inertials up to the contact frame); for the plant, the
+  // plant URDF's (SimulatedRobot passes the identified inertials' file as urdf_path).
   const std::string source = "URDF '" + config.urdf_path + "'";
-  const urdf::ModelInterfaceSharedPtr urdf_model = urdf::parseURDFFile(config.urdf_path);
-  if (!urdf_model) throw std::runtime_error(source + ": cannot be read or parsed");
-  const auto root_link = urdf_model->getRoot();
-  if (!root_link) throw std::runtime_error(source + ": has no root link");
-
+  model::ModelOptions options;
+  options.tip_link = config.contact_frame;
+  const model::RobotModel model = model::RobotModel::from_urdf_file(config.urdf_path, options);
   BodySpec root;
-  root.name = root_link->name;
-  visit(*urdf_model, *root_link, root, Pose::Identity(), source, config.sensor_frame);
+  build_bodies(model, config, root);
 
   BodySpec* hand = find_body(root, config.sensor_frame);
   if (!hand) throw std::runtime_error(source + ": has no link '" + config.sensor_frame + "' (the sensor frame)");

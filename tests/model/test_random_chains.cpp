@@ -6,6 +6,7 @@
 // 1/2 w' I w from the frames' own twists.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <kdl/chaindynparam.hpp>
 #include <kdl/chainfksolverpos_recursive.hpp>
 #include <kdl/chainjnttojacsolver.hpp>
@@ -141,6 +142,40 @@ TEST(RandomChains, DynamicsKinematicsAndEnergyAgreeWithKdlAndWithTheBodies) {
       }
       EXPECT_NEAR(kinetic_energy(data), from_bodies_J, 1e-10 * (1.0 + from_bodies_J));
       EXPECT_NEAR(0.5 * qd.dot(B * qd), from_bodies_J, 1e-10 * (1.0 + from_bodies_J));
+    }
+  }
+}
+
+// The frames' own data (the simulator builds its bodies from it, sim/mjcf_builder.cpp): composing each frame's
+// joint origin down from its parent gives its pose in its body, or the joint origin where a body starts, and the
+// links' own inertials summed per body give the body's inertia.
+TEST(RandomChains, FramesComposeToTheirBodiesAndInertias) {
+  for (int arm = 0; arm < 4; ++arm) {
+    ModelOptions options;
+    options.tip_link = "tip";
+    const RobotModel model = RobotModel::from_urdf_string(RandomArm(100 + arm).urdf(), "random arm", options);
+    const std::vector<Frame>& frames = model.frames();
+    std::array<BodyInertia, kNumJoints> summed{};
+    for (const Frame& f : frames) {
+      if (f.parent < 0) continue;
+      const Frame& parent = frames[static_cast<std::size_t>(f.parent)];
+      const Pose composed = parent.T_body_frame * f.T_parent_frame;
+      const bool starts_body = f.body != parent.body;
+      const Pose& expected = starts_body ? model.joint_origin(f.body) : f.T_body_frame;
+      EXPECT_TRUE(composed.isApprox(expected, 1e-12)) << f.name;
+      if (starts_body) {
+        EXPECT_TRUE(f.T_body_frame.matrix() == Pose::Identity().matrix()) << f.name;
+      }
+      if (f.body >= 0) {
+        const std::size_t k = static_cast<std::size_t>(f.body);
+        summed[k] = combine(summed[k], transform(f.link_inertia, f.T_body_frame));
+      }
+    }
+    for (int k = 0; k < kNumJoints; ++k) {
+      const BodyInertia& body = model.body_inertia(k);
+      EXPECT_NEAR(summed[static_cast<std::size_t>(k)].mass_kg, body.mass_kg, 1e-12);
+      EXPECT_TRUE(summed[static_cast<std::size_t>(k)].inertia_com_kgm2.isApprox(body.inertia_com_kgm2, 1e-12));
+      EXPECT_GT(body.mass_kg, 0.0);
     }
   }
 }
