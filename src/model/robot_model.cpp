@@ -156,6 +156,13 @@ BodyInertia subtree_inertia(const std::vector<LinkEntry>& entries, std::size_t f
   return sum;
 }
 
+/// The frame of a chain link: its body and pose there, its parent link and joint origin, its own inertial.
+Frame frame_of(const LinkEntry& e) {
+  const Pose T_parent_link =
+      e.parent_entry < 0 ? Pose::Identity() : to_pose(e.link->parent_joint->parent_to_joint_origin_transform);
+  return {e.link->name, e.body, e.T_body_link, e.parent_entry, T_parent_link, link_inertia(*e.link)};
+}
+
 }  // namespace
 
 BodyInertia combine(const BodyInertia& a, const BodyInertia& b) {
@@ -256,10 +263,7 @@ RobotModel RobotModel::from_urdf_string(const std::string& urdf_xml, const std::
   const std::vector<LinkEntry> entries = link_entries(path, path_body, path_T_body_link, source_name);
   for (const LinkEntry& e : entries) check_inertia(*e.link, source_name);
   for (const LinkEntry& e : entries) {
-    const Pose T_parent_link =
-        e.parent_entry < 0 ? Pose::Identity() : to_pose(e.link->parent_joint->parent_to_joint_origin_transform);
-    model.frames_.push_back(
-        {e.link->name, e.body, e.T_body_link, e.parent_entry, T_parent_link, link_inertia(*e.link)});
+    model.frames_.push_back(frame_of(e));
     if (e.body >= 0) {
       const std::size_t k = static_cast<std::size_t>(e.body);
       model.body_inertia_[k] = combine(model.body_inertia_[k], transform(link_inertia(*e.link), e.T_body_link));
