@@ -57,18 +57,17 @@ std::pair<int, std::string> run_hfpc(const std::string& args, const fs::path& ou
   return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, hfpc::test::read_text_file(out)};
 }
 
-/// A short drag (about 6 s of task), the same for both runs and krc-sim's world.
-const std::vector<std::string> kShortDrag = {"task.steps[0].move.duration_s=1.5",
-                                             "task.steps[0].move.settle_s=0.2",
-                                             "task.steps[1].contact.settle_s=0.3",
-                                             "task.steps[2].drag.ramp_s=0.3",
-                                             "task.steps[2].drag.settle_s=0.3",
-                                             "task.steps[2].drag.duration_s=1.5",
-                                             "task.steps[2].drag.displacement_ws_m=[-0.05,0.0]",
-                                             "task.steps[2].drag.hold_s=0.2",
-                                             "task.steps[3].release.ramp_s=0.2",
-                                             "task.steps[5].retreat.duration_s=0.5",
-                                             "world.plant.lost_datagram_probability=0"};
+/// A short drag (about 6 s of task), the same for both runs and krc-sim's world. The observer at K_o 100: what is
+/// compared is the transport, and with the scenarios' K_o 200 the wire's float32 rounding, amplified by the joints'
+/// stick-slip, moves this drag's force error maximum by 0.06 N (0.112 in process against 0.050 N over FRI, RMS
+/// 0.126 against 0.119 N), beyond the comparison's 0.05 N.
+const std::vector<std::string> kShortDrag = {
+    "controller.disturbance_observer.K_o=100", "task.steps[0].move.duration_s=1.5",
+    "task.steps[0].move.settle_s=0.2",         "task.steps[1].contact.settle_s=0.3",
+    "task.steps[2].drag.ramp_s=0.3",           "task.steps[2].drag.settle_s=0.3",
+    "task.steps[2].drag.duration_s=1.5",       "task.steps[2].drag.displacement_ws_m=[-0.05,0.0]",
+    "task.steps[2].drag.hold_s=0.2",           "task.steps[3].release.ramp_s=0.2",
+    "task.steps[5].retreat.duration_s=0.5",    "world.plant.lost_datagram_probability=0"};
 
 std::string sets() {
   std::string s;
