@@ -6,6 +6,12 @@ add_library(hfpc_alloc_counter STATIC support/alloc_counter.cpp)
 target_include_directories(hfpc_alloc_counter PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(hfpc_alloc_counter PRIVATE hfpc_warnings)
 
+# The unit tests of the layers (signal and up; not control_sim, app or the scenarios' end-to-end runs): what .ci/run
+# builds and runs under ASan + UBSan (`cmake --build --preset debug-unit`, `ctest --preset debug-unit`). Every test
+# binary of those folders joins it, so the build target and the test preset's label filter name the same layers.
+set(HFPC_UNIT_TEST_LAYERS signal model control sensing io task sim)
+add_custom_target(hfpc_unit_tests)
+
 # hfpc_add_test(NAME SOURCES... LIBS libs...): one GoogleTest binary, registered test by test with ctest and
 # labelled with its folder under tests/ (model, control, ..., scenarios), so that a preset can pick layers.
 # SERIAL: ctest runs its tests alone (real-time exchanges between processes that a parallel load would disturb).
@@ -15,6 +21,9 @@ function(hfpc_add_test name)
   target_link_libraries(${name} PRIVATE ${ARG_LIBS} hfpc_alloc_counter GTest::gtest GTest::gtest_main hfpc_warnings)
   target_compile_definitions(${name} PRIVATE HFPC_SOURCE_DIR="${HFPC_SOURCE_DIR}")
   get_filename_component(layer ${CMAKE_CURRENT_SOURCE_DIR} NAME)
+  if(layer IN_LIST HFPC_UNIT_TEST_LAYERS)
+    add_dependencies(hfpc_unit_tests ${name})
+  endif()
   set(serial FALSE)
   if(ARG_SERIAL)
     set(serial TRUE)
@@ -29,19 +38,6 @@ file(GLOB HFPC_TEST_LAYERS LIST_DIRECTORIES true CONFIGURE_DEPENDS ${CMAKE_CURRE
 foreach(layer_dir ${HFPC_TEST_LAYERS})
   if(IS_DIRECTORY ${layer_dir} AND EXISTS ${layer_dir}/CMakeLists.txt)
     add_subdirectory(${layer_dir})
-  endif()
-endforeach()
-
-# The unit tests of the layers (signal and up; not control_sim, app or the scenarios' end-to-end runs): what .ci/run builds and
-# runs under ASan + UBSan (`cmake --build --preset debug-unit`, `ctest --preset debug-unit`).
-set(HFPC_UNIT_TEST_TARGETS
-    test_signal test_model test_control_unit test_control_closed_loop test_force_loop_model test_disturbance_observer
-    test_sensing test_sensing_io test_sensing_sim test_io test_supervisor test_calibration_task test_sim
-    test_sim_faults test_sim_plant)
-add_custom_target(hfpc_unit_tests)
-foreach(target ${HFPC_UNIT_TEST_TARGETS})
-  if(TARGET ${target})
-    add_dependencies(hfpc_unit_tests ${target})
   endif()
 endforeach()
 
