@@ -8,6 +8,9 @@
 
 namespace hfpc::control {
 
+/// A rest-to-rest quintic (the report's case) peaks at mid-time at this many times its mean rate: 15/8 |dp| / T.
+inline constexpr double kQuinticPeakRateFactor = 15.0 / 8.0;
+
 /// Position, velocity, acceleration of a sampled reference.
 template <int N>
 struct ReferenceSample {

@@ -6,6 +6,8 @@
 #include <limits>
 #include <string>
 
+#include "control/trajectory.hpp"
+
 namespace hfpc::task {
 namespace {
 
@@ -19,10 +21,10 @@ double lowest_at_q(const model::RobotModel& model, model::RobotData& data, const
   return lowest;
 }
 
-/// Peak joint speed of a rest-to-rest quintic over duration_s: 15/8 of the mean speed, within the limits' share.
+/// Peak joint speed of a rest-to-rest quintic over duration_s within the limits' share.
 bool descent_within_speed(const model::RobotModel& model, const control::ApproachControllerConfig& approach,
                           const JointVector& q_from, const JointVector& q_to, double duration_s) {
-  const JointVector peak_rad_s = (q_to - q_from).cwiseAbs() * (15.0 / 8.0) / duration_s;
+  const JointVector peak_rad_s = (q_to - q_from).cwiseAbs() * control::kQuinticPeakRateFactor / duration_s;
   return (peak_rad_s.array() <= approach.velocity_limit_fraction * model.limits().velocity_max_rad_s.array()).all();
 }
 

@@ -7,6 +7,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "control/trajectory.hpp"
+
 namespace hfpc::task {
 
 void CalibrationTaskConfig::validate(const model::RobotModel& model) const {
@@ -39,11 +41,10 @@ void CalibrationTask::configure(const model::RobotModel& model, const Calibratio
 
 double joint_move_duration(const model::RobotModel& model, const CalibrationTaskConfig& config, const JointVector& from,
                            const JointVector& to) {
-  // A quintic's peak speed is 1.875 |dq| / T.
   double duration = config.min_move_duration_s;
   for (int j = 0; j < kNumJoints; ++j) {
     const double speed = config.joint_speed_fraction * model.limits().velocity_max_rad_s[j];
-    duration = std::max(duration, 1.875 * std::abs(to[j] - from[j]) / speed);
+    duration = std::max(duration, control::kQuinticPeakRateFactor * std::abs(to[j] - from[j]) / speed);
   }
   return duration;
 }

@@ -33,8 +33,8 @@ struct CalibrationTaskConfig {
   void validate(const model::RobotModel& model) const;
 };
 
-/// Duration of a joint-space quintic from `from` to `to` whose peak speed (1.875 |dq| / T) stays within
-/// config.joint_speed_fraction of every joint's velocity limit, and at least config.min_move_duration_s.
+/// Duration of a joint-space quintic from `from` to `to` whose peak speed (kQuinticPeakRateFactor |dq| / T) stays
+/// within config.joint_speed_fraction of every joint's velocity limit, and at least config.min_move_duration_s.
 double joint_move_duration(const model::RobotModel& model, const CalibrationTaskConfig& config, const JointVector& from,
                            const JointVector& to);
 

@@ -230,6 +230,7 @@ TEST(Trajectory, QuinticBoundaryConditionsAndDerivatives) {
   traj.plan(0.0, Eigen::Vector2d::Zero(), Eigen::Vector2d::Zero(), Eigen::Vector2d::Zero(), pf, T);
   traj.sample(0.5 * T, s);
   EXPECT_NEAR(s.velocity(0), 15.0 / 8.0 * pf(0) / T, 1e-12);
+  EXPECT_NEAR(s.velocity(0), kQuinticPeakRateFactor * pf(0) / T, 1e-12);
   EXPECT_NEAR(s.position(1), 0.5 * pf(1), 1e-12);
 }
 
