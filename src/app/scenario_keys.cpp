@@ -57,8 +57,7 @@ KeyValue read_value(const io::ConfigReader& r, std::string_view name, const io::
   return v;
 }
 
-// Reads the key down the sections of its dotted path (a recursion: a ConfigReader, like a YAML::Node, is never
-// assigned, which would overwrite the node it views).
+// Reads the key down the sections of its dotted path.
 void read_key(const io::ConfigReader& section, std::string_view rest, const ScenarioKey& key, Scenario& s) {
   const std::size_t dot = rest.find('.');
   if (dot == std::string_view::npos) {

@@ -96,6 +96,13 @@ ConfigReader::ConfigReader(const ConfigDocument& doc)
 ConfigReader::ConfigReader(std::shared_ptr<State> state, YAML::Node node, std::string path)
     : state_(std::move(state)), node_(std::move(node)), path_(std::move(path)) {}
 
+ConfigReader& ConfigReader::operator=(const ConfigReader& other) {
+  state_ = other.state_;
+  node_.reset(other.node_);
+  path_ = other.path_;
+  return *this;
+}
+
 ConfigReader ConfigReader::child(std::string child_path, YAML::Node node) const {
   state_->consumed_paths.insert(child_path);
   return ConfigReader(state_, std::move(node), std::move(child_path));

@@ -93,6 +93,10 @@ void apply_overrides(ConfigDocument& doc, const std::vector<std::string>& key_eq
 class ConfigReader {
  public:
   explicit ConfigReader(const ConfigDocument& doc);
+  ConfigReader(const ConfigReader&) = default;
+  /// Rebinds this reader to other's node. (A YAML::Node's own assignment would write other's value into the node
+  /// this reader views, i.e. into the document.)
+  ConfigReader& operator=(const ConfigReader& other);
 
   const std::string& path() const { return path_; }
   const std::string& source_name() const;

@@ -156,6 +156,27 @@ TEST(Config, UnknownKeyIsRejectedWithKnownKeys) {
                                        {"unknown key 'extra_section'"});
 }
 
+TEST(Config, AssigningAReaderRebindsItAndLeavesTheDocumentAlone) {
+  // A YAML::Node's own assignment writes the value into the node it views; a reader's must only rebind.
+  const ConfigDocument doc = parse_config_text("a: 1.5\nb: 2.5\nsection: {c: 3.5}\n", "assign.yaml");
+  const ConfigReader root(doc);
+  ConfigReader reader = root.at("a");
+  reader = root.at("b");
+  EXPECT_EQ(reader.path(), "b");
+  EXPECT_EQ(reader.as_double(0.0, 10.0, ""), 2.5);
+  EXPECT_EQ(root.get_double("a", 0.0, 10.0, ""), 1.5);
+  EXPECT_EQ(doc.root["a"].as<double>(), 1.5);
+  reader = root.section("section");  // a map over a scalar's reader
+  EXPECT_EQ(reader.get_double("c", 0.0, 10.0, ""), 3.5);
+  EXPECT_EQ(doc.root["b"].as<double>(), 2.5);
+  EXPECT_TRUE(doc.root["b"].IsScalar());
+  ConfigReader moved = root.at("a");
+  moved = ConfigReader(root.at("b"));
+  EXPECT_EQ(doc.root["a"].as<double>(), 1.5);
+  EXPECT_EQ(moved.as_double(0.0, 10.0, ""), 2.5);
+  root.finish();
+}
+
 TEST(Config, MissingKeyIsNamed) {
   const std::string text = replace(kScenario, "    friction: 0.4\n", "");
   expect_error_containing<ConfigError>([&] { read_scenario(parse_config_text(text, "drag.yaml")); },
