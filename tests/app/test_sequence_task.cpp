@@ -11,9 +11,12 @@
 #include <array>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 #include <sstream>
 #include <string>
+#include <vector>
 
+#include "app/control_loop.hpp"
 #include "app/scenario.hpp"
 #include "app/sim_robot_adapter.hpp"
 #include "app/tare.hpp"
@@ -82,6 +85,61 @@ void expect_same_steps(const task::ContactTaskConfig& a, const task::ContactTask
     EXPECT_EQ(a.grasp.*field, b.grasp.*field);
 }
 
+/// ContactTask on the simulator through app::run_control_loop, as `hfpc run` drives it, for at most max_cycles
+/// cycles or until the task finishes: after_command(command, robot) sees each cycle once its command is sent.
+template <class AfterCommand>
+void run_task(sim::SimulatedRobot& robot, task::ContactTask& task, int max_cycles, AfterCommand after_command) {
+  class Handler final : public CycleHandler {
+   public:
+    Handler(task::ContactTask& task, const SimRobotAdapter& robot, int max_cycles, AfterCommand& after_command)
+        : task_(task), robot_(robot), max_cycles_(max_cycles), after_command_(after_command) {}
+    bool finished() const override {
+      return task_.finished() || cycles_ >= max_cycles_ || ::testing::Test::HasFatalFailure();
+    }
+    std::optional<RobotCommand> update(const CycleContext& cycle) override {
+      return task_.update(cycle.measurement.time_s, cycle.dt_s, cycle.measurement);
+    }
+    void record(const CycleContext&, const RobotCommand& sent, double) override {
+      after_command_(sent, robot_);
+      ++cycles_;
+    }
+
+   private:
+    task::ContactTask& task_;
+    const SimRobotAdapter& robot_;
+    int max_cycles_;
+    AfterCommand& after_command_;
+    int cycles_ = 0;
+  };
+  SimRobotAdapter adapter(robot);
+  Handler handler(task, adapter, max_cycles, after_command);
+  run_control_loop(adapter, handler);
+}
+
+/// The torques one scenario's task commands (as the robot applies them) for `cycles` cycles on its own simulator,
+/// and whether it reached the task phase.
+struct TorqueTrace {
+  std::vector<JointVector> applied_Nm;
+  bool reached_task = false;
+};
+
+TorqueTrace run_scenario_task(const model::RobotModel& model, const Scenario& s, int cycles) {
+  sim::SimulatedRobot robot(s.world);
+  task::ContactTask task;
+  task.configure(model, s.task,
+                 sensing::PayloadParameters::from_inertia(model.inertia_past_frame(model.frame_id("ft_sensor"))));
+  robot.reset(s.initial_q_rad);
+  robot.ft_bias();
+  const RobotMeasurement m = robot.measure();
+  EXPECT_TRUE(task.start(m.time_s, m, robot.applied_command_Nm()).ok);
+  TorqueTrace trace;
+  trace.applied_Nm.reserve(static_cast<std::size_t>(cycles));
+  run_task(robot, task, cycles,
+           [&](const RobotCommand&, const SimRobotAdapter& r) { trace.applied_Nm.push_back(r.applied_command_Nm()); });
+  trace.reached_task = task.phase() == task::Phase::task;
+  return trace;
+}
+
 /// Both scenarios, each on its own simulator with the same seed, for `cycles` control cycles: the largest
 /// difference of the commanded torques, and whether both reached the task phase.
 struct Lockstep {
@@ -90,35 +148,15 @@ struct Lockstep {
 };
 
 Lockstep run_both(const model::RobotModel& model, const Scenario& a, const Scenario& b, int cycles) {
-  sim::SimulatedRobot robot_a(a.world);
-  sim::SimulatedRobot robot_b(b.world);
-  const sensing::PayloadParameters payload =
-      sensing::PayloadParameters::from_inertia(model.inertia_past_frame(model.frame_id("ft_sensor")));
-  task::ContactTask task_a;
-  task::ContactTask task_b;
-  task_a.configure(model, a.task, payload);
-  task_b.configure(model, b.task, payload);
-  robot_a.reset(a.initial_q_rad);
-  robot_b.reset(b.initial_q_rad);
-  robot_a.ft_bias();
-  robot_b.ft_bias();
-  const double dt = a.world.control_period_s;
-  RobotMeasurement m_a = robot_a.measure();
-  RobotMeasurement m_b = robot_b.measure();
-  EXPECT_TRUE(task_a.start(m_a.time_s, m_a, robot_a.applied_command_Nm()).ok);
-  EXPECT_TRUE(task_b.start(m_b.time_s, m_b, robot_b.applied_command_Nm()).ok);
+  const TorqueTrace trace_a = run_scenario_task(model, a, cycles);
+  const TorqueTrace trace_b = run_scenario_task(model, b, cycles);
   Lockstep result;
-  for (int k = 0; k < cycles; ++k) {
-    robot_a.command(task_a.update(m_a.time_s, dt, m_a));
-    robot_b.command(task_b.update(m_b.time_s, dt, m_b));
-    const JointVector difference = robot_a.applied_command_Nm() - robot_b.applied_command_Nm();
-    result.max_torque_difference_Nm = std::max(result.max_torque_difference_Nm, difference.cwiseAbs().maxCoeff());
-    robot_a.step_cycle();
-    robot_b.step_cycle();
-    m_a = robot_a.measure();
-    m_b = robot_b.measure();
-  }
-  result.reached_task = task_a.phase() == task::Phase::task && task_b.phase() == task::Phase::task;
+  EXPECT_EQ(trace_a.applied_Nm.size(), static_cast<std::size_t>(cycles));
+  EXPECT_EQ(trace_b.applied_Nm.size(), static_cast<std::size_t>(cycles));
+  for (std::size_t k = 0; k < std::min(trace_a.applied_Nm.size(), trace_b.applied_Nm.size()); ++k)
+    result.max_torque_difference_Nm = std::max(result.max_torque_difference_Nm,
+                                               (trace_a.applied_Nm[k] - trace_b.applied_Nm[k]).cwiseAbs().maxCoeff());
+  result.reached_task = trace_a.reached_task && trace_b.reached_task;
   return result;
 }
 
@@ -229,14 +267,13 @@ TEST(SequenceSteps, HandStepsAndASecondContactAfterCartesianMoves) {
                  tare_payload_offsets(
                      adapter, model, s.task.approach, s.arm.frames.sensor,
                      sensing::PayloadParameters::from_inertia(model.inertia_past_frame(model.frame_id("ft_sensor")))));
-  RobotMeasurement m = robot.measure();
+  const RobotMeasurement m = robot.measure();
   ASSERT_TRUE(task.start(m.time_s, m, robot.applied_command_Nm()).ok);
   double closure_max = 0.0;
   double closure_at_end = -1.0;
   // The palm where each later move ended (at the start of the step after it).
   std::array<double, 2> move_error_m = {-1.0, -1.0};
-  for (int k = 0; k < 12000 && !task.finished(); ++k) {
-    const RobotCommand& command = task.update(m.time_s, s.world.control_period_s, m);
+  run_task(robot, task, 12000, [&](const RobotCommand& command, const SimRobotAdapter&) {
     if (task.phase() == task::Phase::hand) closure_max = std::max(closure_max, command.hand_closure);
     for (const std::size_t after : {4u, 7u}) {
       double& error = move_error_m[after == 4u ? 0 : 1];
@@ -244,10 +281,7 @@ TEST(SequenceSteps, HandStepsAndASecondContactAfterCartesianMoves) {
         error = (task.status().x_ws.head<3>() - s.task.steps[after - 1].position_ws_m).norm();
     }
     closure_at_end = command.hand_closure;
-    robot.command(command);
-    robot.step_cycle();
-    m = robot.measure();
-  }
+  });
   EXPECT_TRUE(task.finished());
   EXPECT_FALSE(task.safe_stopped()) << task.safe_stop_reason();
   std::string phases;

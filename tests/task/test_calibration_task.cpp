@@ -7,8 +7,11 @@
 #include <algorithm>
 #include <cstdio>
 #include <numeric>
+#include <optional>
 #include <string>
 
+#include "app/control_loop.hpp"
+#include "app/sim_robot_adapter.hpp"
 #include "sensing/calibration.hpp"
 #include "sim/simulated_robot.hpp"
 #include "support/robot_files.hpp"
@@ -103,26 +106,43 @@ void expect_sampling_only_when_settled(sim::PlantProfile profile, int max_late_p
   config.poses_rad = plan_calibration_poses(model, config, sensing::CalibrationPoseSet::optimal, 8);
   CalibrationTask task;
   task.configure(model, config);
-  RobotMeasurement m = robot.measure();
+  const RobotMeasurement m = robot.measure();
   ASSERT_TRUE(task.start(m.time_s, m, robot.applied_command_Nm()).ok);
-  const double dt = robot.config().control_period_s;
-  int poses_started = 0;
-  double first_pose_done_s = -1.0;
-  while (!task.finished() && m.time_s < 120.0) {
-    m = robot.measure();
-    const int late_before = task.late_poses();
-    robot.command(task.update(m.time_s, dt, m));
-    if (task.accumulator().samples_in_current_pose() == 1) {
-      // Sampling began with this measurement: unless it waited settle_max_s, the arm must really be still.
-      ++poses_started;
-      const double true_speed = robot.true_joint_velocities_rad_s().cwiseAbs().maxCoeff();
-      if (task.late_poses() == late_before) {
-        EXPECT_LT(true_speed, 1.5 * config.settle_speed_rad_s) << "pose " << poses_started;
+  // The tour through app::run_control_loop, as `hfpc calibrate` drives it, for at most 120 s of robot time.
+  class Tour final : public app::CycleHandler {
+   public:
+    Tour(CalibrationTask& task, const sim::SimulatedRobot& robot, const CalibrationTaskConfig& config)
+        : task_(task), robot_(robot), config_(config) {}
+    bool finished() const override { return task_.finished() || ::testing::Test::HasFatalFailure(); }
+    std::optional<RobotCommand> update(const app::CycleContext& cycle) override {
+      const RobotMeasurement& m = cycle.measurement;
+      const int late_before = task_.late_poses();
+      const RobotCommand& command = task_.update(m.time_s, cycle.dt_s, m);
+      if (task_.accumulator().samples_in_current_pose() == 1) {
+        // Sampling began with this measurement: unless it waited settle_max_s, the arm must really be still.
+        ++poses_started;
+        const double true_speed = robot_.true_joint_velocities_rad_s().cwiseAbs().maxCoeff();
+        if (task_.late_poses() == late_before) {
+          EXPECT_LT(true_speed, 1.5 * config_.settle_speed_rad_s) << "pose " << poses_started;
+        }
       }
+      if (first_pose_done_s < 0.0 && task_.poses_done() == 1) first_pose_done_s = m.time_s;
+      return command;
     }
-    robot.step_cycle();
-    if (first_pose_done_s < 0.0 && task.poses_done() == 1) first_pose_done_s = m.time_s;
-  }
+    int poses_started = 0;
+    double first_pose_done_s = -1.0;
+
+   private:
+    CalibrationTask& task_;
+    const sim::SimulatedRobot& robot_;
+    const CalibrationTaskConfig& config_;
+  };
+  Tour tour(task, robot, config);
+  app::SimRobotAdapter adapter(robot);
+  app::run_control_loop(adapter, tour, {.max_duration_s = 120.0});
+  const int poses_started = tour.poses_started;
+  const double first_pose_done_s = tour.first_pose_done_s;
+  const double dt = robot.config().control_period_s;
   ASSERT_TRUE(task.finished());
   EXPECT_EQ(poses_started, 8);
   EXPECT_LE(task.late_poses(), max_late_poses);
