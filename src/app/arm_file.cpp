@@ -4,6 +4,7 @@
 #include <stdexcept>
 
 #include "app/data_dir.hpp"
+#include "app/scenario_params.hpp"
 
 namespace hfpc::app {
 namespace {
@@ -141,6 +142,13 @@ std::filesystem::path resolve_arm_path(const std::string& robot) {
   }
 }
 
+std::filesystem::path scenario_arm_path(const io::ConfigReader& scenario_root, const std::string& arm_file) {
+  const std::filesystem::path path = resolve_arm_path(arm_file);
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec)) scenario_root.at("robot").fail("no arm file " + path.string());
+  return path;
+}
+
 void apply_arm(const model::ArmDescription& arm, sim::WorldConfig& w) {
   w.urdf_path = arm.urdf_path.string();
   w.plant.inertials_urdf_path = arm.plant_urdf_path.string();
@@ -186,7 +194,7 @@ LoadedArm load_scenario_arm(const std::filesystem::path& scenario_file, const st
   io::ConfigDocument doc = io::load_config_file(scenario_file);
   io::apply_overrides(doc, overrides);
   const io::ConfigReader root(doc);
-  return load_arm_file(resolve_arm_path(root.get_string("robot")));
+  return load_arm_file(scenario_arm_path(root, DeclaredReader(root).string("robot")));
 }
 
 }  // namespace hfpc::app

@@ -37,7 +37,12 @@ LoadedArm load_arm_file(const std::filesystem::path& file);
 void apply_arm(const model::ArmDescription& arm, sim::WorldConfig& world);
 void apply_arm(const model::ArmDescription& arm, task::CalibrationTaskConfig& calibration);
 
-/// The arm of a scenario file: its `robot` key (with `--set` overrides applied), read by load_arm_file().
+/// The file a scenario's `robot` key names (its value arm_file), resolved by resolve_arm_path(); io::ConfigError at
+/// the key (file:line, or --set robot) when there is no such file.
+std::filesystem::path scenario_arm_path(const io::ConfigReader& scenario_root, const std::string& arm_file);
+
+/// The arm of a scenario file: its `robot` key (with `--set` overrides applied, read by its declaration), read by
+/// load_arm_file().
 LoadedArm load_scenario_arm(const std::filesystem::path& scenario_file, const std::vector<std::string>& overrides);
 
 }  // namespace hfpc::app

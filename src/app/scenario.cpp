@@ -13,8 +13,8 @@
 namespace hfpc::app {
 namespace {
 
-// Every bound, unit and message comes from the declaration of the key (scenario_params.cpp), and every key but
-// the arm file (`robot`) and the task section's steps goes where its declaration's setter puts it.
+// Every bound, unit and message comes from the declaration of the key (scenario_params.cpp), and every key but the
+// lists (task.steps, task.setpoints, whose elements have setters) goes where its declaration's setter puts it.
 using Section = DeclaredReader;
 
 // The arm's fields (model::ArmDescription) in the configurations of every layer.
@@ -57,16 +57,14 @@ void derive(Scenario& s) {
   s.task.baseline_gains.damping = baseline.damping;
 }
 
-/// The arm file named by the scenario's `robot` key, which must be the one the caller's model describes.
-model::ArmDescription read_scenario_arm(const Section& root, const model::RobotModel& model) {
-  const io::ConfigReader robot = root.reader().at("robot");
-  const std::filesystem::path path = resolve_arm_path(root.string("robot"));
-  std::error_code ec;
-  if (!std::filesystem::is_regular_file(path, ec)) robot.fail("no arm file " + path.string());
-  LoadedArm loaded = load_arm_file(path);
+/// The arm file named by the scenario's `robot` key (read as arm_file), which must be the one the caller's model
+/// describes.
+model::ArmDescription read_scenario_arm(const io::ConfigReader& root, const std::string& arm_file,
+                                        const model::RobotModel& model) {
+  LoadedArm loaded = load_arm_file(scenario_arm_path(root, arm_file));
   if (loaded.model.joint_names() != model.joint_names() || loaded.model.body_names() != model.body_names())
-    robot.fail("the robot model given to load_scenario is not this arm's (" + loaded.model.source() +
-               "): load it with load_scenario_arm()");
+    root.at("robot").fail("the robot model given to load_scenario is not this arm's (" + loaded.model.source() +
+                          "): load it with load_scenario_arm()");
   return std::move(loaded.arm);
 }
 
@@ -84,12 +82,11 @@ Scenario load_scenario(const std::filesystem::path& file, const std::vector<std:
   io::ConfigDocument doc = io::load_config_file(file);
   io::apply_overrides(doc, overrides);
   const io::ConfigReader root_reader(doc);
-  const Section root(root_reader);
   Scenario s;
   s.file = file;
-  s.arm = read_scenario_arm(root, model);
   read_declared_keys(root_reader, s);
-  read_task(root.section("task"), s.task, s.task_step_keys);
+  s.arm = read_scenario_arm(root_reader, s.arm_file, model);
+  read_task(Section(root_reader).section("task"), s);
   root_reader.finish();
 
   apply_arm_to_scenario(s);

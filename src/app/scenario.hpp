@@ -24,9 +24,22 @@ struct SuccessCriteria {
   std::optional<double> button_travel_min_m;
 };
 
+/// The press and drag shorthands' approach keys as written (task.contact_point_ws_m, ...): read_task() expands them
+/// to the first move step (the pre-contact pose hover_height_m above the contact point) and the contact step's
+/// surface height.
+struct ShorthandApproach {
+  Vector3 contact_point_ws_m = Vector3::Zero();
+  double hand_heading_rad = 0.0;
+  double hover_height_m = 0.0;
+  double duration_s = 0.0;
+  double settle_s = 0.0;
+};
+
 struct Scenario {
   std::string name;
   std::filesystem::path file;
+  /// The `robot` key as written (app::resolve_arm_path() finds the file).
+  std::string arm_file;
   /// The arm file named by the `robot` key (its fields are also copied into the sections below).
   model::ArmDescription arm;
   JointVector initial_q_rad = JointVector::Zero();  ///< the arm's start_q_rad
@@ -38,6 +51,9 @@ struct Scenario {
   sensing::CalibrationPoseSet calibration_pose_set = sensing::CalibrationPoseSet::optimal;
   int calibration_pose_count = sensing::kDefaultOptimalPoseCount;
   sim::WorldConfig world;
+  /// task.kind: sequence (task.steps), or the shorthand press or drag that read_task() expands to steps.
+  std::string task_kind;
+  ShorthandApproach shorthand_approach;  ///< task.kind press or drag only
   task::ContactTaskConfig task;
   /// Where each of task.task.steps was written: "task.steps[2].press", or a shorthand's key ("task.setpoints[1]",
   /// "task.drag"); the checks across keys name it.

@@ -10,11 +10,14 @@ namespace {
 
 using T = io::ParamType;
 
-// Whether a key of the object variants applies to the object type read so far.
-bool applies(const io::ParamSpec& spec, const sim::WorldConfig& world) {
+// Whether a key of a variant applies: of the object variants to the object type read so far, of the task
+// variants to the task kind read so far.
+bool applies(const io::ParamSpec& spec, const Scenario& s) {
   if (spec.when.empty()) return true;
-  if (spec.when == detail::kObject) return world.object != sim::ObjectKind::none;
-  return spec.when == "world.object.type: " + std::string(sim::to_string(world.object));
+  if (spec.when == detail::kObject) return s.world.object != sim::ObjectKind::none;
+  if (spec.when == detail::kShorthand) return s.task_kind == "press" || s.task_kind == "drag";
+  if (spec.when == "task.kind: " + s.task_kind) return true;
+  return spec.when == "world.object.type: " + std::string(sim::to_string(s.world.object));
 }
 
 // The value of key `name` of section r, as spec's type reads it.
@@ -104,7 +107,7 @@ sim::TablePose& object_pose(sim::WorldConfig& world) {
 
 void read_declared_keys(const io::ConfigReader& root, Scenario& s) {
   for (const ScenarioKey& key : scenario_keys())
-    if (key.set != nullptr && applies(key.spec, s.world)) read_key(root, key.spec.path, key, s);
+    if (key.set != nullptr && applies(key.spec, s)) read_key(root, key.spec.path, key, s);
 }
 
 }  // namespace hfpc::app

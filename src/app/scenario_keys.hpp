@@ -26,8 +26,8 @@ using StepSetter = void (*)(task::TaskStep&, const KeyValue&);
 using GraspSetter = void (*)(task::GraspConfig&, const KeyValue&);
 
 /// A declaration and its setter: into the Scenario, into the task step its section is (task.contact,
-/// task.steps[i].move, ...), or into a grasp (task.grasp, task.steps[i].grasp). None: the key is read by hand (the
-/// arm file, the task's kind and lists, the shorthand's approach: scenario.cpp and scenario_task.cpp).
+/// task.steps[i].move, ...), or into a grasp (task.grasp, task.steps[i].grasp). None: a list (task.steps,
+/// task.setpoints), whose elements read_task() (scenario_task.cpp) reads by their own declarations' setters.
 struct ScenarioKey {
   io::ParamSpec spec;
   ScenarioSetter set = nullptr;
@@ -60,7 +60,8 @@ sim::TablePose& object_pose(sim::WorldConfig& world);
 const std::vector<ScenarioKey>& scenario_keys();
 
 /// Reads every declared key that has a setter, in file order, into s: the bounds, units and messages are the
-/// declaration's. A key of one object type is read when world.object.type (read before it) names that type.
+/// declaration's. A key of one object type is read when world.object.type (read before it) names that type, a key
+/// of one task kind when task.kind (read before it) names that kind.
 void read_declared_keys(const io::ConfigReader& root, Scenario& s);
 /// Reads the keys of one step's section (section.path() "task.contact", "task.steps[2].move", ...) into step.
 void read_step_keys(const io::ConfigReader& section, task::TaskStep& step);

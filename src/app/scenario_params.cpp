@@ -24,7 +24,8 @@ std::vector<ScenarioKey> make_keys() {
       {{.path = "robot",
         .type = T::string,
         .doc = "the arm file (arms/*.yaml: its URDF, frames, control period, poses; below): a relative path from the "
-               "working directory if it is there, else from the data folder"}},
+               "working directory if it is there, else from the data folder"},
+       HFPC_TO(arm_file)},
       {{.path = "max_duration_s",
         .lo = 1.0,
         .hi = 3600.0,

@@ -12,14 +12,6 @@ using Section = DeclaredReader;
 using task::StepKind;
 using task::TaskStep;
 
-template <int N>
-Eigen::Matrix<double, N, 1> vec(const Section& r, std::string_view key) {
-  const std::vector<double> values = r.numbers(key);
-  Eigen::Matrix<double, N, 1> v;
-  for (int i = 0; i < N; ++i) v[i] = values[static_cast<std::size_t>(i)];
-  return v;
-}
-
 constexpr std::array<StepKind, 8> kStepKinds = {StepKind::move,    StepKind::contact, StepKind::press, StepKind::drag,
                                                 StepKind::release, StepKind::retreat, StepKind::hand,  StepKind::grasp};
 
@@ -58,7 +50,8 @@ void read_sequence(const Section& t, task::ContactTaskConfig& task, std::vector<
 
 // The press and drag shorthands: the approach to the pre-contact pose, the contact, the set points or the drag,
 // the release, the grasp (a drag's, when enabled) and the retreat.
-void read_shorthand(const Section& t, bool press, task::ContactTaskConfig& task, std::vector<std::string>& keys) {
+void read_shorthand(const Section& t, const ShorthandApproach& shorthand, bool press, task::ContactTaskConfig& task,
+                    std::vector<std::string>& keys) {
   const auto add = [&](StepKind kind, const Section& p, const std::string& key) {
     TaskStep s;
     s.kind = kind;
@@ -67,13 +60,12 @@ void read_shorthand(const Section& t, bool press, task::ContactTaskConfig& task,
     keys.push_back(key);
     return &task.steps.back();
   };
-  const Vector3 contact_point = vec<3>(t, "contact_point_ws_m");
+  const Vector3& contact_point = shorthand.contact_point_ws_m;
   TaskStep approach;
-  approach.position_ws_m =
-      Vector3(contact_point.x(), contact_point.y(), contact_point.z() + t.number("hover_height_m"));
-  approach.heading_rad = t.number("hand_heading_rad");
-  approach.duration_s = t.number("approach_duration_s");
-  approach.settle_s = t.number("approach_settle_s");
+  approach.position_ws_m = Vector3(contact_point.x(), contact_point.y(), contact_point.z() + shorthand.hover_height_m);
+  approach.heading_rad = shorthand.hand_heading_rad;
+  approach.duration_s = shorthand.duration_s;
+  approach.settle_s = shorthand.settle_s;
   task.steps.push_back(approach);
   keys.emplace_back("task.contact_point_ws_m");
   add(StepKind::contact, t.section("contact"), "task.contact")->surface_z_ws_m = contact_point.z();
@@ -95,16 +87,14 @@ void read_shorthand(const Section& t, bool press, task::ContactTaskConfig& task,
 
 }  // namespace
 
-void read_task(const Section& t, task::ContactTaskConfig& task, std::vector<std::string>& step_keys) {
-  task.steps.clear();
-  step_keys.clear();
-  task.grasp.enabled = false;
-  const std::string kind = t.choice("kind");
-  task.contact_detect_s = t.number("contact_detect_s");
-  if (kind == "sequence")
-    read_sequence(t, task, step_keys);
+void read_task(const Section& t, Scenario& s) {
+  s.task.steps.clear();
+  s.task_step_keys.clear();
+  s.task.grasp.enabled = false;
+  if (s.task_kind == "sequence")
+    read_sequence(t, s.task, s.task_step_keys);
   else
-    read_shorthand(t, kind == "press", task, step_keys);
+    read_shorthand(t, s.shorthand_approach, s.task_kind == "press", s.task, s.task_step_keys);
 }
 
 }  // namespace hfpc::app

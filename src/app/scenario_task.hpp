@@ -6,12 +6,15 @@
 #include <string>
 #include <vector>
 
+#include "app/scenario.hpp"
 #include "app/scenario_params.hpp"
 #include "task/contact_task.hpp"
 
 namespace hfpc::app {
 
-/// Reads task.* into task.steps and task.grasp; step_keys: the YAML key each step was read from.
-void read_task(const DeclaredReader& t, task::ContactTaskConfig& task, std::vector<std::string>& step_keys);
+/// Reads task.steps, or expands the shorthand (s.task_kind, s.shorthand_approach and the shorthand's sections), into
+/// s.task.steps and s.task.grasp; s.task_step_keys: the YAML key each step was read from. read_declared_keys() has
+/// read the task section's own keys.
+void read_task(const DeclaredReader& t, Scenario& s);
 
 }  // namespace hfpc::app

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <yaml-cpp/yaml.h>
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -252,6 +253,50 @@ TEST(ConfigReference, OneBoundAndOneMessagePerKey) {
                         "arm's control_period_s = 0.003 s"),
             std::string::npos)
       << period;
+}
+
+// Every declaration is its key's read: a setter puts the value where it goes (`robot`, task.kind,
+// task.contact_detect_s and the shorthands' approach keys too, tests/app/test_sequence_task.cpp), and only a list
+// has none (its elements' declarations have them).
+TEST(ConfigReference, EveryKeyButAListIsReadByItsDeclaration) {
+  for (const ScenarioKey& key : scenario_keys()) {
+    const bool has_setter = key.set != nullptr || key.step != nullptr || key.grasp != nullptr;
+    EXPECT_EQ(has_setter, key.spec.type != io::ParamType::list) << key.spec.path;
+  }
+  const Scenario s = load_scenario(kRuler, {"task.contact_detect_s=0.021"}, robot());
+  EXPECT_EQ(s.arm_file, "arms/lwr4plus.yaml");
+  EXPECT_EQ(s.task_kind, "sequence");
+  EXPECT_EQ(s.task.contact_detect_s, 0.021);
+  const std::string detect = load_error(kRuler, {"task.contact_detect_s=2"});
+  EXPECT_NE(detect.find("--set task.contact_detect_s: 2 is out of range: allowed [0, 1] s"), std::string::npos)
+      << detect;
+  const std::string kind = load_error(kRuler, {"task.kind=wipe"});
+  EXPECT_NE(kind.find("--set task.kind: expected one of {press, drag, sequence}, got 'wipe'"), std::string::npos)
+      << kind;
+  // No arm file: at the key, from --set or by line, when the arm is loaded and when the scenario is.
+  const std::string no_arm = load_error(kRuler, {"robot=arms/none.yaml"});
+  EXPECT_NE(no_arm.find("--set robot: no arm file "), std::string::npos) << no_arm;
+  EXPECT_THROW(
+      {
+        try {
+          load_scenario_arm(kRuler, {"robot=arms/none.yaml"});
+        } catch (const io::ConfigError& e) {
+          EXPECT_NE(std::string(e.what()).find("--set robot: no arm file "), std::string::npos) << e.what();
+          throw;
+        }
+      },
+      io::ConfigError);
+  std::string text = hfpc::test::read_text_file(kRuler);
+  const std::string robot_line = "robot: arms/lwr4plus.yaml";
+  const std::size_t at = text.find(robot_line);
+  ASSERT_NE(at, std::string::npos);
+  const auto line = std::count(text.begin(), text.begin() + static_cast<long>(at), '\n') + 1;
+  text.replace(at, robot_line.size(), "robot: arms/none.yaml");
+  const std::filesystem::path file = std::filesystem::temp_directory_path() / "hfpc_test_no_arm.yaml";
+  std::ofstream(file) << text;
+  const std::string by_line = load_error(file.string(), {});
+  EXPECT_NE(by_line.find("hfpc_test_no_arm.yaml:" + std::to_string(line) + ": robot: no arm file "), std::string::npos)
+      << by_line;
 }
 
 TEST(ConfigReference, DumpIsTheResolvedScenario) {

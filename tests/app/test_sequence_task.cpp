@@ -188,6 +188,33 @@ std::string load_error(const fs::path& file, const std::vector<std::string>& ove
   return "no error";
 }
 
+// The shorthands' approach keys are read by their declarations: their bound and unit, at their line or --set.
+TEST(SequenceSteps, TheShorthandsApproachKeysAreCheckedLikeEveryKey) {
+  const std::string task =
+      hfpc::test::read_text_file(std::string(HFPC_SOURCE_DIR) + "/tests/app/data/shorthand/press_button.task.yaml");
+  const fs::path file = with_task("press_button", task.substr(task.find("\ntask:\n") + 1), "approach");
+  EXPECT_EQ(load_error(file), "no error");
+  const std::string hover = load_error(file, {"task.hover_height_m=0.5"});
+  EXPECT_NE(hover.find("--set task.hover_height_m: 0.5 is out of range: allowed [0.005, 0.3] m"), std::string::npos)
+      << hover;
+  const std::string settle = load_error(file, {"task.approach_settle_s=-1"});
+  EXPECT_NE(settle.find("--set task.approach_settle_s: -1 is out of range: allowed [0, 10] s"), std::string::npos)
+      << settle;
+  std::string text = hfpc::test::read_text_file(file.string());
+  const std::string point = "contact_point_ws_m: [0.0, 0.0, 0.055]";
+  const std::size_t at = text.find(point);
+  ASSERT_NE(at, std::string::npos);
+  const auto line = std::count(text.begin(), text.begin() + static_cast<long>(at), '\n') + 1;
+  text.replace(at, point.size(), "contact_point_ws_m: [0.0, 0.0, 1.5]");
+  const fs::path bad = fs::temp_directory_path() / "hfpc_test_sequence_approach_bad.yaml";
+  std::ofstream(bad) << text;
+  const std::string element = load_error(bad);
+  EXPECT_NE(element.find("hfpc_test_sequence_approach_bad.yaml:" + std::to_string(line) + ": task.contact_point_ws_m"),
+            std::string::npos)
+      << element;
+  EXPECT_NE(element.find("allowed [-1, 1] m"), std::string::npos) << element;
+}
+
 const std::string kWipe = std::string(HFPC_SOURCE_DIR) + "/scenarios/wipe_square.yaml";
 
 /// "FILE.yaml:LINE: " of step `index` in a file of wipe_with_steps (one line per step after "steps:").
