@@ -10,6 +10,8 @@
 #include <cmath>
 #include <iostream>
 #include <sstream>
+#include <string>
+#include <vector>
 
 #include "app/cli_commands.hpp"
 #include "app/control_loop.hpp"
@@ -21,18 +23,29 @@
 #include "io/json_summary.hpp"
 #include "io/statistics.hpp"
 #include "io/version.hpp"
+#include "model/enum_names.hpp"
 #include "task/supervisor.hpp"
 
 namespace hfpc::app {
 
 namespace {
 
-constexpr const char* kStepNames[] = {"monitor", "zero-torque", "hold"};
+constexpr std::array<EnumName<FriCheckStep>, 3> kStepNames{{
+    {FriCheckStep::monitor, "monitor"},
+    {FriCheckStep::zero_torque, "zero-torque"},
+    {FriCheckStep::hold, "hold"},
+}};
 
 FriCheckStep step_from_string(const std::string& name) {
-  for (int k = 0; k < 3; ++k)
-    if (name == kStepNames[k]) return static_cast<FriCheckStep>(k);
-  throw io::ConfigError("--step: '" + name + "' is not one of monitor, zero-torque, hold");
+  for (const EnumName<FriCheckStep>& step : kStepNames)
+    if (name == step.name) return step.value;
+  throw io::ConfigError("--step: '" + name + "' is not one of " + enum_names(kStepNames));
+}
+
+std::vector<std::string> step_names() {
+  std::vector<std::string> names;
+  for (const EnumName<FriCheckStep>& step : kStepNames) names.emplace_back(step.name);
+  return names;
 }
 
 /// The KRC's answer rate (its last 100 datagrams) the monitor step needs, as the checklist asks (docs/fri.md).
@@ -149,7 +162,7 @@ CLI::App* add_fri_check_command(CLI::App& app, FriCheckCommandLine& c) {
   add_link_options(cmd, c.robot_url, o.link, "fri://HOST:PORT: where this PC receives the KRC's measurements");
   cmd->add_option("--step", c.step, "monitor | zero-torque | hold")
       ->capture_default_str()
-      ->check(CLI::IsMember({"monitor", "zero-torque", "hold"}));
+      ->check(CLI::IsMember(step_names()));
   cmd->add_option("--duration-s", o.duration_s, "How long the step runs, s")
       ->capture_default_str()
       ->check(CLI::Range(0.1, 600.0));
@@ -195,7 +208,7 @@ int run_fri_check(const FriCheckCommandLine& c) {
   const auto& quality = cycle.quality_cycles();
   nlohmann::json j = {
       {"hfpc", io::hfpc_version_json()},
-      {"step", kStepNames[static_cast<int>(o.step)]},
+      {"step", enum_name(kStepNames, o.step)},
       {"robot", link->robot_url},
       {"ft", link->ft_url},
       {"pass", pass},
@@ -217,7 +230,7 @@ int run_fri_check(const FriCheckCommandLine& c) {
       {"back_in_monitor", back_in_monitor},
       {"counters", link_counters_json(robot)}};
   if (!c.out_file.empty()) io::write_json_atomic(c.out_file, j);
-  std::cout << "hfpc fri-check " << kStepNames[static_cast<int>(o.step)] << ": " << (pass ? "PASS" : "FAIL") << ": "
+  std::cout << "hfpc fri-check " << enum_name(kStepNames, o.step) << ": " << (pass ? "PASS" : "FAIL") << ": "
             << loop.cycles << " cycles at " << rate_Hz << " Hz, quality PERFECT/OK/BAD/UNACCEPTABLE " << quality[3]
             << "/" << quality[2] << "/" << quality[1] << "/" << quality[0] << ", round trip median " << trips.median
             << " us (p99 " << trips.p99 << "), worst joint deviation " << cycle.max_deviation_rad() << " rad (joint "

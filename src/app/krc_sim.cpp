@@ -12,6 +12,8 @@
 #include <cmath>
 #include <cstdio>
 #include <iostream>
+#include <string>
+#include <vector>
 
 #include "app/cli_checks.hpp"
 #include "app/data_dir.hpp"
@@ -24,6 +26,7 @@
 #include "io/netft_rdt.hpp"
 #include "io/statistics.hpp"
 #include "io/udp_socket.hpp"
+#include "model/enum_names.hpp"
 #include "model/kinematics.hpp"
 #include "sim/simulated_robot.hpp"
 
@@ -31,11 +34,23 @@ namespace hfpc::app {
 
 namespace {
 
+// --start-quality's names: the qualities at which commanding is allowed (FRI: from BAD up).
+constexpr std::array<EnumName<io::fri::Quality>, 3> kStartQualityNames{{
+    {io::fri::Quality::perfect, "perfect"},
+    {io::fri::Quality::ok, "ok"},
+    {io::fri::Quality::bad, "bad"},
+}};
+
 io::fri::Quality quality_from_string(const std::string& name) {
-  if (name == "perfect") return io::fri::Quality::perfect;
-  if (name == "ok") return io::fri::Quality::ok;
-  if (name == "bad") return io::fri::Quality::bad;
-  throw io::ConfigError("--start-quality: '" + name + "' is not one of perfect, ok, bad");
+  for (const EnumName<io::fri::Quality>& quality : kStartQualityNames)
+    if (name == quality.name) return quality.value;
+  throw io::ConfigError("--start-quality: '" + name + "' is not one of " + enum_names(kStartQualityNames));
+}
+
+std::vector<std::string> start_quality_names() {
+  std::vector<std::string> names;
+  for (const EnumName<io::fri::Quality>& quality : kStartQualityNames) names.emplace_back(quality.name);
+  return names;
 }
 
 }  // namespace
@@ -78,7 +93,7 @@ CLI::App* add_krc_sim_command(CLI::App& app, KrcSimOptions& o) {
                   "Lowest link quality at which a CMD request is granted: perfect (as the public KRL examples), ok, "
                   "bad")
       ->capture_default_str()
-      ->check(CLI::IsMember({"perfect", "ok", "bad"}));
+      ->check(CLI::IsMember(start_quality_names()));
   cmd->add_option("--answer-window", o.answer_window,
                   "Share of the cycle the KRC waits for the answer before stepping the robot")
       ->capture_default_str()

@@ -1,9 +1,12 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "io/fri_protocol.hpp"
 
+#include <array>
 #include <bit>
 #include <cmath>
 #include <type_traits>
+
+#include "model/enum_names.hpp"
 
 namespace hfpc::io::fri {
 
@@ -278,51 +281,34 @@ FriError check_header(const Header& h, std::uint16_t id, std::size_t bytes) noex
 
 }  // namespace
 
-const char* to_string(State state) noexcept {
-  switch (state) {
-    case State::off:
-      return "OFF";
-    case State::monitor:
-      return "MON";
-    case State::command:
-      return "CMD";
-  }
-  return "invalid";
-}
+constexpr std::array<EnumName<State>, 3> kStateNames{{
+    {State::off, "OFF"},
+    {State::monitor, "MON"},
+    {State::command, "CMD"},
+}};
 
-const char* to_string(Quality quality) noexcept {
-  switch (quality) {
-    case Quality::unacceptable:
-      return "UNACCEPTABLE";
-    case Quality::bad:
-      return "BAD";
-    case Quality::ok:
-      return "OK";
-    case Quality::perfect:
-      return "PERFECT";
-  }
-  return "invalid";
-}
+const char* to_string(State state) noexcept { return enum_name(kStateNames, state, "invalid"); }
 
-const char* to_string(FriError error) noexcept {
-  switch (error) {
-    case FriError::ok:
-      return "ok";
-    case FriError::wrong_size:
-      return "wrong size";
-    case FriError::wrong_datagram_id:
-      return "wrong datagramId";
-    case FriError::wrong_packet_size:
-      return "packetSize disagrees with the datagram's length";
-    case FriError::invalid_state:
-      return "invalid interface state";
-    case FriError::invalid_quality:
-      return "invalid interface quality";
-    case FriError::non_finite:
-      return "non-finite float field";
-  }
-  return "unknown error";
-}
+constexpr std::array<EnumName<Quality>, 4> kQualityNames{{
+    {Quality::unacceptable, "UNACCEPTABLE"},
+    {Quality::bad, "BAD"},
+    {Quality::ok, "OK"},
+    {Quality::perfect, "PERFECT"},
+}};
+
+const char* to_string(Quality quality) noexcept { return enum_name(kQualityNames, quality, "invalid"); }
+
+constexpr std::array<EnumName<FriError>, 7> kFriErrorNames{{
+    {FriError::ok, "ok"},
+    {FriError::wrong_size, "wrong size"},
+    {FriError::wrong_datagram_id, "wrong datagramId"},
+    {FriError::wrong_packet_size, "packetSize disagrees with the datagram's length"},
+    {FriError::invalid_state, "invalid interface state"},
+    {FriError::invalid_quality, "invalid interface quality"},
+    {FriError::non_finite, "non-finite float field"},
+}};
+
+const char* to_string(FriError error) noexcept { return enum_name(kFriErrorNames, error, "unknown error"); }
 
 FriError decode(std::span<const std::uint8_t> datagram, MsrData& out) noexcept {
   if (datagram.size() != kMsrDatagramBytes) return FriError::wrong_size;

@@ -2,10 +2,13 @@
 #include "io/krc_state_machine.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
 #include <string>
+
+#include "model/enum_names.hpp"
 
 namespace hfpc::io {
 
@@ -40,37 +43,26 @@ void KrcConfig::validate() const {
   check_range(max_position_deviation_rad, 1e-4, 3.2, "max_position_deviation_rad", "rad");
 }
 
-const char* to_string(KrcEvent event) noexcept {
-  switch (event) {
-    case KrcEvent::none:
-      return "none";
-    case KrcEvent::entered_command:
-      return "MON -> CMD (the remote's request)";
-    case KrcEvent::left_command:
-      return "CMD -> MON (the remote's request)";
-    case KrcEvent::stopped:
-      return "stopped: CMD -> MON, zero added torque";
-  }
-  return "unknown";
-}
+constexpr std::array<EnumName<KrcEvent>, 4> kKrcEventNames{{
+    {KrcEvent::none, "none"},
+    {KrcEvent::entered_command, "MON -> CMD (the remote's request)"},
+    {KrcEvent::left_command, "CMD -> MON (the remote's request)"},
+    {KrcEvent::stopped, "stopped: CMD -> MON, zero added torque"},
+}};
 
-const char* to_string(KrcStopReason reason) noexcept {
-  switch (reason) {
-    case KrcStopReason::none:
-      return "none";
-    case KrcStopReason::missed_answers:
-      return "too many consecutive missing answers";
-    case KrcStopReason::quality_unacceptable:
-      return "link quality below BAD (commanding not allowed)";
-    case KrcStopReason::flags_changed:
-      return "command flags changed in command mode";
-    case KrcStopReason::not_zero_impedance:
-      return "joint stiffness or damping other than 0 (krc-sim simulates K = 0, D = 0 only)";
-    case KrcStopReason::position_jump:
-      return "commanded joint position far from the measured one";
-  }
-  return "unknown";
-}
+const char* to_string(KrcEvent event) noexcept { return enum_name(kKrcEventNames, event, "unknown"); }
+
+constexpr std::array<EnumName<KrcStopReason>, 6> kKrcStopReasonNames{{
+    {KrcStopReason::none, "none"},
+    {KrcStopReason::missed_answers, "too many consecutive missing answers"},
+    {KrcStopReason::quality_unacceptable, "link quality below BAD (commanding not allowed)"},
+    {KrcStopReason::flags_changed, "command flags changed in command mode"},
+    {KrcStopReason::not_zero_impedance,
+     "joint stiffness or damping other than 0 (krc-sim simulates K = 0, D = 0 only)"},
+    {KrcStopReason::position_jump, "commanded joint position far from the measured one"},
+}};
+
+const char* to_string(KrcStopReason reason) noexcept { return enum_name(kKrcStopReasonNames, reason, "unknown"); }
 
 KrcStateMachine::KrcStateMachine(const KrcConfig& config) : config_(config) { config_.validate(); }
 

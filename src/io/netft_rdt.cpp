@@ -2,8 +2,11 @@
 #include "io/netft_rdt.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <stdexcept>
+
+#include "model/enum_names.hpp"
 
 namespace hfpc::io::netft {
 
@@ -38,31 +41,22 @@ std::int32_t saturated_count(double value) noexcept {
 
 }  // namespace
 
-const char* to_string(Command command) noexcept {
-  switch (command) {
-    case Command::stop:
-      return "stop";
-    case Command::start_realtime:
-      return "start real-time streaming";
-    case Command::set_bias:
-      return "set software bias";
-  }
-  return "unknown";
-}
+constexpr std::array<EnumName<Command>, 3> kCommandNames{{
+    {Command::stop, "stop"},
+    {Command::start_realtime, "start real-time streaming"},
+    {Command::set_bias, "set software bias"},
+}};
 
-const char* to_string(RdtError error) noexcept {
-  switch (error) {
-    case RdtError::ok:
-      return "ok";
-    case RdtError::wrong_size:
-      return "wrong size";
-    case RdtError::wrong_header:
-      return "wrong header (expected 0x1234)";
-    case RdtError::unknown_command:
-      return "unknown command";
-  }
-  return "unknown error";
-}
+const char* to_string(Command command) noexcept { return enum_name(kCommandNames, command, "unknown"); }
+
+constexpr std::array<EnumName<RdtError>, 4> kRdtErrorNames{{
+    {RdtError::ok, "ok"},
+    {RdtError::wrong_size, "wrong size"},
+    {RdtError::wrong_header, "wrong header (expected 0x1234)"},
+    {RdtError::unknown_command, "unknown command"},
+}};
+
+const char* to_string(RdtError error) noexcept { return enum_name(kRdtErrorNames, error, "unknown error"); }
 
 RdtError encode(const Request& request, std::span<std::uint8_t> out) noexcept {
   if (out.size() < kRequestBytes) return RdtError::wrong_size;

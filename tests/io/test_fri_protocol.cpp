@@ -8,6 +8,8 @@
 #include <cstring>
 #include <limits>
 #include <random>
+#include <set>
+#include <string>
 #include <vector>
 
 #include "io/fri_protocol.hpp"
@@ -365,6 +367,27 @@ TEST(FriProtocol, EncodeDecodeAndRuleAllocateNothing) {
   }
   EXPECT_EQ(scope.count(), 0u);
   EXPECT_EQ(back.head.refl_seq_count, 0xBEEF);
+}
+
+// The interface's states and qualities as KRL spells them ($FriState, $FriQuality), every decoder error its own
+// message, and a value outside the enum named as such.
+TEST(FriProtocol, EveryStateQualityAndErrorHasItsName) {
+  EXPECT_STREQ(to_string(State::off), "OFF");
+  EXPECT_STREQ(to_string(State::monitor), "MON");
+  EXPECT_STREQ(to_string(State::command), "CMD");
+  EXPECT_STREQ(to_string(static_cast<State>(7)), "invalid");
+  EXPECT_STREQ(to_string(Quality::unacceptable), "UNACCEPTABLE");
+  EXPECT_STREQ(to_string(Quality::bad), "BAD");
+  EXPECT_STREQ(to_string(Quality::ok), "OK");
+  EXPECT_STREQ(to_string(Quality::perfect), "PERFECT");
+  EXPECT_STREQ(to_string(static_cast<Quality>(9)), "invalid");
+  std::set<std::string> errors;
+  for (const FriError e : {FriError::ok, FriError::wrong_size, FriError::wrong_datagram_id, FriError::wrong_packet_size,
+                           FriError::invalid_state, FriError::invalid_quality, FriError::non_finite})
+    errors.insert(to_string(e));
+  EXPECT_EQ(errors.size(), 7u);
+  EXPECT_EQ(errors.count("unknown error"), 0u);
+  EXPECT_STREQ(to_string(static_cast<FriError>(99)), "unknown error");
 }
 
 }  // namespace

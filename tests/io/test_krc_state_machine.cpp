@@ -5,6 +5,8 @@
 #include <gtest/gtest.h>
 
 #include <random>
+#include <set>
+#include <string>
 #include <vector>
 
 #include "io/fri_protocol.hpp"
@@ -329,6 +331,24 @@ TEST(KrcStateMachine, CyclesAllocateNothing) {
   rig.cycles(5, false, true);
   EXPECT_EQ(scope.count(), 0u);
   EXPECT_EQ(rig.krc.state(), fri::State::command);
+}
+
+// Every event and stop reason its own name; a value outside the enum named as such.
+TEST(KrcStateMachine, EveryEventAndStopReasonHasItsName) {
+  std::set<std::string> events;
+  for (const KrcEvent e : {KrcEvent::none, KrcEvent::entered_command, KrcEvent::left_command, KrcEvent::stopped})
+    events.insert(to_string(e));
+  EXPECT_EQ(events.size(), 4u);
+  EXPECT_EQ(events.count("unknown"), 0u);
+  EXPECT_STREQ(to_string(KrcEvent::entered_command), "MON -> CMD (the remote's request)");
+  std::set<std::string> reasons;
+  for (const KrcStopReason r :
+       {KrcStopReason::none, KrcStopReason::missed_answers, KrcStopReason::quality_unacceptable,
+        KrcStopReason::flags_changed, KrcStopReason::not_zero_impedance, KrcStopReason::position_jump})
+    reasons.insert(to_string(r));
+  EXPECT_EQ(reasons.size(), 6u);
+  EXPECT_EQ(reasons.count("unknown"), 0u);
+  EXPECT_STREQ(to_string(static_cast<KrcStopReason>(99)), "unknown");
 }
 
 }  // namespace

@@ -7,6 +7,8 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <set>
+#include <string>
 #include <vector>
 
 #include "io/netft_rdt.hpp"
@@ -267,6 +269,21 @@ TEST(NetFtClient, LoopbackWithABoxCountsFaultsAndAllocatesNothingPerPoll) {
   EXPECT_GT(client.counters().records, 3u + 150u);
   EXPECT_EQ(client.counters().sequence.resyncs, 0u);
   EXPECT_EQ(client.counters().sequence.out_of_order, 1u);  // rdt_sequence restarted at 1 without counting as late
+}
+
+// Every request command and parse error its own name; a value outside the enum named as such.
+TEST(NetFtRdt, EveryCommandAndErrorHasItsName) {
+  EXPECT_STREQ(to_string(netft::Command::stop), "stop");
+  EXPECT_STREQ(to_string(netft::Command::start_realtime), "start real-time streaming");
+  EXPECT_STREQ(to_string(netft::Command::set_bias), "set software bias");
+  EXPECT_STREQ(to_string(static_cast<netft::Command>(0x7)), "unknown");
+  std::set<std::string> errors;
+  for (const netft::RdtError e : {netft::RdtError::ok, netft::RdtError::wrong_size, netft::RdtError::wrong_header,
+                                  netft::RdtError::unknown_command})
+    errors.insert(to_string(e));
+  EXPECT_EQ(errors.size(), 4u);
+  EXPECT_EQ(errors.count("unknown error"), 0u);
+  EXPECT_STREQ(to_string(static_cast<netft::RdtError>(99)), "unknown error");
 }
 
 }  // namespace
