@@ -3,6 +3,7 @@
 
 #include "app/cli_checks.hpp"
 #include "io/config.hpp"
+#include "task/calibration_task.hpp"
 
 namespace hfpc::app {
 
@@ -94,7 +95,8 @@ CLI::App* add_calibrate_command(CLI::App& app, CalibrateCommandLine& c) {
                       ->check(seed_range());
   c.pose_options.push_back(cmd->add_option("--samples", options.samples_per_pose, "Samples averaged per pose")
                                ->capture_default_str()
-                               ->check(CLI::Range(1, 100000)));
+                               ->check(CLI::Range(static_cast<int>(task::CalibrationTaskConfig::kSamplesPerPose.lo),
+                                                  static_cast<int>(task::CalibrationTaskConfig::kSamplesPerPose.hi))));
   add_link_options(cmd, c.robot_url, c.link,
                    "fri://HOST:PORT: calibrate the robot behind FRI 1.0 (as `hfpc run --robot`; needs a scenario and "
                    "--ft): connect, bias, MON -> CMD, the supervised tour, back to MON. docs/fri.md");

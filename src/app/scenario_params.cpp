@@ -17,6 +17,7 @@ using T = io::ParamType;
 // task::SupervisorConfig, ...), so the two cannot disagree; the other bounds are the scenario's own, and every
 // value within them passes the structs' validate() (tests/app/test_config_reference.cpp probes both).
 std::vector<ScenarioKey> make_keys() {
+  using C = task::CalibrationTaskConfig;
   std::vector<ScenarioKey> keys = {
       // Top level.
       {{.path = "name", .type = T::string, .doc = "scenario name: the default output directory runs/<name>"},
@@ -50,34 +51,21 @@ std::vector<ScenarioKey> make_keys() {
         .hi = 60,
         .doc = "poses of that set (report60: its first N)"},
        HFPC_TO(calibration_pose_count)},
-      {{.path = "calibration.samples_per_pose",
-        .type = T::integer,
-        .lo = 1,
-        .hi = 10000,
-        .doc = "raw readings averaged per pose"},
+      {io::with_bound(
+           C::kSamplesPerPose,
+           {.path = "calibration.samples_per_pose", .type = T::integer, .doc = "raw readings averaged per pose"}),
        HFPC_TO(calibration.samples_per_pose)},
-      {{.path = "calibration.joint_speed_fraction",
-        .lo = 0.05,
-        .hi = 0.8,
-        .doc = "peak speed of each joint move, share of the velocity limit"},
+      {io::with_bound(C::kJointSpeedFraction, {.path = "calibration.joint_speed_fraction",
+                                               .doc = "peak speed of each joint move, share of the velocity limit"}),
        HFPC_TO(calibration.joint_speed_fraction)},
-      {{.path = "calibration.settle_speed_rad_s",
-        .lo = 1e-4,
-        .hi = 10.0,
-        .unit = "rad/s",
-        .doc = "still: every joint's estimated speed below this..."},
+      {io::with_bound(C::kSettleSpeed, {.path = "calibration.settle_speed_rad_s",
+                                        .doc = "still: every joint's estimated speed below this..."}),
        HFPC_TO(calibration.settle_speed_rad_s)},
-      {{.path = "calibration.settle_hold_s",
-        .lo = 0.0,
-        .hi = 10.0,
-        .unit = "s",
-        .doc = "...for this long, then sample"},
+      {io::with_bound(C::kSettleHold, {.path = "calibration.settle_hold_s", .doc = "...for this long, then sample"}),
        HFPC_TO(calibration.settle_hold_s)},
-      {{.path = "calibration.settle_max_s",
-        .lo = 0.0,
-        .hi = 30.0,
-        .unit = "s",
-        .doc = "sample anyway this long after the move; also >= calibration.settle_hold_s"},
+      {io::with_bound(C::kSettleMax,
+                      {.path = "calibration.settle_max_s",
+                       .doc = "sample anyway this long after the move; also >= calibration.settle_hold_s"}),
        HFPC_TO(calibration.settle_max_s)},
   };
   const std::vector<ScenarioKey> task = detail::task_params();

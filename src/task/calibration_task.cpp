@@ -8,26 +8,30 @@
 #include <string>
 
 #include "control/trajectory.hpp"
+#include "model/require.hpp"
 
 namespace hfpc::task {
 
+namespace {
+
+constexpr Require require{"task::CalibrationTaskConfig"};
+
+}  // namespace
+
 void CalibrationTaskConfig::validate(const model::RobotModel& model) const {
-  if (poses_rad.size() < 3)
-    throw std::invalid_argument("calibration.poses: " + std::to_string(poses_rad.size()) +
-                                " poses given, at least 3 distinct orientations are needed (report section 4.3)");
+  require(poses_rad.size() >= 3, "poses_rad.size()", ">= 3: 3 distinct orientations (report section 4.3)",
+          static_cast<double>(poses_rad.size()));
   const int outside = sensing::first_pose_outside_limits(model, poses_rad, approach.joint_limit_margin_rad);
   if (outside >= 0)
-    throw std::invalid_argument("calibration.poses[" + std::to_string(outside) +
-                                "]: outside the joint limits (with the approach margin)");
-  if (!(min_move_duration_s > 0.0)) throw std::invalid_argument("calibration.min_move_duration_s: must be > 0 s");
-  if (!(joint_speed_fraction > 0.0 && joint_speed_fraction <= 1.0))
-    throw std::invalid_argument("calibration.joint_speed_fraction: must be in (0, 1]");
-  if (!(settle_speed_rad_s > 0.0)) throw std::invalid_argument("calibration.settle_speed_rad_s: must be > 0 rad/s");
-  if (!(settle_hold_s >= 0.0)) throw std::invalid_argument("calibration.settle_hold_s: must be >= 0 s");
-  if (!(settle_max_s >= settle_hold_s))
-    throw std::invalid_argument("calibration.settle_max_s: must be >= calibration.settle_hold_s");
-  if (samples_per_pose < 1 || samples_per_pose > 100000)
-    throw std::invalid_argument("calibration.samples_per_pose: must be in [1, 100000]");
+    require(false, "poses_rad[" + std::to_string(outside) + "]", "within the joint limits (with the approach margin)");
+  require(std::isfinite(min_move_duration_s) && min_move_duration_s > 0.0, "min_move_duration_s", "> 0 s",
+          min_move_duration_s);
+  require(kJointSpeedFraction, "joint_speed_fraction", joint_speed_fraction);
+  require(kSettleSpeed, "settle_speed_rad_s", settle_speed_rad_s);
+  require(kSettleHold, "settle_hold_s", settle_hold_s);
+  require(kSettleMax, "settle_max_s", settle_max_s);
+  require(settle_max_s >= settle_hold_s, "settle_max_s", ">= settle_hold_s", settle_max_s);
+  require(kSamplesPerPose, "samples_per_pose", samples_per_pose);
   approach.validate();
 }
 

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "control/approach_controller.hpp"
+#include "model/bound.hpp"
 #include "sensing/calibration.hpp"
 
 namespace hfpc::task {
@@ -31,6 +32,13 @@ struct CalibrationTaskConfig {
   control::ApproachControllerConfig approach{};
   /// Throws std::invalid_argument naming the field and its range.
   void validate(const model::RobotModel& model) const;
+
+  // The ranges validate() checks, which the scenario's calibration.* keys take (io::with_bound).
+  static constexpr Bound kJointSpeedFraction{.lo = 0.05, .hi = 0.8};
+  static constexpr Bound kSettleSpeed{.lo = 1e-4, .hi = 10.0, .unit = "rad/s"};
+  static constexpr Bound kSettleHold{.lo = 0.0, .hi = 10.0, .unit = "s"};
+  static constexpr Bound kSettleMax{.lo = 0.0, .hi = 30.0, .unit = "s"};  ///< and >= settle_hold_s
+  static constexpr Bound kSamplesPerPose{.lo = 1.0, .hi = 100000.0};
 };
 
 /// Duration of a joint-space quintic from `from` to `to` whose peak speed (kQuinticPeakRateFactor |dq| / T) stays

@@ -216,6 +216,7 @@ TEST(ConfigReference, LibraryBoundsRefuseJustOutside) {
             s.world.validate();
             s.task.validate();
             s.supervisor.validate();
+            s.calibration.validate(robot());
           },
           std::invalid_argument)
           << spec.path << " = " << v;

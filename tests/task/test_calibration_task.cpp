@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <numeric>
 #include <optional>
+#include <stdexcept>
 #include <string>
 
 #include "app/control_loop.hpp"
@@ -91,6 +92,39 @@ TEST(CalibrationTour, SlowerMovesTakeLonger) {
   EXPECT_NEAR(joint_move_duration(model, slow, from, to), 2.0 * joint_move_duration(model, fast, from, to), 1e-9);
   to(6) = from(6) + 0.1;  // short: the minimum duration
   EXPECT_EQ(joint_move_duration(model, fast, from, to), fast.min_move_duration_s);
+}
+
+// The checks name the struct, the field, the value and the range (model/require.hpp), the ranges those of the
+// scenario's calibration.* keys.
+TEST(CalibrationTaskConfig, RefusesAValueOutsideItsRangeNamingFieldValueAndRange) {
+  const model::RobotModel& model = lwr_model();
+  const auto error = [&](const CalibrationTaskConfig& config) -> std::string {
+    try {
+      config.validate(model);
+    } catch (const std::invalid_argument& e) {
+      return e.what();
+    }
+    return "no error";
+  };
+  EXPECT_EQ(error(CalibrationTaskConfig{}), "no error");
+  CalibrationTaskConfig fast;
+  fast.joint_speed_fraction = 0.9;
+  EXPECT_EQ(error(fast), "task::CalibrationTaskConfig: joint_speed_fraction = 0.9 is invalid; allowed: [0.05, 0.8]");
+  CalibrationTaskConfig early;
+  early.settle_max_s = 0.1;  // below settle_hold_s = 0.15
+  EXPECT_EQ(error(early), "task::CalibrationTaskConfig: settle_max_s = 0.1 is invalid; allowed: >= settle_hold_s");
+  CalibrationTaskConfig few;
+  few.poses_rad.resize(2);
+  EXPECT_NE(error(few).find("poses_rad.size() = 2 is invalid"), std::string::npos) << error(few);
+  CalibrationTaskConfig outside;
+  outside.poses_rad[1][0] = model.limits().position_max_rad[0];
+  EXPECT_EQ(error(outside),
+            "task::CalibrationTaskConfig: poses_rad[1] is invalid; allowed: within the joint limits (with the approach "
+            "margin)");
+  CalibrationTaskConfig many;
+  many.samples_per_pose = 100001;
+  EXPECT_NE(error(many).find("samples_per_pose = 100001 is invalid; allowed: [1, 100000]"), std::string::npos)
+      << error(many);
 }
 
 /// Runs the task on the simulated robot from the home configuration; checks each pose where sampling starts.
