@@ -4,6 +4,9 @@
 #include <algorithm>
 #include <stdexcept>
 
+#include "model/bound.hpp"
+#include "model/require.hpp"
+
 namespace hfpc::io {
 
 namespace {
@@ -15,9 +18,8 @@ JointVector to_joints(const fri::JointFloats& v) noexcept {
 }
 
 const FriRemoteConfig& validated(const FriRemoteConfig& c) {
-  if (c.resync_window < 1 || c.resync_window > 30000)
-    throw std::invalid_argument("FriRemoteConfig.resync_window: " + std::to_string(c.resync_window) +
-                                " is out of range: allowed [1, 30000] datagrams");
+  constexpr Require require{"io::FriRemoteConfig"};
+  require(Bound{.lo = 1.0, .hi = 30000.0, .unit = "datagrams"}, "resync_window", c.resync_window);
   return c;
 }
 

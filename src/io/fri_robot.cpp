@@ -5,17 +5,20 @@
 #include <stdexcept>
 #include <string>
 
+#include "model/bound.hpp"
+#include "model/require.hpp"
+
 namespace hfpc::io {
 
 namespace {
 
+constexpr Require require{"io::FriRobotConfig"};
+
 const FriRobotConfig& validated(const FriRobotConfig& c) {
-  if (!(c.control_period_s >= 1e-3 && c.control_period_s <= 0.1))
-    throw std::invalid_argument("FriRobotConfig.control_period_s: " + std::to_string(c.control_period_s) +
-                                " is out of range: allowed [0.001, 0.1] s (FRI's 1..100 ms)");
-  if (c.measurement_timeout.count() <= 0 || c.link_timeout < c.measurement_timeout)
-    throw std::invalid_argument("FriRobotConfig: measurement_timeout must be > 0 and <= link_timeout");
-  if (c.ft_wait.count() < 0) throw std::invalid_argument("FriRobotConfig.ft_wait must be >= 0");
+  require(Bound{.lo = 1e-3, .hi = 0.1, .unit = "s (FRI's 1..100 ms)"}, "control_period_s", c.control_period_s);
+  require(c.measurement_timeout.count() > 0 && c.link_timeout >= c.measurement_timeout, "measurement_timeout",
+          "> 0 and <= link_timeout");
+  require(c.ft_wait.count() >= 0, "ft_wait", ">= 0");
   return c;
 }
 

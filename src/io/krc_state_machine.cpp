@@ -8,16 +8,18 @@
 #include <stdexcept>
 #include <string>
 
+#include "model/bound.hpp"
 #include "model/enum_names.hpp"
+#include "model/require.hpp"
 
 namespace hfpc::io {
 
 namespace {
 
+constexpr Require require{"io::KrcConfig"};
+
 void check_range(double v, double lo, double hi, const char* name, const char* unit) {
-  if (!(v >= lo && v <= hi))
-    throw std::invalid_argument(std::string("krc.") + name + ": " + std::to_string(v) + " is out of range: allowed [" +
-                                std::to_string(lo) + ", " + std::to_string(hi) + "] " + unit);
+  require(Bound{.lo = lo, .hi = hi, .unit = unit}, name, v);
 }
 
 bool at_least(fri::Quality q, fri::Quality level) noexcept {
@@ -37,8 +39,8 @@ void KrcConfig::validate() const {
   check_range(q.ok_max_latency_cycles, 0.0, q.bad_max_latency_cycles, "quality.ok_max_latency_cycles", "(<= BAD's)");
   check_range(q.perfect_max_latency_cycles, 0.0, q.ok_max_latency_cycles, "quality.perfect_max_latency_cycles",
               "(<= OK's)");
-  if (!at_least(min_quality_to_start, fri::Quality::bad) || !at_least(fri::Quality::perfect, min_quality_to_start))
-    throw std::invalid_argument("krc.min_quality_to_start: must be BAD, OK or PERFECT (commanding needs >= BAD)");
+  require(at_least(min_quality_to_start, fri::Quality::bad) && at_least(fri::Quality::perfect, min_quality_to_start),
+          "min_quality_to_start", "BAD, OK or PERFECT (commanding needs >= BAD)");
   check_range(max_consecutive_misses, 1, 1000, "max_consecutive_misses", "cycles");
   check_range(max_position_deviation_rad, 1e-4, 3.2, "max_position_deviation_rad", "rad");
 }

@@ -6,7 +6,9 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "model/bound.hpp"
 #include "model/enum_names.hpp"
+#include "model/require.hpp"
 
 namespace hfpc::io::netft {
 
@@ -95,13 +97,9 @@ RdtError parse(std::span<const std::uint8_t> datagram, Record& out) noexcept {
 }
 
 void CountsPerUnit::validate() const {
-  const auto check = [](double v, const char* name, const char* unit) {
-    if (!(v >= 1.0 && v <= 1e10))
-      throw std::invalid_argument(std::string("netft.") + name + ": " + std::to_string(v) +
-                                  " is out of range: allowed [1, 1e10] " + unit);
-  };
-  check(force_counts_per_N, "force_counts_per_N", "counts/N");
-  check(torque_counts_per_Nm, "torque_counts_per_Nm", "counts/Nm");
+  constexpr Require require{"io::netft::CountsPerUnit"};
+  require(Bound{.lo = 1.0, .hi = 1e10, .unit = "counts/N"}, "force_counts_per_N", force_counts_per_N);
+  require(Bound{.lo = 1.0, .hi = 1e10, .unit = "counts/Nm"}, "torque_counts_per_Nm", torque_counts_per_Nm);
 }
 
 Wrench to_wrench(const std::array<std::int32_t, 6>& counts, const CountsPerUnit& scale) noexcept {

@@ -6,11 +6,13 @@
 
 #include <random>
 #include <set>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
 #include "io/fri_protocol.hpp"
 #include "io/krc_state_machine.hpp"
+#include "io/netft_rdt.hpp"
 #include "support/alloc_counter.hpp"
 
 namespace {
@@ -349,6 +351,31 @@ TEST(KrcStateMachine, EveryEventAndStopReasonHasItsName) {
   EXPECT_EQ(reasons.size(), 6u);
   EXPECT_EQ(reasons.count("unknown"), 0u);
   EXPECT_STREQ(to_string(static_cast<KrcStopReason>(99)), "unknown");
+}
+
+// The KRC's and the Net F/T's configuration checks in the one format of model/require.hpp.
+TEST(KrcStateMachine, ABadConfigurationNamesTheFieldValueAndRange) {
+  const auto error = [](const auto& validate) -> std::string {
+    try {
+      validate();
+    } catch (const std::invalid_argument& e) {
+      return e.what();
+    }
+    return "no error";
+  };
+  KrcConfig config;
+  EXPECT_EQ(error([&] { config.validate(); }), "no error");
+  config.cycle_s = 0.5;
+  EXPECT_EQ(error([&] { config.validate(); }),
+            "io::KrcConfig: cycle_s = 0.5 is invalid; allowed: [0.001, 0.1] s (FRI: 1-100 ms)");
+  config = KrcConfig{};
+  config.min_quality_to_start = fri::Quality::unacceptable;
+  EXPECT_EQ(error([&] { config.validate(); }),
+            "io::KrcConfig: min_quality_to_start is invalid; allowed: BAD, OK or PERFECT (commanding needs >= BAD)");
+  netft::CountsPerUnit scale;
+  scale.torque_counts_per_Nm = 0.5;
+  EXPECT_EQ(error([&] { scale.validate(); }),
+            "io::netft::CountsPerUnit: torque_counts_per_Nm = 0.5 is invalid; allowed: [1, 1e+10] counts/Nm");
 }
 
 }  // namespace
