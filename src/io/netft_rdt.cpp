@@ -2,8 +2,13 @@
 #include "io/netft_rdt.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <stdexcept>
+
+#include "model/bound.hpp"
+#include "model/enum_names.hpp"
+#include "model/require.hpp"
 
 namespace hfpc::io::netft {
 
@@ -38,31 +43,22 @@ std::int32_t saturated_count(double value) noexcept {
 
 }  // namespace
 
-const char* to_string(Command command) noexcept {
-  switch (command) {
-    case Command::stop:
-      return "stop";
-    case Command::start_realtime:
-      return "start real-time streaming";
-    case Command::set_bias:
-      return "set software bias";
-  }
-  return "unknown";
-}
+constexpr std::array<EnumName<Command>, 3> kCommandNames{{
+    {Command::stop, "stop"},
+    {Command::start_realtime, "start real-time streaming"},
+    {Command::set_bias, "set software bias"},
+}};
 
-const char* to_string(RdtError error) noexcept {
-  switch (error) {
-    case RdtError::ok:
-      return "ok";
-    case RdtError::wrong_size:
-      return "wrong size";
-    case RdtError::wrong_header:
-      return "wrong header (expected 0x1234)";
-    case RdtError::unknown_command:
-      return "unknown command";
-  }
-  return "unknown error";
-}
+const char* to_string(Command command) noexcept { return enum_name(kCommandNames, command, "unknown"); }
+
+constexpr std::array<EnumName<RdtError>, 4> kRdtErrorNames{{
+    {RdtError::ok, "ok"},
+    {RdtError::wrong_size, "wrong size"},
+    {RdtError::wrong_header, "wrong header (expected 0x1234)"},
+    {RdtError::unknown_command, "unknown command"},
+}};
+
+const char* to_string(RdtError error) noexcept { return enum_name(kRdtErrorNames, error, "unknown error"); }
 
 RdtError encode(const Request& request, std::span<std::uint8_t> out) noexcept {
   if (out.size() < kRequestBytes) return RdtError::wrong_size;
@@ -101,13 +97,9 @@ RdtError parse(std::span<const std::uint8_t> datagram, Record& out) noexcept {
 }
 
 void CountsPerUnit::validate() const {
-  const auto check = [](double v, const char* name, const char* unit) {
-    if (!(v >= 1.0 && v <= 1e10))
-      throw std::invalid_argument(std::string("netft.") + name + ": " + std::to_string(v) +
-                                  " is out of range: allowed [1, 1e10] " + unit);
-  };
-  check(force_counts_per_N, "force_counts_per_N", "counts/N");
-  check(torque_counts_per_Nm, "torque_counts_per_Nm", "counts/Nm");
+  constexpr Require require{"io::netft::CountsPerUnit"};
+  require(Bound{.lo = 1.0, .hi = 1e10, .unit = "counts/N"}, "force_counts_per_N", force_counts_per_N);
+  require(Bound{.lo = 1.0, .hi = 1e10, .unit = "counts/Nm"}, "torque_counts_per_Nm", torque_counts_per_Nm);
 }
 
 Wrench to_wrench(const std::array<std::int32_t, 6>& counts, const CountsPerUnit& scale) noexcept {
