@@ -26,6 +26,9 @@ namespace {
 
 const model::AlignedBox kTable_b{Vector3(-0.95, -0.6, 0.035), Vector3(-0.2, 0.6, 0.075)};  // the default world
 
+/// These tests check the LWR4+'s capsules (tests/support/robot_files.hpp) and its wedge palm's closed form.
+const TestArm& lwr() { return test_arm(lwr_case()); }
+
 TEST(LinkClearance, SegmentBoxDistanceMatchesDenseSampling) {
   std::mt19937_64 rng(7);
   std::uniform_real_distribution<double> u(-0.6, 0.6);
@@ -61,7 +64,7 @@ double model_clearance_m(const model::RobotModel& model, model::RobotData& data,
 }
 
 TEST(LinkClearance, MujocoGroundTruthMatchesTheModelCapsules) {
-  sim::SimulatedRobot robot(world_config(false, true));
+  sim::SimulatedRobot robot(world_config(lwr(), false, true));
   const model::RobotModel& model = robot.believed_model();
   model::RobotData data(model);
   int compared = 0;
@@ -69,7 +72,7 @@ TEST(LinkClearance, MujocoGroundTruthMatchesTheModelCapsules) {
   // within MuJoCo's 4 cm range and, at the lowest, into the table.
   for (const double height_m : {-0.045, -0.025, 0.0}) {
     for (const double x_m : {-0.15, 0.0, 0.15}) {
-      const JointVector q = palm_down_q(robot, Vector3(x_m, 0.0, height_m));
+      const JointVector q = palm_down_q(lwr(), robot, Vector3(x_m, 0.0, height_m));
       robot.reset(q);
       const sim::GroundTruth truth = robot.ground_truth();
       for (int k = 0; k < model::kNumLinkCapsules; ++k) {
@@ -91,7 +94,7 @@ TEST(LinkClearance, MujocoGroundTruthMatchesTheModelCapsules) {
 }
 
 TEST(LinkClearance, ALinkInTheTableIsAContact) {
-  sim::SimulatedRobot robot(world_config(false, true));
+  sim::SimulatedRobot robot(world_config(lwr(), false, true));
   JointVector q = JointVector::Zero();
   q[1] = 2.0;  // the upright arm tipped over the table: link 4 ends 1.4 cm under the top
   robot.reset(q);
@@ -114,11 +117,11 @@ TEST(LinkClearance, WedgePalmLiftsTheWristSideAsTheClosedFormSays) {
   // 0.0475 cos(p) + d sin(p) above it: the closed form against the model's kinematics, and with the palm on the
   // believed table every checked part >= 3.3 cm clear (MuJoCo's distances agree).
   constexpr double kWedge_rad = 0.25;
-  sim::SimulatedRobot robot(world_config(false, true));
+  sim::SimulatedRobot robot(world_config(lwr(), false, true));
   const model::RobotModel& model = robot.believed_model();
   model::RobotData data(model);
-  const auto q =
-      sim::palm_down_configuration(model, robot.table_frame(), Vector3::Zero(), kWorkingYaw_rad, working_seed());
+  const auto q = sim::palm_down_configuration(model, robot.table_frame(), Vector3::Zero(), kWorkingYaw_rad,
+                                              lwr().working_seed_q_rad);
   ASSERT_TRUE(q.has_value());
   model::forward_kinematics(model, data, *q);
   const Pose T_b_s = model::frame_pose(model, data, model.frame_id("ft_sensor"));
@@ -161,12 +164,12 @@ struct ElbowPushRun {
 /// react: on the supervisor's first fault stop pushing and hold the measured q (what a safe stop does first);
 /// otherwise the push goes on.
 ElbowPushRun push_elbow_down(bool react) {
-  sim::SimulatedRobot robot(world_config(false, true));
+  sim::SimulatedRobot robot(world_config(lwr(), false, true));
   const model::RobotModel& model = robot.believed_model();
   model::RobotData data(model);
-  const JointVector q0 = palm_down_q(robot, Vector3(0.0, 0.0, 0.05));
+  const JointVector q0 = palm_down_q(lwr(), robot, Vector3(0.0, 0.0, 0.05));
   robot.reset(q0);
-  control::HybridControllerConfig config;
+  control::HybridControllerConfig config = hybrid_config(lwr());
   config.force_controlled = {false, false, false, false, false, false};
   config.gains.internal_motion.k_p_z = 0.0;    // the internal-motion stiffnesses off; its damping (the
   config.gains.internal_motion.k_p_att = 0.0;  // scenarios' k_d = 10) stays, so the elbow drifts, not falls
@@ -174,8 +177,8 @@ ElbowPushRun push_elbow_down(bool react) {
   control::HybridController controller;
   controller.configure(model, config);
   control::ApproachController hold;
-  hold.configure(model, control::ApproachControllerConfig{});
-  SensingChain sensing(model, config.velocity_smoothing_time_constant_s);
+  hold.configure(model, approach_config(lwr()));
+  SensingChain sensing(model, lwr().arm().frames, config.velocity_smoothing_time_constant_s);
   sensing.reset(q0);
   const double dt = robot.config().control_period_s;
   const RobotMeasurement m0 = robot.measure();
@@ -196,7 +199,7 @@ ElbowPushRun push_elbow_down(bool react) {
   // Each cycle through app::run_control_loop (ends at 6 s, or on the first link contact: no command then).
   auto cycle = [&](const RobotMeasurement& m) -> std::optional<RobotCommand> {
     if (r.t_contact >= 0.0) return std::nullopt;
-    Vector3 push_b = self_motion_push_direction_b(robot, data, link4_body);
+    Vector3 push_b = self_motion_push_direction_b(lwr(), robot, data, link4_body);
     if (push_b.z() > 0.0) push_b = -push_b;  // down
     for (int i = 0; i < 3; ++i) d->xfrc_applied[6 * link4_body + i] = holding ? 0.0 : 20.0 * push_b[i];
     const Wrench& w_s = sensing.update(m, dt);
