@@ -16,8 +16,8 @@ int run_model_check(const std::filesystem::path& urdf, std::ostream& out) {
   const std::filesystem::path urdf_path = urdf.empty() ? load_arm_file(default_arm_path()).arm.urdf_path : urdf;
   const model::RobotModel robot = model::RobotModel::from_urdf_file(urdf_path);
   model::RobotData data(robot);
-  JointVector q;
-  q << 0.0, 0.5, 0.0, -1.2, 0.0, 0.6, 0.0;
+  // Any URDF: the middle of every joint's range, a pose inside the limits of every arm.
+  const JointVector q = 0.5 * (robot.limits().position_min_rad + robot.limits().position_max_rad);
   model::forward_kinematics(robot, data, q);
   out << std::fixed << std::setprecision(4);
   out << "robot description: " << robot.source() << "\n\njoints (limits: position rad, velocity rad/s, torque Nm)\n";

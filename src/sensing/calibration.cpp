@@ -43,17 +43,6 @@ CalibrationPoseSet calibration_pose_set_from_string(const std::string& name) {
 
 const char* to_string(CalibrationPoseSet set) { return enum_name(kPoseSetNames, set, "report60"); }
 
-model::CalibrationPoseGrid default_calibration_pose_grid() {
-  model::CalibrationPoseGrid grid;
-  grid.home_q_rad << 0.0, 0.0, 0.0, 0.9, 0.0, -0.9, 0.0;
-  grid.centre_rad.setZero();
-  grid.step_rad << 0.0, 0.0, 0.0, 0.3, 0.6, 0.3, 0.6;
-  grid.steps = {0, 0, 0, 4, 4, 6, 4};
-  return grid;
-}
-
-JointVector calibration_home_configuration() { return default_calibration_pose_grid().home_q_rad; }
-
 std::vector<JointVector> calibration_pose_candidates(const model::RobotModel& model,
                                                      const model::CalibrationPoseGrid& grid,
                                                      const CalibrationCandidateFrames& frames) {
@@ -163,10 +152,10 @@ std::vector<JointVector> d_optimal_calibration_poses(const model::RobotModel& mo
   return chosen;
 }
 
-std::vector<JointVector> calibration_poses(const model::RobotModel& model, CalibrationPoseSet set, int count) {
+std::vector<JointVector> calibration_poses(const model::RobotModel& model, const model::CalibrationPoseGrid& grid,
+                                           CalibrationPoseSet set, int count) {
   if (set == CalibrationPoseSet::optimal)
-    return d_optimal_calibration_poses(model, calibration_home_configuration(), count,
-                                       calibration_pose_candidates(model));
+    return d_optimal_calibration_poses(model, grid.home_q_rad, count, calibration_pose_candidates(model, grid));
   std::vector<JointVector> poses = default_calibration_poses();
   if (count < 1 || count > static_cast<int>(poses.size()))
     throw std::invalid_argument("calibration_poses: report60 has 1..60 poses, " + std::to_string(count) + " requested");

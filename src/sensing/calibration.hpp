@@ -25,13 +25,6 @@ enum class CalibrationPoseSet {
 CalibrationPoseSet calibration_pose_set_from_string(const std::string& name);
 const char* to_string(CalibrationPoseSet set);
 
-/// The report's arm's (the LWR4+'s, arms/lwr4plus.yaml) calibration grid, the default of the library's
-/// configuration: home upper arm vertical, elbow and wrist bent, the hand hanging free well above the table
-/// (z_b > 0.6 m), next to the calibration poses; the grid below.
-model::CalibrationPoseGrid default_calibration_pose_grid();
-/// Where a calibration run starts and ends, the first of the optimal poses: default_calibration_pose_grid().home_q_rad.
-JointVector calibration_home_configuration();
-
 /// The frames calibration_pose_candidates() keeps clear; an empty elbow frame is the body of joint 4.
 struct CalibrationCandidateFrames {
   std::string sensor = model::kDefaultSensorFrame;
@@ -45,15 +38,14 @@ struct CalibrationCandidateFrames {
 /// z_b = 0.55 m away from the upper arm, and the sensor axis spans tilts up to 149 deg from vertical.
 std::vector<JointVector> default_calibration_poses();
 
-/// Candidates for the optimal choice: a grid over the elbow a3 (+-1.2 rad, step 0.3) and the wrist joints a4
-/// (+-2.4, step 0.6), a5 (+-1.8, step 0.3), a6 (+-2.4, step 0.6) with a1 = a2 = e1 = 0 (upper arm vertical), kept
-/// where every joint is >= 0.25 rad inside its limits, the hand (S, E and the point 0.31 m along z_s) is above
-/// z_b = 0.35 m (the table top is at 0.075 m) and 0.15 m clear of the upper arm. With the upper arm vertical, a1 and e1
-/// do not change gravity in {s}, so they stay 0.
-/// The grid is the arm file's (calibration.centre_rad, step_rad, steps); the default is the one above.
-std::vector<JointVector> calibration_pose_candidates(
-    const model::RobotModel& model, const model::CalibrationPoseGrid& grid = default_calibration_pose_grid(),
-    const CalibrationCandidateFrames& frames = {});
+/// Candidates for the optimal choice: the arm's grid (model::ArmDescription::calibration, an arm file's
+/// calibration.centre_rad, step_rad, steps; the LWR4+'s: a3 +-1.2 rad step 0.3, a4 +-2.4 step 0.6, a5 +-1.8 step
+/// 0.3, a6 +-2.4 step 0.6 with a1 = a2 = e1 = 0, the upper arm vertical), kept where every joint is >= 0.25 rad
+/// inside its limits, the hand (S, E and the point 0.31 m along z_s) is above z_b = 0.35 m and 0.15 m clear of the
+/// upper arm (the base to the elbow frame).
+std::vector<JointVector> calibration_pose_candidates(const model::RobotModel& model,
+                                                     const model::CalibrationPoseGrid& grid,
+                                                     const CalibrationCandidateFrames& frames = {});
 
 /// Information matrix H(g_s)^T H(g_s) of one still pose; H_n^T H_n is the sum over the poses (report 4.3).
 using PayloadInformation = Eigen::Matrix<double, kNumPayloadParameters, kNumPayloadParameters>;
@@ -75,9 +67,10 @@ std::vector<JointVector> d_optimal_calibration_poses(const model::RobotModel& mo
                                                      int count, const std::vector<JointVector>& candidates_rad,
                                                      const std::string& sensor_frame = model::kDefaultSensorFrame);
 
-/// The pose set of a calibration run: `count` optimal poses from the home configuration over
-/// calibration_pose_candidates(), or the first `count` of default_calibration_poses().
-std::vector<JointVector> calibration_poses(const model::RobotModel& model, CalibrationPoseSet set, int count);
+/// The pose set of a calibration run: `count` optimal poses from the grid's home pose over
+/// calibration_pose_candidates(model, grid), or the first `count` of default_calibration_poses().
+std::vector<JointVector> calibration_poses(const model::RobotModel& model, const model::CalibrationPoseGrid& grid,
+                                           CalibrationPoseSet set, int count);
 
 /// Joint configurations outside [min + margin, max - margin]: returns the index of the first one, or -1.
 int first_pose_outside_limits(const model::RobotModel& model, const std::vector<JointVector>& poses, double margin_rad);

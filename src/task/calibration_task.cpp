@@ -126,7 +126,12 @@ std::vector<JointVector> order_calibration_tour(const model::RobotModel& model, 
 
 std::vector<JointVector> plan_calibration_poses(const model::RobotModel& model, const CalibrationTaskConfig& config,
                                                 sensing::CalibrationPoseSet set, int count, double time_weight_per_s) {
-  if (set == sensing::CalibrationPoseSet::report60) return sensing::calibration_poses(model, set, count);
+  if (set == sensing::CalibrationPoseSet::report60)
+    return sensing::calibration_poses(model, config.pose_grid, set, count);
+  const auto& steps = config.pose_grid.steps;
+  if (std::all_of(steps.begin(), steps.end(), [](int n) { return n == 0; }))
+    throw std::invalid_argument(
+        "calibration.pose_grid: no grid (every step count 0): give the arm's (model::ArmDescription::calibration)");
   const JointVector home = config.pose_grid.home_q_rad;
   const std::vector<JointVector> candidates = sensing::calibration_pose_candidates(
       model, config.pose_grid, {config.sensor_frame, config.contact_frame, config.elbow_frame});

@@ -16,8 +16,9 @@ struct CalibrationTaskConfig {
   std::string sensor_frame = model::kDefaultSensorFrame;
   std::string contact_frame = model::kDefaultContactFrame;
   std::string elbow_frame;  ///< kept clear of the hand by the candidate poses; empty: the body of joint 4
-  /// The candidate grid of the D-optimal design and its home pose (an arm file's calibration.*).
-  model::CalibrationPoseGrid pose_grid = sensing::default_calibration_pose_grid();
+  /// The candidate grid of the D-optimal design and its home pose: the arm's (model::ArmDescription::calibration,
+  /// an arm file's calibration.*; app::apply_arm). No default: an empty grid (every step count 0) plans nothing.
+  model::CalibrationPoseGrid pose_grid;
   double min_move_duration_s = 1.0;
   double joint_speed_fraction = 0.6;  ///< quintic peak speed as a share of each joint's velocity limit
   /// Settling after each move: once the quintic has ended, sampling starts when every joint's estimated speed

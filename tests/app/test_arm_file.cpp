@@ -4,6 +4,8 @@
 #include <gtest/gtest.h>
 
 #include <unistd.h>
+#include <algorithm>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <regex>
@@ -57,6 +59,31 @@ TEST(ArmFile, TheLwrFileIsWhatTheTestsAssume) {
     EXPECT_EQ(a.role, b.role) << a.name;
   }
   EXPECT_EQ(lwr.arm.self_collision_exclude, hfpc::test::lwr_self_collision_exclude());
+  const model::CalibrationPoseGrid& grid = hfpc::test::lwr_calibration_pose_grid();
+  EXPECT_EQ(lwr.arm.calibration.home_q_rad, grid.home_q_rad);
+  EXPECT_EQ(lwr.arm.calibration.centre_rad, grid.centre_rad);
+  EXPECT_EQ(lwr.arm.calibration.step_rad, grid.step_rad);
+  EXPECT_EQ(lwr.arm.calibration.steps, grid.steps);
+}
+
+// The sensing layer holds no robot's calibration grid: the Panda's plan comes from its arm file's calibration.*, starts
+// at its home pose and stays inside its limits, where the LWR4+'s home (joint 4 at +0.9 rad) is outside them.
+TEST(ArmFile, ThePandasCalibrationIsPlannedFromItsOwnGrid) {
+  const LoadedArm panda = load_arm_file(std::string(HFPC_SOURCE_DIR) + "/arms/panda.yaml");
+  task::CalibrationTaskConfig config;
+  apply_arm(panda.arm, config);
+  const std::vector<JointVector> poses =
+      task::plan_calibration_poses(panda.model, config, sensing::CalibrationPoseSet::optimal, 8);
+  ASSERT_EQ(poses.size(), 8u);
+  EXPECT_EQ(std::count(poses.begin(), poses.end(), panda.arm.calibration.home_q_rad), 1);
+  EXPECT_EQ(sensing::first_pose_outside_limits(panda.model, poses, 0.25), -1);
+  const JointVector& lwr_home = hfpc::test::lwr_calibration_pose_grid().home_q_rad;
+  EXPECT_GE(sensing::first_pose_outside_limits(panda.model, {lwr_home}, 0.0), 0);
+  // Its 8 poses carry as much information as the LWR4+'s (37.80, docs/sensing.md), more than the report's first 8
+  // poses on the LWR4+ (36.20).
+  const double log_det = sensing::calibration_information_log_det(panda.model, poses, panda.arm.frames.sensor);
+  std::printf("the Panda's 8 calibration poses: log det(H'H) %.2f\n", log_det);
+  EXPECT_GT(log_det, 36.2);
 }
 
 TEST(ArmFile, ThePandaFileLoadsWithItsPosesInsideTheLimits) {

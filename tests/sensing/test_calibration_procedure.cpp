@@ -13,6 +13,10 @@
 namespace hfpc::sensing {
 namespace {
 
+/// The LWR4+'s calibration grid (arms/lwr4plus.yaml) and its home pose.
+const model::CalibrationPoseGrid& lwr_grid() { return test::lwr_calibration_pose_grid(); }
+const JointVector& lwr_home() { return lwr_grid().home_q_rad; }
+
 /// Distance from point p to the segment a-b.
 double distance_to_segment(const Vector3& p, const Vector3& a, const Vector3& b) {
   const Vector3 ab = b - a;
@@ -89,7 +93,7 @@ double stacked_log_det(const std::vector<JointVector>& poses, double ridge = 1e-
 
 TEST(OptimalCalibrationPoses, CandidatesAreSafe) {
   const model::RobotModel& model = test::lwr_model();
-  const std::vector<JointVector> candidates = calibration_pose_candidates(model);
+  const std::vector<JointVector> candidates = calibration_pose_candidates(model, lwr_grid());
   ASSERT_GT(candidates.size(), 1000u);
   EXPECT_EQ(first_pose_outside_limits(model, candidates, 0.25), -1);
   model::RobotData data(model);
@@ -115,8 +119,8 @@ TEST(OptimalCalibrationPoses, InformationLogDetMatchesTheStackedRegressor) {
 
 TEST(OptimalCalibrationPoses, GreedyChoiceBeatsRandomSetsAndTheReportsFirstPoses) {
   const model::RobotModel& model = test::lwr_model();
-  const std::vector<JointVector> candidates = calibration_pose_candidates(model);
-  const JointVector home = calibration_home_configuration();
+  const std::vector<JointVector> candidates = calibration_pose_candidates(model, lwr_grid());
+  const JointVector home = lwr_home();
   const std::vector<JointVector> chosen =
       d_optimal_calibration_poses(model, home, kDefaultOptimalPoseCount, candidates);
   ASSERT_EQ(chosen.size(), static_cast<std::size_t>(kDefaultOptimalPoseCount));
@@ -156,14 +160,13 @@ TEST(OptimalCalibrationPoses, PoseSetsAndMisuse) {
   EXPECT_EQ(calibration_pose_set_from_string("report60"), CalibrationPoseSet::report60);
   EXPECT_STREQ(to_string(CalibrationPoseSet::report60), "report60");
   EXPECT_THROW(calibration_pose_set_from_string("grid"), std::invalid_argument);
-  const std::vector<JointVector> report12 = calibration_poses(model, CalibrationPoseSet::report60, 12);
+  const std::vector<JointVector> report12 = calibration_poses(model, lwr_grid(), CalibrationPoseSet::report60, 12);
   ASSERT_EQ(report12.size(), 12u);
   EXPECT_EQ(report12[11], default_calibration_poses()[11]);
-  EXPECT_EQ(calibration_poses(model, CalibrationPoseSet::optimal, 5).size(), 5u);
-  EXPECT_THROW(calibration_poses(model, CalibrationPoseSet::report60, 61), std::invalid_argument);
-  EXPECT_THROW(d_optimal_calibration_poses(model, calibration_home_configuration(), 0, {}), std::invalid_argument);
-  EXPECT_THROW(d_optimal_calibration_poses(model, calibration_home_configuration(), 3, {JointVector::Zero()}),
-               std::invalid_argument);
+  EXPECT_EQ(calibration_poses(model, lwr_grid(), CalibrationPoseSet::optimal, 5).size(), 5u);
+  EXPECT_THROW(calibration_poses(model, lwr_grid(), CalibrationPoseSet::report60, 61), std::invalid_argument);
+  EXPECT_THROW(d_optimal_calibration_poses(model, lwr_home(), 0, {}), std::invalid_argument);
+  EXPECT_THROW(d_optimal_calibration_poses(model, lwr_home(), 3, {JointVector::Zero()}), std::invalid_argument);
 }
 
 TEST(CalibrationAccumulator, AveragesSamplesPerPose) {
@@ -190,7 +193,7 @@ TEST(CalibrationAccumulator, GravityIsAveragedOverTheSamplesTakenWithQ) {
   const model::RobotModel& model = test::lwr_model();
   model::RobotData data(model);
   const model::FrameId sensor = model.frame_id("ft_sensor");
-  JointVector q_a = calibration_home_configuration(), q_b = q_a;
+  JointVector q_a = lwr_home(), q_b = q_a;
   q_b(6) += 0.2;  // the flange turned: gravity in {s} turns about z_s
   CalibrationAccumulator accumulator(model);
   accumulator.begin_pose(q_a);

@@ -5,6 +5,7 @@
 #include <utility>
 #include <vector>
 
+#include "model/arm_description.hpp"
 #include "model/collision_geometry.hpp"
 #include "model/robot_model.hpp"
 
@@ -53,6 +54,20 @@ inline const model::LinkCapsules& lwr_link_capsules() {
 }
 inline std::vector<std::pair<std::string, std::string>> lwr_self_collision_exclude() {
   return {{"link_5", "link_7"}, {"link_6", "ft_sensor"}};
+}
+
+/// The LWR4+'s calibration grid and its home as arms/lwr4plus.yaml gives them (calibration.*), for the tests that
+/// plan a calibration without the arm file (tests/app/test_arm_file.cpp checks they agree).
+inline const model::CalibrationPoseGrid& lwr_calibration_pose_grid() {
+  static const model::CalibrationPoseGrid grid = [] {
+    model::CalibrationPoseGrid g;
+    g.home_q_rad << 0.0, 0.0, 0.0, 0.9, 0.0, -0.9, 0.0;  // upper arm vertical, the hand hanging free
+    g.centre_rad.setZero();
+    g.step_rad << 0.0, 0.0, 0.0, 0.3, 0.6, 0.3, 0.6;
+    g.steps = {0, 0, 0, 4, 4, 6, 4};
+    return g;
+  }();
+  return grid;
 }
 
 /// The Pisa/IIT SoftHand description of the source tree.

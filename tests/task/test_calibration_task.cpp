@@ -18,12 +18,20 @@ namespace hfpc::task {
 namespace {
 
 const model::RobotModel& lwr_model() { return hfpc::test::lwr_model(); }
+/// The task's defaults with the LWR4+'s calibration grid (an arm file's calibration.*, app::apply_arm).
+CalibrationTaskConfig lwr_config() {
+  CalibrationTaskConfig config;
+  config.pose_grid = hfpc::test::lwr_calibration_pose_grid();
+  return config;
+}
+const JointVector& lwr_home() { return hfpc::test::lwr_calibration_pose_grid().home_q_rad; }
 
 TEST(CalibrationTour, ClosedTourIsAPermutationCloseToTheShortest) {
   const model::RobotModel& model = lwr_model();
-  const CalibrationTaskConfig config;
-  const JointVector home = sensing::calibration_home_configuration();
-  const std::vector<JointVector> poses = sensing::calibration_poses(model, sensing::CalibrationPoseSet::optimal, 7);
+  const CalibrationTaskConfig config = lwr_config();
+  const JointVector home = lwr_home();
+  const std::vector<JointVector> poses =
+      sensing::calibration_poses(model, config.pose_grid, sensing::CalibrationPoseSet::optimal, 7);
   const std::vector<JointVector> tour = order_calibration_tour(model, config, home, poses);
   ASSERT_EQ(tour.size(), poses.size());
   for (const JointVector& q : poses) EXPECT_EQ(std::count(tour.begin(), tour.end(), q), 1);
@@ -52,11 +60,12 @@ TEST(CalibrationTour, ClosedTourIsAPermutationCloseToTheShortest) {
 
 TEST(CalibrationPoses, TimeAwareExchangeShortensTheTourAtAlmostTheSameInformation) {
   const model::RobotModel& model = lwr_model();
-  const CalibrationTaskConfig config;
-  const JointVector home = sensing::calibration_home_configuration();
-  const std::vector<JointVector> d_optimal = order_calibration_tour(
-      model, config, home,
-      sensing::d_optimal_calibration_poses(model, home, 8, sensing::calibration_pose_candidates(model)));
+  const CalibrationTaskConfig config = lwr_config();
+  const JointVector home = lwr_home();
+  const std::vector<JointVector> d_optimal =
+      order_calibration_tour(model, config, home,
+                             sensing::d_optimal_calibration_poses(
+                                 model, home, 8, sensing::calibration_pose_candidates(model, config.pose_grid)));
   const std::vector<JointVector> planned =
       plan_calibration_poses(model, config, sensing::CalibrationPoseSet::optimal, 8);
   ASSERT_EQ(planned.size(), 8u);
@@ -77,12 +86,25 @@ TEST(CalibrationPoses, TimeAwareExchangeShortensTheTourAtAlmostTheSameInformatio
             sensing::default_calibration_poses());
 }
 
+TEST(CalibrationPoses, AnOptimalPlanNeedsTheArmsGrid) {
+  // The task's defaults hold no robot's grid: the optimal set is refused, naming the field; the report's set needs
+  // none.
+  const CalibrationTaskConfig config;
+  try {
+    plan_calibration_poses(lwr_model(), config, sensing::CalibrationPoseSet::optimal, 8);
+    ADD_FAILURE() << "an optimal plan without a grid was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("calibration.pose_grid"), std::string::npos) << e.what();
+  }
+  EXPECT_EQ(plan_calibration_poses(lwr_model(), config, sensing::CalibrationPoseSet::report60, 8).size(), 8u);
+}
+
 TEST(CalibrationTour, SlowerMovesTakeLonger) {
   const model::RobotModel& model = lwr_model();
   CalibrationTaskConfig fast, slow;
   fast.joint_speed_fraction = 0.6;
   slow.joint_speed_fraction = 0.3;
-  JointVector from = sensing::calibration_home_configuration(), to = from;
+  JointVector from = lwr_home(), to = from;
   to(6) += 2.0;  // a6: 2 rad at 0.6 x 3.21 rad/s peak -> 1.875 x 2 / 1.93 = 1.95 s
   EXPECT_NEAR(joint_move_duration(model, fast, from, to), 1.875 * 2.0 / (0.6 * 3.2114058237), 1e-9);
   EXPECT_NEAR(joint_move_duration(model, slow, from, to), 2.0 * joint_move_duration(model, fast, from, to), 1e-9);
@@ -98,8 +120,8 @@ void expect_sampling_only_when_settled(sim::PlantProfile profile, int max_late_p
   world.plant.profile = profile;
   sim::SimulatedRobot robot(world);
   const model::RobotModel& model = robot.believed_model();
-  robot.reset(sensing::calibration_home_configuration());
-  CalibrationTaskConfig config;
+  robot.reset(lwr_home());
+  CalibrationTaskConfig config = lwr_config();
   config.poses_rad = plan_calibration_poses(model, config, sensing::CalibrationPoseSet::optimal, 8);
   CalibrationTask task;
   task.configure(model, config);
@@ -129,7 +151,7 @@ void expect_sampling_only_when_settled(sim::PlantProfile profile, int max_late_p
   std::printf("%d of 8 poses sampled after settle_max_s\n", task.late_poses());
   // The home pose comes first without a move: hold time and samples only.
   EXPECT_LT(first_pose_done_s, config.settle_hold_s + config.samples_per_pose * dt + 0.1);
-  EXPECT_EQ(task.ordered_poses().front(), sensing::calibration_home_configuration());
+  EXPECT_EQ(task.ordered_poses().front(), lwr_home());
   const sensing::IdentificationResult result = task.identify();
   EXPECT_EQ(result.rank, 10);
 }
