@@ -36,6 +36,8 @@ struct ForceLoopParams {
   double raw_rate_Hz = 1000.0;
   double sensor_rate_Hz = 500.0;  ///< F/T delivery (sample and hold)
   double sensor_latency_s = 0.001;
+  /// eq. 18's contact term on z: 1 the measured force (the report's, u = Lambda a + F_meas), 0 the reference force
+  double measured_force_feedthrough = 1.0;
   double actuator_gain = 1.0;  ///< g: applied force = g * commanded (the margin's scale factor)
 };
 
@@ -59,9 +61,10 @@ inline Complex loop_gain(const ForceLoopParams& p, double w_rad_s) {
   // v_est / z: smoothed backward difference.
   const Complex velocity = p.velocity_alpha / (1.0 - (1.0 - p.velocity_alpha) / z) * (1.0 - 1.0 / z) / Ts;
   const Complex integral = p.K_i * Ts / (1.0 - 1.0 / z);
-  // u = -(m (K_f + I) - 1) F_meas - m B_f v_est (+ reference terms).
+  // u = -(m (K_f + I) - feedthrough) F_meas - m B_f v_est (+ reference terms).
   const Complex controller =
-      (p.mass_kg * (p.K_f + integral) - 1.0) * sensor * (p.k_e_N_m + p.c_e_Ns_m * s) + p.mass_kg * p.B_f * velocity;
+      (p.mass_kg * (p.K_f + integral) - p.measured_force_feedthrough) * sensor * (p.k_e_N_m + p.c_e_Ns_m * s) +
+      p.mass_kg * p.B_f * velocity;
   const Complex actuator = p.actuator_gain * std::exp(-s * (p.command_delay_cycles * Ts)) * zero_order_hold(s, Ts) /
                            (1.0 + s * p.torque_time_constant_s);
   return actuator * plant * controller;

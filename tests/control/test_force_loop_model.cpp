@@ -136,5 +136,27 @@ TEST(ForceLoopModel, IntegralRemovesTheSteadyBiasOfAConstantForce) {
   EXPECT_NEAR(loop_gain(without, 1e-6).real(), with.mass_kg * with.K_f - 1.0, 1e-3);
 }
 
+// docs/control.md ("The hand's inertia in the compensation, and the ruler's tail"): with eq. 18's measured force the
+// proportional force gain is Lambda_z K_f - 1, so lowering K_f (the stiffness scheduling) leaves a positive feedback
+// of the lagged force and the gain margin tends to 1; with the reference force in its place the margins hardly
+// depend on K_f. At the sweep's worst timing on the stiff pads of the ruler's tail.
+TEST(ForceLoopModel, ScheduledForceGainLosesItsMarginOnlyWithTheMeasuredForceFedThrough) {
+  for (double k_e : {2300.0, 2900.0}) {
+    ForceLoopParams measured = params(k_e, 0.1, 30.0, 0.3, kWorst);
+    const LoopMargins m_measured = print_margins("measured F, K_f 0.1", measured, kWorst.name);
+    ForceLoopParams reference = measured;
+    reference.measured_force_feedthrough = 0.0;
+    const LoopMargins m_reference = print_margins("reference F, K_f 0.1", reference, kWorst.name);
+    EXPECT_LT(m_measured.gain_margin, 1.2) << k_e;
+    EXPECT_GT(m_reference.gain_margin, 2.5) << k_e;
+    ForceLoopParams reference_03 = params(k_e, 0.3, 30.0, 3.0, kWorst);
+    reference_03.measured_force_feedthrough = 0.0;
+    const LoopMargins m_03 = print_margins("reference F, K_f 0.3", reference_03, kWorst.name);
+    EXPECT_EQ(m_03.unstable_poles, 0) << k_e;
+    EXPECT_GT(m_03.gain_margin, 3.0) << k_e;
+    EXPECT_GT(m_03.phase_margin_deg, 30.0) << k_e;
+  }
+}
+
 }  // namespace
 }  // namespace hfpc::test
