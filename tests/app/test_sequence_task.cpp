@@ -24,6 +24,7 @@
 #include "sensing/payload.hpp"
 #include "sim/simulated_robot.hpp"
 #include "support/robot_files.hpp"
+#include "support/sim_loop.hpp"
 #include "support/text_file.hpp"
 #include "task/contact_task.hpp"
 
@@ -89,31 +90,16 @@ void expect_same_steps(const task::ContactTaskConfig& a, const task::ContactTask
 /// cycles or until the task finishes: after_command(command, robot) sees each cycle once its command is sent.
 template <class AfterCommand>
 void run_task(sim::SimulatedRobot& robot, task::ContactTask& task, int max_cycles, AfterCommand after_command) {
-  class Handler final : public CycleHandler {
-   public:
-    Handler(task::ContactTask& task, const SimRobotAdapter& robot, int max_cycles, AfterCommand& after_command)
-        : task_(task), robot_(robot), max_cycles_(max_cycles), after_command_(after_command) {}
-    bool finished() const override {
-      return task_.finished() || cycles_ >= max_cycles_ || ::testing::Test::HasFatalFailure();
-    }
-    std::optional<RobotCommand> update(const CycleContext& cycle) override {
-      return task_.update(cycle.measurement.time_s, cycle.dt_s, cycle.measurement);
-    }
-    void record(const CycleContext&, const RobotCommand& sent, double) override {
-      after_command_(sent, robot_);
-      ++cycles_;
-    }
-
-   private:
-    task::ContactTask& task_;
-    const SimRobotAdapter& robot_;
-    int max_cycles_;
-    AfterCommand& after_command_;
-    int cycles_ = 0;
+  int cycles = 0;
+  auto finished = [&] { return task.finished() || cycles >= max_cycles; };
+  auto command = [&](const CycleContext& cycle) -> std::optional<RobotCommand> {
+    return task.update(cycle.measurement.time_s, cycle.dt_s, cycle.measurement);
   };
-  SimRobotAdapter adapter(robot);
-  Handler handler(task, adapter, max_cycles, after_command);
-  run_control_loop(adapter, handler);
+  auto record = [&](const CycleContext&, const RobotCommand& sent) {
+    after_command(sent, robot);
+    ++cycles;
+  };
+  test::run_sim_loop(robot, finished, command, record);
 }
 
 /// The torques one scenario's task commands (as the robot applies them) for `cycles` cycles on its own simulator,
@@ -134,8 +120,9 @@ TorqueTrace run_scenario_task(const model::RobotModel& model, const Scenario& s,
   EXPECT_TRUE(task.start(m.time_s, m, robot.applied_command_Nm()).ok);
   TorqueTrace trace;
   trace.applied_Nm.reserve(static_cast<std::size_t>(cycles));
-  run_task(robot, task, cycles,
-           [&](const RobotCommand&, const SimRobotAdapter& r) { trace.applied_Nm.push_back(r.applied_command_Nm()); });
+  run_task(robot, task, cycles, [&](const RobotCommand&, const sim::SimulatedRobot& r) {
+    trace.applied_Nm.push_back(r.applied_command_Nm());
+  });
   trace.reached_task = task.phase() == task::Phase::task;
   return trace;
 }
@@ -300,7 +287,7 @@ TEST(SequenceSteps, HandStepsAndASecondContactAfterCartesianMoves) {
   double closure_at_end = -1.0;
   // The palm where each later move ended (at the start of the step after it).
   std::array<double, 2> move_error_m = {-1.0, -1.0};
-  run_task(robot, task, 12000, [&](const RobotCommand& command, const SimRobotAdapter&) {
+  run_task(robot, task, 12000, [&](const RobotCommand& command, const sim::SimulatedRobot&) {
     if (task.phase() == task::Phase::hand) closure_max = std::max(closure_max, command.hand_closure);
     for (const std::size_t after : {4u, 7u}) {
       double& error = move_error_m[after == 4u ? 0 : 1];

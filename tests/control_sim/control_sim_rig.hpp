@@ -19,7 +19,6 @@
 
 #include "app/arm_file.hpp"
 #include "app/control_loop.hpp"
-#include "app/sim_robot_adapter.hpp"
 #include "control/approach_controller.hpp"
 #include "control/filters.hpp"
 #include "control/hybrid_controller.hpp"
@@ -29,6 +28,7 @@
 #include "sim/palm_down_ik.hpp"
 #include "sim/simulated_robot.hpp"
 #include "support/robot_files.hpp"
+#include "support/sim_loop.hpp"
 
 namespace hfpc::control_sim {
 
@@ -38,25 +38,12 @@ inline constexpr double kDeg = std::numbers::pi / 180.0;
 /// command is sent, before the robot steps (a push applied there acts on this cycle's physics).
 template <class CommandFor, class After>
 app::LoopResult run_until(sim::SimulatedRobot& robot, double t_end_s, CommandFor& command_for, After& after) {
-  class Handler final : public app::CycleHandler {
-   public:
-    Handler(const sim::SimulatedRobot& robot, double t_end_s, CommandFor& command_for, After& after)
-        : robot_(robot), t_end_s_(t_end_s), command_for_(command_for), after_(after) {}
-    bool finished() const override { return robot_.measure().time_s >= t_end_s_ || ::testing::Test::HasFatalFailure(); }
-    std::optional<RobotCommand> update(const app::CycleContext& cycle) override {
-      return command_for_(cycle.measurement);
-    }
-    void record(const app::CycleContext& cycle, const RobotCommand&, double) override { after_(cycle.measurement); }
-
-   private:
-    const sim::SimulatedRobot& robot_;
-    double t_end_s_;
-    CommandFor& command_for_;
-    After& after_;
+  auto reached_end = [&] { return robot.measure().time_s >= t_end_s; };
+  auto command = [&](const app::CycleContext& cycle) -> std::optional<RobotCommand> {
+    return command_for(cycle.measurement);
   };
-  app::SimRobotAdapter adapter(robot);
-  Handler handler(robot, t_end_s, command_for, after);
-  return app::run_control_loop(adapter, handler);
+  auto record = [&](const app::CycleContext& cycle, const RobotCommand&) { after(cycle.measurement); };
+  return test::run_sim_loop(robot, reached_end, command, record);
 }
 
 /// Palm-down yaw of the working pose in sim::palm_down_rotation_ws (z_ee = -(cos yaw, sin yaw, 0), so ZYZ

@@ -10,13 +10,11 @@
 #include <limits>
 #include <optional>
 #include <string>
-#include <utility>
 #include <vector>
 
-#include "app/control_loop.hpp"
-#include "app/sim_robot_adapter.hpp"
 #include "sim/simulated_robot.hpp"
 #include "support/robot_files.hpp"
+#include "support/sim_loop.hpp"
 #include "task/supervisor.hpp"
 
 namespace hfpc::task {
@@ -33,42 +31,33 @@ sim::WorldConfig world() {
 using OnCycle = std::function<bool(int k, const SupervisorVerdict& verdict, const Wrench& filtered)>;
 
 /// The robot at rest with the supervisor judging every measurement; the command stays the zero one.
-class Loop final : public app::CycleHandler {
- public:
+struct Loop {
   explicit Loop(const sim::WorldConfig& config, const SupervisorConfig& supervisor_config = {}) : robot(config) {
     supervisor.configure(robot.believed_model(), supervisor_config);
-    status_.phase = Phase::approach;
-    status_.pressing_force_ref_N = std::numeric_limits<double>::quiet_NaN();
+    status.phase = Phase::approach;
+    status.pressing_force_ref_N = std::numeric_limits<double>::quiet_NaN();
   }
   /// At most `cycles` cycles under app::run_control_loop, each seen by on_cycle.
-  void run(int cycles, OnCycle on_cycle) {
-    cycles_ = cycles;
-    on_cycle_ = std::move(on_cycle);
-    done_ = 0;
-    keep_going_ = true;
-    app::SimRobotAdapter adapter(robot);
-    app::run_control_loop(adapter, *this);
-  }
-  bool finished() const override { return !keep_going_ || done_ >= cycles_ || ::testing::Test::HasFatalFailure(); }
-  std::optional<RobotCommand> update(const app::CycleContext& cycle) override {
-    const RobotMeasurement& raw = cycle.measurement;
-    const Wrench filtered = supervisor.filter_ft(raw.ft_raw_s);
-    const SupervisorVerdict verdict =
-        supervisor.check(static_cast<double>(raw.cycle) * cycle.dt_s, cycle.dt_s, raw, status_, command_);
-    keep_going_ = on_cycle_(done_++, verdict, filtered);
-    return command_;
+  void run(int cycles, const OnCycle& on_cycle) {
+    int done = 0;
+    bool keep_going = true;
+    auto finished = [&] { return !keep_going || done >= cycles; };
+    auto judge = [&](const app::CycleContext& cycle) -> std::optional<RobotCommand> {
+      const RobotMeasurement& raw = cycle.measurement;
+      const Wrench filtered = supervisor.filter_ft(raw.ft_raw_s);
+      const SupervisorVerdict verdict =
+          supervisor.check(static_cast<double>(raw.cycle) * cycle.dt_s, cycle.dt_s, raw, status, command);
+      keep_going = on_cycle(done++, verdict, filtered);
+      return command;
+    };
+    auto no_record = [](const app::CycleContext&, const RobotCommand&) {};
+    test::run_sim_loop(robot, finished, judge, no_record);
   }
 
   sim::SimulatedRobot robot;
   Supervisor supervisor;
-
- private:
-  TaskStatus status_;
-  RobotCommand command_;
-  OnCycle on_cycle_;
-  int cycles_ = 0;
-  int done_ = 0;
-  bool keep_going_ = true;
+  TaskStatus status;
+  RobotCommand command;
 };
 
 TEST(SupervisorOnSim, InjectedSpikesAreRejectedWithoutAFault) {
