@@ -28,6 +28,8 @@ std::optional<RobotCommand> ScenarioCycle::update(const CycleContext& cycle) {
   // Single-sample F/T outliers and encoder glitches are rejected before anything uses the measurement.
   measurement_ = raw;
   measurement_.ft_raw_s = supervisor_.filter_ft(raw.ft_raw_s);
+  // A reading the supervisor replaced (an outlier) replaces the cycle's mean as well.
+  if (measurement_.ft_raw_s != raw.ft_raw_s) measurement_.ft_cycle_mean_s = measurement_.ft_raw_s;
   measurement_.q_msr_rad = supervisor_.filter_q(raw.q_msr_rad);
   // The task runs on the robot's clock; logs and metrics count from the start of the loop.
   const double t_robot = measurement_.time_s;

@@ -412,6 +412,11 @@ std::vector<ScenarioKey> task_params() {
         .unit = "Hz (0: as the sensor delivers it)",
         .doc = "software F/T low-pass; also below half the control rate"},
        HFPC_TO(task.ft_filter_cutoff_Hz)},
+      {{.path = "controller.ft_filter_cycle_mean",
+        .type = T::boolean,
+        .doc = "the software filter takes the mean of the F/T records of each cycle, not the last one (the observer "
+               "keeps the last)"},
+       HFPC_TO(task.ft_filter_cycle_mean)},
       {{.path = "controller.disturbance_observer.K_o",
         .lo = 0.0,
         .hi = 1000.0,

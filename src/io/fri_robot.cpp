@@ -47,6 +47,7 @@ bool FriRobot::next_measurement(std::chrono::nanoseconds timeout) noexcept {
   const FriMeasurement& m = fri_.measurement();
   to_robot_measurement(m, measurement_);
   measurement_.ft_raw_s = ft_.latest().ft_s;  // the newest healthy record; a stalled stream repeats it
+  measurement_.ft_cycle_mean_s = ft_.take_mean();
   measurement_.torque_accepted = m.torque_allowed;
   if (!m.torque_allowed) ++counters_.cycles_without_torque;
   return true;

@@ -150,8 +150,19 @@ bool RdtStream::on_datagram(std::span<const std::uint8_t> datagram, SteadyTime r
   latest_.ft_sequence = record.ft_sequence;
   latest_.received = received;
   latest_.valid = true;
+  sum_since_take_s_ += latest_.ft_s;
+  ++records_since_take_;
   ++counters_.records;
   return true;
+}
+
+Wrench RdtStream::take_mean() noexcept {
+  if (!latest_.valid) return Wrench::Constant(std::numeric_limits<double>::quiet_NaN());
+  const Wrench mean_s =
+      records_since_take_ > 1 ? Wrench(sum_since_take_s_ / static_cast<double>(records_since_take_)) : latest_.ft_s;
+  sum_since_take_s_.setZero();
+  records_since_take_ = 0;
+  return mean_s;
 }
 
 double RdtStream::age_s(SteadyTime now) const noexcept {

@@ -119,6 +119,9 @@ class RdtStream {
   void restart() noexcept { sequence_.restart(); }
 
   const NetFtSample& latest() const noexcept { return latest_; }
+  /// The mean of the records that became the latest since the previous call (RobotMeasurement::ft_cycle_mean_s),
+  /// the latest one when none did; NaN before the first record.
+  Wrench take_mean() noexcept;
   /// Seconds since the latest healthy record arrived; +infinity before the first one.
   double age_s(SteadyTime now) const noexcept;
   /// The last non-zero status word seen (0: never).
@@ -130,6 +133,8 @@ class RdtStream {
   netft::CountsPerUnit scale_;
   SequenceTracker<std::uint32_t> sequence_;
   NetFtSample latest_;
+  Wrench sum_since_take_s_ = Wrench::Zero();
+  std::uint32_t records_since_take_ = 0;
   std::uint32_t latched_status_ = 0;
   NetFtCounters counters_;
 };
@@ -158,6 +163,8 @@ class NetFtClient {
   /// records that became the latest (0 or more).
   int poll(std::chrono::nanoseconds timeout) noexcept;
   const NetFtSample& latest() const noexcept { return stream_.latest(); }
+  /// The mean of the records taken since the previous call (RdtStream::take_mean).
+  Wrench take_mean() noexcept { return stream_.take_mean(); }
   double age_s(SteadyTime now) const noexcept { return stream_.age_s(now); }
   std::uint32_t latched_status() const noexcept { return stream_.latched_status(); }
   const NetFtCounters& counters() const noexcept { return stream_.counters(); }

@@ -13,6 +13,7 @@
 //  - force set points are magnitudes pressed onto the surface (positive = pushing down); inside the controller the
 //    report's F_z,ws (hand on environment along z_ws) is then -setpoint.
 #include <cstdint>
+#include <limits>
 
 #include "model/types.hpp"
 
@@ -25,8 +26,12 @@ struct RobotMeasurement {
   JointVector q_msr_rad = JointVector::Zero();   ///< measured joint positions (encoder-quantised)
   JointVector tau_msr_Nm = JointVector::Zero();  ///< measured joint torques
   Wrench ft_raw_s = Wrench::Zero();              ///< raw F/T reading [f; tau] in the sensor frame {s}, N and Nm
-  bool torque_saturated = false;                 ///< the last command was clipped at a joint torque limit
-  bool joint_limit_hit = false;                  ///< a joint sits on its hard stop
+  /// The mean of the F/T records the sensor delivered during the last cycle (ft_raw_s is the last of them), same
+  /// frame and units: a boxcar over the cycle against what the stream carries above half the control rate. NaN
+  /// where the robot interface does not provide it; ft_raw_s when one record or none arrived.
+  Wrench ft_cycle_mean_s = Wrench::Constant(std::numeric_limits<double>::quiet_NaN());
+  bool torque_saturated = false;  ///< the last command was clipped at a joint torque limit
+  bool joint_limit_hit = false;   ///< a joint sits on its hard stop
   /// The robot applies the commanded torque (FRI: command mode with link quality >= BAD); the simulator always.
   bool torque_accepted = true;
   /// The hand's motor (Pisa/IIT SoftHand, one motor): its position as closure, 0 open .. 1 closed (the free

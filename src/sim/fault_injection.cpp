@@ -139,11 +139,15 @@ void FaultInjector::apply(RobotMeasurement& measurement) const {
   if (events_.encoder_glitch_joint >= 0) measurement.q_msr_rad[events_.encoder_glitch_joint] += glitch_rad_;
   if (!events_.ft_dropout) {
     measurement.ft_raw_s = faulty_reading(measurement.ft_raw_s);
-  } else if (config_.ft_dropout_mode == FtDropoutMode::stale) {
+    measurement.ft_cycle_mean_s = faulty_reading(measurement.ft_cycle_mean_s);
+    return;
+  }
+  if (config_.ft_dropout_mode == FtDropoutMode::stale) {
     measurement.ft_raw_s = held_reading_s_;
   } else {
     measurement.ft_raw_s.setConstant(std::numeric_limits<double>::quiet_NaN());
   }
+  measurement.ft_cycle_mean_s = measurement.ft_raw_s;
 }
 
 }  // namespace hfpc::sim

@@ -276,6 +276,13 @@ RobotMeasurement SimulatedRobot::measure() const {
   }
   out.tau_msr_Nm = tau_applied_Nm_ + tau_msr_offset_Nm_ + tau_msr_noise_Nm_;
   out.ft_raw_s = ft_.output();
+  if (ft_samples_.size() > 1) {
+    Wrench sum_s = Wrench::Zero();
+    for (const Wrench& sample_s : ft_samples_) sum_s += sample_s;
+    out.ft_cycle_mean_s = sum_s / static_cast<double>(ft_samples_.size());
+  } else {
+    out.ft_cycle_mean_s = out.ft_raw_s;
+  }
   out.torque_saturated = saturated_;
   out.joint_limit_hit = limit_hit_;
   if (hand_motor_ >= 0) {

@@ -203,7 +203,7 @@ const RobotCommand& ContactTask::update(double t_s, double dt_s, const RobotMeas
       ft_filter_.reset(reading_s);
       ft_filter_started_ = true;
     }
-    reading_s = ft_filter_.update(measurement.ft_raw_s);
+    reading_s = ft_filter_.update(software_filter_input(measurement, config_.ft_filter_cycle_mean));
   }
   compensator_->compensate(measurement.q_msr_rad, rates_.velocity(), rates_.acceleration(), reading_s);
   // Compensation is the reading minus a prediction, so the unfiltered contact wrench is the filtered one plus what

@@ -97,6 +97,9 @@ struct ContactTaskConfig {
   /// control rate (1 / control_period_s) before compensation, and the disturbance observer is given the unfiltered
   /// contact wrench. 0: the reading arrives filtered by the sensor box and both use it.
   double ft_filter_cutoff_Hz = 0.0;
+  /// The software filter's input: true takes the mean of the cycle's F/T records (RobotMeasurement::ft_cycle_mean_s,
+  /// the latest where it is not finite), false the latest record. The observer always gets the latest.
+  bool ft_filter_cycle_mean = false;
   double control_period_s = 0.003;  ///< the sample rate of that filter
   control::HybridControllerConfig hybrid{};
   control::ApproachControllerConfig approach{};
@@ -143,6 +146,12 @@ struct TaskStatus {
   GraspStage grasp_stage = GraspStage::none;
   double hand_closure_cmd = 0.0;  ///< what the task sends to the hand's motor
 };
+
+/// The F/T reading the software filter takes (docs/control.md, "Two F/T paths"): the mean of the cycle's records
+/// when asked for and finite, the latest record otherwise.
+inline const Wrench& software_filter_input(const RobotMeasurement& measurement, bool cycle_mean) {
+  return cycle_mean && measurement.ft_cycle_mean_s.allFinite() ? measurement.ft_cycle_mean_s : measurement.ft_raw_s;
+}
 
 class ContactTask {
  public:

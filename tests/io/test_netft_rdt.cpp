@@ -147,6 +147,25 @@ TEST(NetFtRdt, StreamCountsEveryFaultAndKeepsTheNewestHealthyRecord) {
   EXPECT_EQ(s.latched_status(), 0x00010000u);
 }
 
+TEST(NetFtRdt, TheCycleMeanAveragesTheRecordsTakenSinceTheLastCall) {
+  RdtStream s(netft::CountsPerUnit{});
+  const auto t0 = std::chrono::steady_clock::now();
+  EXPECT_TRUE(s.take_mean().array().isNaN().all()) << "no record yet";
+  // Fz counts 3, 4 and 8 N (CountsPerUnit 1e6): taken in one cycle, their mean is 5 N; the other axes are equal.
+  EXPECT_TRUE(s.on_datagram(record_bytes(1, 0, 3'000'000), t0));
+  EXPECT_TRUE(s.on_datagram(record_bytes(2, 0, 4'000'000), t0 + 1ms));
+  EXPECT_FALSE(s.on_datagram(record_bytes(2, 0, 90'000'000), t0 + 1ms));            // a duplicate is not averaged
+  EXPECT_FALSE(s.on_datagram(record_bytes(3, 0x00010000u, 90'000'000), t0 + 1ms));  // nor a faulted record
+  EXPECT_TRUE(s.on_datagram(record_bytes(4, 0, 8'000'000), t0 + 2ms));
+  const Wrench mean_s = s.take_mean();
+  EXPECT_DOUBLE_EQ(mean_s[2], 5.0);
+  EXPECT_DOUBLE_EQ(mean_s[0], s.latest().ft_s[0]);
+  // No record in the next cycle: the latest one; one record: that record.
+  EXPECT_EQ(s.take_mean(), s.latest().ft_s);
+  EXPECT_TRUE(s.on_datagram(record_bytes(5, 0, 2'000'000), t0 + 3ms));
+  EXPECT_DOUBLE_EQ(s.take_mean()[2], 2.0);
+}
+
 TEST(NetFtRdt, BoxSideStreamsToTheRequesterAndRejectsMalformedRequests) {
   RdtStreamer box(netft::CountsPerUnit{});
   std::array<std::uint8_t, 36> out{};

@@ -71,6 +71,9 @@ TEST(SimFaults, SpikesAreSingleSamplesOfPlusMinus50NOnOneForceAxis) {
     } else {
       EXPECT_EQ(diff.norm(), 0.0) << "cycle " << k << ": the spike lasts one sample";
     }
+    // The cycle's mean record carries the same fault.
+    const Wrench mean_diff = t.faulty.measure().ft_cycle_mean_s - t.clean.measure().ft_cycle_mean_s;
+    EXPECT_NEAR((mean_diff - diff).norm(), 0.0, 1e-9) << "cycle " << k;
   }
   EXPECT_EQ(static_cast<std::uint64_t>(spikes), t.faulty.fault_events().spike_count);
   // 400 cycles x 3 ms x 10 Hz = 12 expected; Poisson: 4..24 covers > 99.9 %.
@@ -132,9 +135,11 @@ TEST(SimFaults, NanDropoutIsNanForItsWindowOnly) {
     if (t.faulty.fault_events().ft_dropout) {
       ++nan_cycles;
       EXPECT_TRUE(m.ft_raw_s.array().isNaN().all());
+      EXPECT_TRUE(m.ft_cycle_mean_s.array().isNaN().all()) << "the cycle's mean drops out with the reading";
       EXPECT_TRUE(m.q_msr_rad.array().isFinite().all());
     } else {
       EXPECT_EQ(m.ft_raw_s, t.clean.measure().ft_raw_s);
+      EXPECT_EQ(m.ft_cycle_mean_s, t.clean.measure().ft_cycle_mean_s);
     }
   }
   EXPECT_NEAR(nan_cycles, 0.05 / 0.003, 1.0);

@@ -239,15 +239,22 @@ TEST(Plant, TheCycleKeepsEverySampleTheSensorStreamedAtItsRate) {
   robot.reset(free_q());
   EXPECT_TRUE(robot.ft_samples_last_cycle().empty());
   std::size_t samples = 0;
+  int cycles_whose_mean_differs = 0;
   constexpr int kCycles = 200;
   for (int k = 0; k < kCycles; ++k) {
     robot.step_cycle();
     const std::span<const Wrench> cycle = robot.ft_samples_last_cycle();
     ASSERT_GE(cycle.size(), 1u) << k;
     ASSERT_LE(cycle.size(), 2u) << k;
-    EXPECT_EQ(cycle.back(), robot.measure().ft_raw_s) << k;
+    const RobotMeasurement m = robot.measure();
+    EXPECT_EQ(cycle.back(), m.ft_raw_s) << k;
+    // The cycle's mean record: the two samples' midpoint, or the one sample itself.
+    const Wrench mean_s = cycle.size() == 2 ? Wrench(0.5 * (cycle[0] + cycle[1])) : cycle[0];
+    EXPECT_LT((m.ft_cycle_mean_s - mean_s).norm(), 1e-12) << k;
+    cycles_whose_mean_differs += (m.ft_cycle_mean_s - m.ft_raw_s).norm() > 1e-9 ? 1 : 0;
     samples += cycle.size();
   }
+  EXPECT_GT(cycles_whose_mean_differs, 0) << "the sensor noise makes two samples differ";
   EXPECT_EQ(robot.ft_deliveries(), samples);
   // 200 cycles of 3 ms at 500 Hz: 1.2 s, 600 samples (one either way at the ends).
   EXPECT_NEAR(static_cast<double>(samples), kCycles * c.control_period_s * 500.0, 1.0);
