@@ -4,7 +4,7 @@
 // On the realistic plant (the scenarios' default, docs/sim.md) these tests assert what holds today: every task is
 // completed safely, the hybrid controller stays stable where the report's eq. 8 gains (--controller report) do not,
 // and the force error stays within the bounds measured now (README "Results"): drags within +-0.4 N (ruler
-// -0.20 .. 0.14 N, banana -0.26 .. 0.26 N measured), tracking RMS <= 0.5 mm, the button's segments within +-0.3 N
+// -0.16 .. 0.17 N, banana -0.18 .. 0.15 N measured), tracking RMS <= 0.5 mm, the button's segments within +-0.3 N
 // (-0.11 .. 0.11 N) with a contact peak below issue 11's 2.5 N, the ruler on 300 and 10 000 N/m within +-0.6 N.
 // Issue 11's targets on that plant (within +-0.15 N, RMS <= 0.05 N) are met by the ruler's RMS and the button only.
 //
