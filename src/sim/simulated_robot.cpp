@@ -177,6 +177,7 @@ void SimulatedRobot::reset(const JointVector& q0) {
   limit_hit_ = on_joint_limit();
   ft_.reset(true_ft_reading_s(), config_.seed);
   ft_samples_.clear();
+  ft_samples_before_bias_ = 0;
   ft_deliveries_seen_ = 0;
   faults_.reset(config_.seed, ft_.output());
 }
@@ -236,6 +237,7 @@ void SimulatedRobot::physics_step() {
 
 void SimulatedRobot::step_cycle() {
   ft_samples_.clear();
+  ft_samples_before_bias_ = 0;
   saturated_ = false;
   limit_hit_ = false;
   const PlantConfig& plant = config_.plant;
@@ -276,10 +278,12 @@ RobotMeasurement SimulatedRobot::measure() const {
   }
   out.tau_msr_Nm = tau_applied_Nm_ + tau_msr_offset_Nm_ + tau_msr_noise_Nm_;
   out.ft_raw_s = ft_.output();
-  if (ft_samples_.size() > 1) {
+  // The cycle's mean over the samples since a bias command within it (the earlier ones carry the old offset).
+  const std::size_t first = std::min(ft_samples_before_bias_, ft_samples_.size());
+  if (ft_samples_.size() - first > 1) {
     Wrench sum_s = Wrench::Zero();
-    for (const Wrench& sample_s : ft_samples_) sum_s += sample_s;
-    out.ft_cycle_mean_s = sum_s / static_cast<double>(ft_samples_.size());
+    for (std::size_t i = first; i < ft_samples_.size(); ++i) sum_s += ft_samples_[i];
+    out.ft_cycle_mean_s = sum_s / static_cast<double>(ft_samples_.size() - first);
   } else {
     out.ft_cycle_mean_s = out.ft_raw_s;
   }
@@ -295,6 +299,7 @@ RobotMeasurement SimulatedRobot::measure() const {
 
 void SimulatedRobot::ft_bias() {
   ft_.bias();
+  ft_samples_before_bias_ = ft_samples_.size();
   faults_.on_bias(d_->time, ft_.output());
 }
 

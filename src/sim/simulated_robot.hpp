@@ -143,7 +143,8 @@ class SimulatedRobot {
   std::vector<int> slip_geoms_;
   std::vector<double> slip_geom_friction_;
   int substeps_ = 1;
-  std::vector<Wrench> ft_samples_;  ///< reserved for one sample per physics step of a cycle
+  std::vector<Wrench> ft_samples_;          ///< reserved for one sample per physics step of a cycle
+  std::size_t ft_samples_before_bias_ = 0;  ///< of ft_samples_: taken before a bias command in this cycle
   std::uint64_t ft_deliveries_seen_ = 0;
   std::array<int, kNumJoints> arm_qpos_{};
   std::array<int, kNumJoints> arm_dof_{};

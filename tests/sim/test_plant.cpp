@@ -256,6 +256,12 @@ TEST(Plant, TheCycleKeepsEverySampleTheSensorStreamedAtItsRate) {
   }
   EXPECT_GT(cycles_whose_mean_differs, 0) << "the sensor noise makes two samples differ";
   EXPECT_EQ(robot.ft_deliveries(), samples);
+  // A bias command zeroes the reading; the cycle's samples before it carry the old offset and leave the mean.
+  while (robot.ft_samples_last_cycle().size() < 2) robot.step_cycle();
+  robot.ft_bias();
+  const RobotMeasurement biased = robot.measure();
+  EXPECT_EQ(biased.ft_cycle_mean_s, biased.ft_raw_s);
+  EXPECT_LT(biased.ft_raw_s.norm(), 1e-12);
   // 200 cycles of 3 ms at 500 Hz: 1.2 s, 600 samples (one either way at the ends).
   EXPECT_NEAR(static_cast<double>(samples), kCycles * c.control_period_s * 500.0, 1.0);
 }
