@@ -192,7 +192,10 @@ bool NetFtClient::start_streaming(std::uint32_t sample_count) noexcept {
   return request(netft::Command::start_realtime, sample_count);
 }
 bool NetFtClient::stop_streaming() noexcept { return request(netft::Command::stop, 0); }
-bool NetFtClient::bias() noexcept { return request(netft::Command::set_bias, 0); }
+bool NetFtClient::bias() noexcept {
+  (void)stream_.take_mean();  // the records taken before the request carry the old offset: not in the next mean
+  return request(netft::Command::set_bias, 0);
+}
 
 int NetFtClient::poll(std::chrono::nanoseconds timeout) noexcept {
   int accepted = 0;

@@ -163,7 +163,7 @@ class NetFtClient {
   /// records that became the latest (0 or more).
   int poll(std::chrono::nanoseconds timeout) noexcept;
   const NetFtSample& latest() const noexcept { return stream_.latest(); }
-  /// The mean of the records taken since the previous call (RdtStream::take_mean).
+  /// The mean of the records taken since the previous call or bias request (RdtStream::take_mean).
   Wrench take_mean() noexcept { return stream_.take_mean(); }
   double age_s(SteadyTime now) const noexcept { return stream_.age_s(now); }
   std::uint32_t latched_status() const noexcept { return stream_.latched_status(); }

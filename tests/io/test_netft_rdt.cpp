@@ -270,6 +270,11 @@ TEST(NetFtClient, LoopbackWithABoxCountsFaultsAndAllocatesNothingPerPoll) {
   const UdpResult bias = box_socket.receive_from(buf, from, 500ms);
   ASSERT_TRUE(bias.ok());
   EXPECT_EQ(box.on_request(std::span<const std::uint8_t>(buf.data(), bias.bytes), from), RdtStreamer::Action::bias);
+  // The records taken before the bias request (three of 3 N) leave the cycle's mean: after it only record 5 counts.
+  box_socket.send_to(record_bytes(5, 0, 5'000'000), box.client());
+  for (int i = 0; i < 100 && c.records < 4; ++i) client.poll(20ms);
+  ASSERT_EQ(c.records, 4u);
+  EXPECT_DOUBLE_EQ(client.take_mean()[2], 5.0);
 
   // Streaming again restarts the sequences on both sides; then per cycle: poll and read, no heap.
   ASSERT_TRUE(client.start_streaming());
@@ -282,6 +287,7 @@ TEST(NetFtClient, LoopbackWithABoxCountsFaultsAndAllocatesNothingPerPoll) {
     box.next_record(Wrench::Constant(0.5), static_cast<std::uint32_t>(i), 0, rec);
     box_socket.send_to(rec, box.client());
     client.poll(2ms);
+    (void)client.take_mean();
     (void)client.age_s(std::chrono::steady_clock::now());
   }
   EXPECT_EQ(scope.count(), 0u);
