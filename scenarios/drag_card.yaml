@@ -169,7 +169,7 @@ controller:
   min_abs_sin_theta: 0.1          # ZYZ singularity threshold on |sin theta|
   velocity_smoothing_time_constant_s: 0.01344426035317365  # joint rates, report 6.1.2: alpha = 1 - exp(-period / this) = 0.2 at 3 ms (s)
   ft_filter_cutoff_Hz: 8.0        # the report's F/T low-pass (6.1.1), here in software; the observer gets the unfiltered wrench (Hz; 0: off)
-  ft_filter_cycle_mean: false     # the last F/T record (the cycle's mean costs the ruler's stiff tool and grasp peak: docs/control.md)
+  ft_filter_cycle_mean: false     # the last F/T record (with the cycle's mean: mixed across seeds, docs/control.md)
   disturbance_observer:           # momentum observer cancelling residual friction (docs/control.md)
     K_o: 200.0                    # observer bandwidth (1/s); 0: off; 200: docs/control.md "Observer bandwidth"
     joints: [1, 2, 3, 4, 5, 6, 7] # joints whose estimate is cancelled (1-7)
