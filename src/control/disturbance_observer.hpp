@@ -8,9 +8,9 @@
 // commanded (the robot adds its own gravity compensation), tau_contact = J_S' w the contact torque the F/T
 // sensor explains, so d is what neither explains: residual joint friction, the robot's gravity-model and
 // load-data error, and the inertia error.
-// The F/T reading arrives through the sensor's 8 Hz low-pass, so the contact torque it explains lags the true one
-// and r holds that lag too; docs/control.md ("Residual friction") says what that costs and why the compensation
-// is limited to the wrist. Plain functions over fixed-size types; update() never allocates.
+// The scenarios give it the unfiltered compensated F/T wrench (the force law takes the 8 Hz one); docs/control.md
+// ("Residual friction", "The observer in the loop model") says why, on which joints its estimate is cancelled, and
+// what bounds its margin. Plain functions over fixed-size types; update() never allocates.
 #include "model/types.hpp"
 
 namespace hfpc::control {
