@@ -62,10 +62,17 @@ class View : public ::testing::Test {
 TEST_F(View, RunsLiveUnderXvfbAndSavesAScreenshot) {
   if (!io::find_executable("xvfb-run")) GTEST_SKIP() << "xvfb-run not installed (Debian xvfb): no display to test";
   const fs::path shot = dir_ / "shot.png";
-  const int code = run_shell("xvfb-run -a -s \"-screen 0 1280x800x24\" " + view_args("out") + " --screenshot \"" +
-                                 shot.string() + "\" --screenshot-at-s 1.5",
-                             dir_ / "output.txt");
+  const fs::path view_exit_code = dir_ / "view_exit_code.txt";
+  // hfpc's own exit code, written inside the display: xvfb-run's may be its cleanup's (under load it has exited 5,
+  // "problem while cleaning up temporary directory", after hfpc had finished normally).
+  const int xvfb_run_code =
+      run_shell("xvfb-run -a -s \"-screen 0 1280x800x24\" sh -c '" + view_args("out") + " --screenshot \"" +
+                    shot.string() + "\" --screenshot-at-s 1.5; echo $? > \"" + view_exit_code.string() + "\"'",
+                dir_ / "output.txt");
   const std::string output = hfpc::test::read_text_file(dir_ / "output.txt");
+  ASSERT_TRUE(fs::exists(view_exit_code)) << "xvfb-run exited " << xvfb_run_code << " before hfpc view ended\n"
+                                          << output;
+  const int code = std::stoi(hfpc::test::read_text_file(view_exit_code));
   EXPECT_EQ(code, app::kExitFailed) << output;  // the 2 s time limit's safe stop
   ASSERT_TRUE(fs::exists(shot)) << output;
   const auto [width, height] = png_size(shot);
