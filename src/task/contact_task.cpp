@@ -42,6 +42,8 @@ void GraspConfig::validate() const {
   grasp_require(positive(liftoff_duration_s), "liftoff_duration_s", "> 0 s");
   grasp_require(positive(move_duration_s), "move_duration_s", "> 0 s");
   grasp_require(positive(descend_duration_s), "descend_duration_s", "> 0 s");
+  grasp_require(positive(descend_force_limit_N) && descend_force_limit_N <= 50.0, "descend_force_limit_N",
+                "in (0, 50] N");
   grasp_require(closure > 0.0 && closure <= 1.0, "closure", "in (0, 1]");
   grasp_require(positive(close_s), "close_s", "> 0 s");
   grasp_require(positive(lift_height_m) && lift_height_m <= 0.3, "lift_height_m", "in (0, 0.3] m");
@@ -96,6 +98,13 @@ void ContactTask::update_place(double t_s, double pressing_N, double hand_closur
   }
 }
 
+void ContactTask::update_descend(double t_s, double pressing_N) {
+  contact_cycles_ = pressing_N >= config_.grasp.descend_force_limit_N ? contact_cycles_ + 1 : 0;
+  // The palm presses the object as hard as the grasp allows: hold the reference here and close.
+  if (contact_cycles_ >= contact_detect_cycles_)
+    grasp_stage(t_s, GraspStage::close, hybrid_.status().x_ref_ws, config_.grasp.close_s);
+}
+
 double ContactTask::hand_closure_reference(double t_s) const {
   if (phase_ != Phase::grasp) return hand_closure_ref_;
   if (grasp_stage_ >= GraspStage::close && grasp_stage_ <= GraspStage::place) return config_.grasp.closure;
@@ -120,6 +129,7 @@ void ContactTask::update_grasp(double t_s) {
       break;
     case GraspStage::move:
       grasp_stage(t_s, GraspStage::descend, grasp_pose_ws_, g.descend_duration_s);
+      contact_cycles_ = 0;
       break;
     case GraspStage::descend:
       grasp_stage(t_s, GraspStage::close, grasp_pose_ws_, g.close_s);

@@ -49,8 +49,11 @@ struct GraspConfig {
   double liftoff_duration_s = 1.0;
   double move_duration_s = 3.0;     ///< to above the grasp point, turning to heading_rad
   double descend_duration_s = 1.5;  ///< down to the grasp point
-  double closure = 1.0;             ///< motor reference while holding (0 open .. 1 closed)
-  double close_s = 2.0;             ///< closing (the hand's rate limit: about 1 s) and settling
+  /// A guarded descent: it stops where the pressing force reaches this (task.contact.detect_N's cycles), so that a
+  /// stiff hand pad is not pressed into the object by the whole position error of the grasp height.
+  double descend_force_limit_N = 4.5;
+  double closure = 1.0;  ///< motor reference while holding (0 open .. 1 closed)
+  double close_s = 2.0;  ///< closing (the hand's rate limit: about 1 s) and settling
   double lift_height_m = 0.10;
   double lift_duration_s = 2.0;
   double hold_s = 3.0;
@@ -203,6 +206,7 @@ class ContactTask {
   void begin_retreat(double t_s, const char* reason);
   void begin_grasp(double t_s);
   void update_grasp(double t_s);
+  void update_descend(double t_s, double pressing_N);
   /// The next grasp stage from now, with its pose target (position control of every DoF) over duration_s.
   void grasp_stage(double t_s, GraspStage stage, const Vector6& goal_ws, double duration_s);
   /// Stage place: the guarded move down; then open once the table is felt.

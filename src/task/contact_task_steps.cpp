@@ -101,6 +101,7 @@ void ContactTask::update_step(double t_s, double pressing_N, const RobotMeasurem
       if (in_step >= s.duration_s) next_step(t_s, "hand step done");
       break;
     case StepKind::grasp:
+      if (grasp_stage_ == GraspStage::descend) update_descend(t_s, pressing_N);
       if (grasp_stage_ == GraspStage::place) update_place(t_s, pressing_N, measurement.hand_closure);
       update_grasp(t_s);
       break;

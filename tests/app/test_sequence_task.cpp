@@ -80,9 +80,10 @@ void expect_same_steps(const task::ContactTaskConfig& a, const task::ContactTask
   EXPECT_EQ((a.grasp.palm_point_ws_m - b.grasp.palm_point_ws_m).norm(), 0.0);
   for (const auto field :
        {&task::GraspConfig::heading_rad, &task::GraspConfig::clearance_m, &task::GraspConfig::liftoff_duration_s,
-        &task::GraspConfig::move_duration_s, &task::GraspConfig::descend_duration_s, &task::GraspConfig::closure,
-        &task::GraspConfig::close_s, &task::GraspConfig::lift_height_m, &task::GraspConfig::lift_duration_s,
-        &task::GraspConfig::hold_s, &task::GraspConfig::place_speed_m_s, &task::GraspConfig::open_s})
+        &task::GraspConfig::move_duration_s, &task::GraspConfig::descend_duration_s,
+        &task::GraspConfig::descend_force_limit_N, &task::GraspConfig::closure, &task::GraspConfig::close_s,
+        &task::GraspConfig::lift_height_m, &task::GraspConfig::lift_duration_s, &task::GraspConfig::hold_s,
+        &task::GraspConfig::place_speed_m_s, &task::GraspConfig::open_s})
     EXPECT_EQ(a.grasp.*field, b.grasp.*field);
 }
 

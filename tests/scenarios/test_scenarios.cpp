@@ -366,6 +366,20 @@ TEST(RealisticPlant, DragRulerThenGraspLiftsHoldsAndPutsItBack) {
   EXPECT_TRUE(grasp_phase);
 }
 
+// A stiff tool (10 000 N/m): the grasp height presses the palm in by the position loop's whole error, 15 N where the
+// 1500 N/m pad gives 3.8 N. The guarded descent (task.grasp.descend_force_limit_N) stops at 4.5 N and the hand
+// closes there, so the ruler is lifted and held. Putting it back still ends in a safe stop: as the fingers open,
+// the grip's squeeze of the stiff pad lets go at once (docs/task.md); the assertion is that it stays safe.
+TEST(RealisticPlant, StiffToolGraspStopsItsDescentAtTheForceLimitAndLifts) {
+  const RunSummary s =
+      run("drag_ruler", {std::string(kRulerGrasp) + "enabled=true", "world.hand.pad_stiffness_N_m=10000"});
+  ASSERT_TRUE(s.grasp.has_value());
+  EXPECT_TRUE(s.grasp->attempted);
+  EXPECT_GE(s.grasp->lift_m, kGraspLiftMin_m);
+  EXPECT_LT(s.grasp->hold_slip_m, kGraspSlipMax_m);
+  EXPECT_FALSE(s.safety.unsafe);
+}
+
 // The card (issue 12's motivating case): dragged until 3.6 cm stick out, grasped there with the palm 1 cm past
 // the edge (docs/task.md "The card's grasp pose"), lifted, held and put back, within the supervisor's force limit.
 TEST(RealisticPlant, DragCardThenGraspLiftsHoldsAndPutsItBack) {

@@ -119,6 +119,7 @@ task:
     liftoff_duration_s: 1.0       # (s)
     move_duration_s: 3.0          # to above the grasp point (s)
     descend_duration_s: 1.5       # down to it (s)
+    descend_force_limit_N: 4.5    # stops the descent at this pressing force (a stiff pad; N)
     closure: 1.0                  # hand motor reference while holding (0 open .. 1 closed)
     close_s: 2.0                  # closing (about 1 s) and settling (s)
     lift_height_m: 0.10           # (m)
