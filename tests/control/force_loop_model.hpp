@@ -25,14 +25,10 @@
 namespace hfpc::test {
 
 struct ForceLoopParams {
-  double mass_kg = 1.2;        ///< Lambda_z of the arm at the palm, the controller's model
-  double plant_mass_kg = 0.0;  ///< the true Lambda_z; 0: equal to mass_kg
+  double mass_kg = 1.2;  ///< Lambda_z of the arm at the palm (believed = true)
   /// The hand between the F/T sensor and the contact (part of Lambda_z): the sensor weighs its inertial force
   /// m_h zdd, and the compensation subtracts m_h times the rate estimator's acceleration (report 4.3).
   double hand_mass_kg = 0.0;
-  /// The observer's contact force: the compensated record (true) or the record with the hand's weight only removed
-  /// (false: m_h zdd left in, the hand's inertia then explained by the momentum)
-  bool observer_hand_inertia_compensated = true;
   double k_e_N_m = 1500.0;  ///< contact stiffness
   double c_e_Ns_m = 6.0;    ///< contact damping
   double K_f = 1.0;         ///< 1/kg
@@ -61,8 +57,6 @@ using Complex = std::complex<double>;
 
 inline Complex zero_order_hold(Complex s, double T) { return T > 0.0 ? (1.0 - std::exp(-s * T)) / (s * T) : 1.0; }
 
-inline double true_mass_kg(const ForceLoopParams& p) { return p.plant_mass_kg > 0.0 ? p.plant_mass_kg : p.mass_kg; }
-
 /// 2nd-order Butterworth low-pass (bilinear transform with prewarping) at sample rate f_Hz, evaluated at s.
 inline Complex butterworth(Complex s, double cutoff_Hz, double f_Hz) {
   const double k = std::tan(std::numbers::pi * cutoff_Hz / f_Hz);
@@ -83,9 +77,9 @@ inline Complex loop_gain(const ForceLoopParams& p, double w_rad_s) {
   const Complex s(0.0, w_rad_s);
   const double Ts = p.control_period_s;
   const Complex z = std::exp(s * Ts);
-  const Complex plant = 1.0 / (true_mass_kg(p) * s * s + p.c_e_Ns_m * s + p.k_e_N_m);  // z / u_applied
-  const Complex contact = p.k_e_N_m + p.c_e_Ns_m * s;                                  // F_true / z
-  const Complex wrist = contact + p.hand_mass_kg * s * s;                              // sensor's force / z
+  const Complex plant = 1.0 / (p.mass_kg * s * s + p.c_e_Ns_m * s + p.k_e_N_m);  // z / u_applied
+  const Complex contact = p.k_e_N_m + p.c_e_Ns_m * s;                            // F_true / z
+  const Complex wrist = contact + p.hand_mass_kg * s * s;                        // sensor's force / z
   const Complex record = zero_order_hold(s, 1.0 / p.sensor_rate_Hz) * std::exp(-s * p.sensor_latency_s);
   const Complex filter = butterworth(s, p.filter_cutoff_Hz, p.software_filter ? 1.0 / Ts : p.raw_rate_Hz);
   // v_est / z: smoothed backward difference; the acceleration estimate: the same applied to v_est.
@@ -106,9 +100,8 @@ inline Complex loop_gain(const ForceLoopParams& p, double w_rad_s) {
     // u = -[C D + K_o m (1 - z^-1) v_est + K_o Ts F_obs] / (D - K_o Ts z^-(1+d_o)), D = 1 - (1 - K_o Ts) z^-1.
     const double KoTs = p.observer_gain_per_s * Ts;
     const Complex D = 1.0 - (1.0 - KoTs) / z;
-    const Complex F_obs = !p.software_filter                    ? F_meas
-                          : p.observer_hand_inertia_compensated ? compensated
-                                                                : record * wrist;
+    // The compensated record (the scenarios' chain), or the box-filtered reading the force law takes too.
+    const Complex F_obs = p.software_filter ? compensated : F_meas;
     controller = (controller * D + p.observer_gain_per_s * p.mass_kg * (1.0 - 1.0 / z) * velocity + KoTs * F_obs) /
                  (D - KoTs * assumed_command(p, z));
   }
@@ -277,7 +270,7 @@ inline LoopSimulation simulate(const ForceLoopParams& p, double duration_s, doub
       const double a = p.K_f * error - p.B_f * v_est + a_I;
       double u = p.mass_kg * a + p.measured_force_feedthrough * F_meas + (1.0 - p.measured_force_feedthrough) * F_des;
       if (p.observer_gain_per_s > 0.0) {
-        const double F_obs = !p.software_filter ? F_meas : p.observer_hand_inertia_compensated ? compensated : record;
+        const double F_obs = p.software_filter ? compensated : F_meas;
         // sent = [u_{k-2-n}, u_{k-1-n}, ..., u_{k-1}]: the one sent 1 + n cycles ago, blended with the one before.
         const double u_known = (1.0 - delay_fraction) * sent[1] + delay_fraction * sent[0];
         observer_integral += (u_known - F_obs + observer_r) * Ts;
@@ -297,7 +290,7 @@ inline LoopSimulation simulate(const ForceLoopParams& p, double duration_s, doub
       u_applied += (u_cmd - u_applied) * (1.0 - std::exp(-dt / p.torque_time_constant_s));
     else
       u_applied = u_cmd;
-    acc = (p.actuator_gain * u_applied - F_true) / true_mass_kg(p);
+    acc = (p.actuator_gain * u_applied - F_true) / p.mass_kg;
     v += acc * dt;
     z += v * dt;
     if (!std::isfinite(z) || std::abs(F_true) > 1e6) {
