@@ -83,9 +83,13 @@ void ContactTask::begin_place(double t_s) {
   contact_cycles_ = 0;
 }
 
+bool ContactTask::pressing_held(double pressing_N, double threshold_N) {
+  contact_cycles_ = pressing_N >= threshold_N ? contact_cycles_ + 1 : 0;
+  return contact_cycles_ >= contact_detect_cycles_;
+}
+
 void ContactTask::update_place(double t_s, double pressing_N, double hand_closure) {
-  contact_cycles_ = pressing_N >= config_.contact_detect_N ? contact_cycles_ + 1 : 0;
-  if (contact_cycles_ >= contact_detect_cycles_) {
+  if (pressing_held(pressing_N, config_.contact_detect_N)) {
     open_from_closure_ = std::clamp(hand_closure, 0.0, config_.grasp.closure);
     // Open under force control of z at the release force: as the grip lets go, the squeezed pad pushes the object
     // onto the table, and the hand gives way instead of pressing the pad's spring force into it.
@@ -99,9 +103,8 @@ void ContactTask::update_place(double t_s, double pressing_N, double hand_closur
 }
 
 void ContactTask::update_descend(double t_s, double pressing_N) {
-  contact_cycles_ = pressing_N >= config_.grasp.descend_force_limit_N ? contact_cycles_ + 1 : 0;
   // The palm presses the object as hard as the grasp allows: hold the reference here and close.
-  if (contact_cycles_ >= contact_detect_cycles_)
+  if (pressing_held(pressing_N, config_.grasp.descend_force_limit_N))
     grasp_stage(t_s, GraspStage::close, hybrid_.status().x_ref_ws, config_.grasp.close_s);
 }
 

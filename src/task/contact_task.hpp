@@ -207,6 +207,8 @@ class ContactTask {
   void begin_grasp(double t_s);
   void update_grasp(double t_s);
   void update_descend(double t_s, double pressing_N);
+  /// Counts the consecutive cycles with pressing_N >= threshold_N; true once they span task.contact_detect_s.
+  bool pressing_held(double pressing_N, double threshold_N);
   /// The next grasp stage from now, with its pose target (position control of every DoF) over duration_s.
   void grasp_stage(double t_s, GraspStage stage, const Vector6& goal_ws, double duration_s);
   /// Stage place: the guarded move down; then open once the table is felt.

@@ -168,10 +168,10 @@ void ContactTask::begin_contact(double t_s, const char* reason) {
 void ContactTask::update_contact(double t_s, double pressing_N) {
   const TaskStep& s = step();
   const double in_step = t_s - step_start_s_;
-  contact_cycles_ = pressing_N >= s.detect_N ? contact_cycles_ + 1 : 0;
+  const bool detected = pressing_held(pressing_N, s.detect_N);
   if (config_.mode == ControlMode::position) {
     if (in_step >= config_.baseline_press_duration_s + s.settle_s) next_step(t_s, "contact detected and settled");
-  } else if (contact_cycles_ >= contact_detect_cycles_ && stage_ == 0) {
+  } else if (detected && stage_ == 0) {
     stage_ = 1;
     stage_start_s_ = t_s;
     status_.surface_height_error_m = status_.x_ws(2) - s.surface_z_ws_m;
